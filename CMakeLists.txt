@@ -1,0 +1,59 @@
+# SPDX-License-Identifier: MIT
+cmake_minimum_required(VERSION 3.18)
+project(terrawheel VERSION ${SKBUILD_PROJECT_VERSION} LANGUAGES CXX)
+if(NOT PROJECT_VERSION)
+  project(terrawheel VERSION 0.1.0 LANGUAGES CXX)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" TERRAWHEEL_TOP_LEVEL)
+option(TERRAWHEEL_BUILD_TESTS "Build the C++ tests" ${TERRAWHEEL_TOP_LEVEL})
+option(TERRAWHEEL_BUILD_PYTHON "Build the Python module" OFF)
+option(TERRAWHEEL_BUILD_BENCHMARKS "Build the Google Benchmark targets" OFF)
+
+find_package(Eigen3 3.3 CONFIG REQUIRED)
+find_package(SUNDIALS CONFIG REQUIRED COMPONENTS kinsol nvecserial sunmatrixdense sunlinsoldense)
+find_package(Threads REQUIRED)
+
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/terrawheel/version.hpp @ONLY)
+
+add_library(terrawheel INTERFACE)
+add_library(terrawheel::terrawheel ALIAS terrawheel)
+target_compile_features(terrawheel INTERFACE cxx_std_17)
+target_include_directories(terrawheel INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/cpp/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(terrawheel INTERFACE Eigen3::Eigen SUNDIALS::kinsol SUNDIALS::nvecserial
+  SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense Threads::Threads)
+
+# C++ package: headers and an exported config (not part of the Python wheel)
+install(TARGETS terrawheel EXPORT terrawheelTargets)
+install(DIRECTORY cpp/include/terrawheel DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT cpp)
+install(FILES ${PROJECT_BINARY_DIR}/include/terrawheel/version.hpp
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/terrawheel COMPONENT cpp)
+set(TERRAWHEEL_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/terrawheel)
+install(EXPORT terrawheelTargets NAMESPACE terrawheel:: DESTINATION ${TERRAWHEEL_CMAKE_DIR} COMPONENT cpp)
+configure_package_config_file(cmake/terrawheelConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/terrawheelConfig.cmake INSTALL_DESTINATION ${TERRAWHEEL_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/terrawheelConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${PROJECT_BINARY_DIR}/terrawheelConfig.cmake ${PROJECT_BINARY_DIR}/terrawheelConfigVersion.cmake
+  DESTINATION ${TERRAWHEEL_CMAKE_DIR} COMPONENT cpp)
+
+if(TERRAWHEEL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(cpp/tests)
+endif()
+if(TERRAWHEEL_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+if(TERRAWHEEL_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

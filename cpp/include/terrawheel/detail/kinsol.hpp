@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file detail/kinsol.hpp
+/// RAII owner of one KINSOL instance for a small dense system (SUNDIALS 6).
+
+#include <kinsol/kinsol.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <cstdio>
+#include <new>
+
+namespace terrawheel {
+namespace detail {
+
+/// Context, vectors, dense matrix, dense linear solver and KINSOL memory, created once and reused.
+/// Each instance has its own SUNContext and its own error handler, so instances on different threads share
+/// nothing (no process-wide error stream, no lock).
+class Kinsol {
+ public:
+  using Residual = int (*)(N_Vector, N_Vector, void*);
+
+  Kinsol(int n, Residual residual, void* user_data) {
+    if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::bad_alloc();
+    u_ = N_VNew_Serial(n, ctx_);
+    scale_ = N_VNew_Serial(n, ctx_);
+    jac_ = SUNDenseMatrix(n, n, ctx_);
+    ls_ = u_ && jac_ ? SUNLinSol_Dense(u_, jac_, ctx_) : nullptr;
+    mem_ = KINCreate(ctx_);
+    if (!u_ || !scale_ || !jac_ || !ls_ || !mem_) {
+      release();
+      throw std::bad_alloc();
+    }
+    N_VConst(1.0, scale_);
+    KINSetErrHandlerFn(mem_, &Kinsol::on_error, this);
+    KINInit(mem_, residual, u_);
+    KINSetUserData(mem_, user_data);
+    KINSetLinearSolver(mem_, ls_, jac_);
+  }
+  Kinsol(const Kinsol&) = delete;
+  Kinsol& operator=(const Kinsol&) = delete;
+  ~Kinsol() { release(); }
+
+  void* mem() const noexcept { return mem_; }
+  double* u() const noexcept { return N_VGetArrayPointer(u_); }
+
+  /// Solves from the current content of u(); returns KINSOL's flag.
+  int solve() noexcept {
+    message_[0] = '\0';
+    return KINSol(mem_, u_, KIN_LINESEARCH, scale_, scale_);
+  }
+
+  /// KINSOL's message for the last error or warning ("" if none).
+  const char* message() const noexcept { return message_; }
+
+ private:
+  static void on_error(int code, const char* module, const char* function, char* msg, void* self) {
+    std::snprintf(static_cast<Kinsol*>(self)->message_, sizeof message_, "%s %s (flag %d): %s", module, function,
+                  code, msg);
+  }
+
+  void release() noexcept {
+    if (mem_) KINFree(&mem_);
+    if (ls_) SUNLinSolFree(ls_);
+    if (jac_) SUNMatDestroy(jac_);
+    if (scale_) N_VDestroy(scale_);
+    if (u_) N_VDestroy(u_);
+    if (ctx_) SUNContext_Free(&ctx_);
+  }
+
+  SUNContext ctx_ = nullptr;
+  N_Vector u_ = nullptr, scale_ = nullptr;
+  SUNMatrix jac_ = nullptr;
+  SUNLinearSolver ls_ = nullptr;
+  void* mem_ = nullptr;
+  char message_[512] = "";
+};
+
+}  // namespace detail
+}  // namespace terrawheel

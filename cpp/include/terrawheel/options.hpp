@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file options.hpp
+/// Readings of the paper's ambiguities (docs/model.md, A1-A8) and numerical settings.
+
+#include "terrawheel/errors.hpp"
+
+namespace terrawheel {
+
+/// A1: where eq. 17 switches from loading to unloading.
+enum class SwitchPoint {
+  MaxDeformation,    ///< where the locus d is largest (Vp = 0); default
+  BottomDeadCentre,  ///< at theta = 0
+  MaxStress,         ///< where the loading stress q is largest (literal text)
+};
+
+/// A2: which branches of eq. 17 carry the velocity factor.
+enum class VelocityEffect {
+  LoadingOnly,          ///< k1 only, as printed; default
+  LoadingAndUnloading,  ///< k2 too, at the unloading speed |Vp|
+};
+
+/// A4: reading of the slip-sinkage sum of eq. 29.
+enum class SlipSinkage {
+  Integral,    ///< N-independent limit: accumulate c0 p^c1 d(j^c2); default
+  LiteralSum,  ///< the printed sum with ModelOptions::slip_sinkage_steps terms
+};
+
+/// A5: vertical speed in the velocity factor of eq. 31.
+enum class CompactionSpeed {
+  DepthFromSurface,  ///< rim speed where the rim reaches depth z below the surface; default
+  Literal,           ///< R omega sin(acos(1 - z/R)) as printed
+  None,              ///< no velocity factor
+};
+
+/// A5: plate length in the size effect of k1 in eq. 31.
+enum class RutPlate {
+  ContactLength,  ///< b = R(sin theta_f + sin theta_r), as in eq. 17; default
+  WheelAdvance,   ///< 2 pi R (1 - i_d)
+};
+
+/// A6: integrand of eq. 32.
+enum class EccentricityMoment {
+  VerticalTraction,  ///< p cos(theta - delta) sin(theta): the moment of eq. 21's traction; default
+  Literal,           ///< with the printed extra factor cos(theta)
+};
+
+/// A7: angle theta_ed of G in eq. 35.
+enum class ResultantAngle {
+  FromEccentricity,  ///< asin(ed/R); default
+  Zero,              ///< 0
+};
+
+/// A8: corrected entry angle theta_f' of eq. 33.
+enum class CorrectedEntry {
+  WheelDepth,  ///< acos(1 - (s0 + s_s)/R); default
+  Literal,     ///< acos(1 - s/R)
+};
+
+/// One reading of every ambiguity of the paper. The defaults are argued in docs/model.md.
+struct ModelOptions {
+  SwitchPoint switch_point = SwitchPoint::MaxDeformation;
+  VelocityEffect velocity_effect = VelocityEffect::LoadingOnly;
+  SlipSinkage slip_sinkage = SlipSinkage::Integral;
+  int slip_sinkage_steps = 100;  ///< N of eq. 29 for SlipSinkage::LiteralSum
+  CompactionSpeed compaction_speed = CompactionSpeed::DepthFromSurface;
+  RutPlate rut_plate = RutPlate::ContactLength;
+  EccentricityMoment eccentricity_moment = EccentricityMoment::VerticalTraction;
+  ResultantAngle resultant_angle = ResultantAngle::FromEccentricity;
+  CorrectedEntry corrected_entry = CorrectedEntry::WheelDepth;
+};
+
+/// Numerical settings. The defaults give about 1e-12 relative accuracy.
+struct NumericalOptions {
+  int quadrature_nodes = 32;   ///< Gauss-Legendre nodes per smooth piece of every integral
+  double tolerance = 1e-11;    ///< max-norm of the scaled residuals (each relative to W or R)
+  int max_iterations = 100;    ///< Newton iterations per KINSOL call
+};
+
+inline void validate(const ModelOptions& o) {
+  detail::require(o.slip_sinkage_steps >= 1 && o.slip_sinkage_steps <= 100000, "options.slip_sinkage_steps",
+                  o.slip_sinkage_steps, "an integer in [1, 100000]");
+}
+
+inline void validate(const NumericalOptions& o) {
+  detail::require(o.quadrature_nodes >= 2 && o.quadrature_nodes <= 256, "numerics.quadrature_nodes",
+                  o.quadrature_nodes, "an integer in [2, 256]");
+  detail::require(o.tolerance >= 1e-15 && o.tolerance <= 1e-3, "numerics.tolerance", o.tolerance,
+                  "in [1e-15, 1e-3]");
+  detail::require(o.max_iterations >= 1 && o.max_iterations <= 10000, "numerics.max_iterations", o.max_iterations,
+                  "an integer in [1, 10000]");
+}
+
+}  // namespace terrawheel

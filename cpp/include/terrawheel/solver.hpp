@@ -1,0 +1,326 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file solver.hpp
+/// The coupled equilibrium of theta_f, theta_r and Td (eqs. 21, 17, 35), solved by KINSOL.
+///
+/// Thread safety: a Solver keeps mutable state (its KINSOL memory and the last solution), so one Solver must be
+/// used by one thread at a time. Distinct Solvers share nothing mutable (the quadrature cache is read-only once
+/// built, and locked while it is built) and may run concurrently on distinct threads.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "terrawheel/detail/kinsol.hpp"
+#include "terrawheel/errors.hpp"
+#include "terrawheel/forces.hpp"
+#include "terrawheel/results.hpp"
+
+namespace terrawheel {
+
+namespace detail {
+/// Root of f in [a, b] (f(a), f(b) of opposite signs) by the Illinois variant of regula falsi.
+template <class F>
+double illinois(F&& f, double a, double b, double fa, double fb, double xtol, int max_iterations = 100) {
+  int side = 0;
+  double c = a;
+  for (int k = 0; k < max_iterations && std::abs(b - a) > xtol; ++k) {
+    c = (a * fb - b * fa) / (fb - fa);
+    const double fc = f(c);
+    if (fc == 0.0) return c;
+    if ((fc > 0.0) == (fb > 0.0)) {
+      b = c; fb = fc;
+      if (side == -1) fa *= 0.5;
+      side = -1;
+    } else {
+      a = c; fa = fc;
+      if (side == 1) fb *= 0.5;
+      side = 1;
+    }
+  }
+  return c;
+}
+}  // namespace detail
+
+/// Solves the driven-wheel equilibrium for one wheel on one terrain. Construct once (per wheel, per thread),
+/// then call solve() for each slip (and load): each solve starts from the previous solution of this Solver.
+class Solver {
+ public:
+  Solver(const Wheel& wheel, const Terrain& terrain, const ModelOptions& options = {},
+         const NumericalOptions& numerics = {})
+      : wheel_(checked(wheel)), terrain_(checked(terrain)), options_(checked(options)), numerics_(checked(numerics)),
+        rule_(&smoothed_gauss_legendre(numerics.quadrature_nodes)), kinsol_(3, &Solver::residual_callback, this) {
+    void* mem = kinsol_.mem();
+    KINSetFuncNormTol(mem, numerics_.tolerance);
+    KINSetScaledStepTol(mem, 1e-15);
+    KINSetNumMaxIters(mem, numerics_.max_iterations);
+    KINSetMaxSetupCalls(mem, 1);     // a fresh Jacobian every iteration: exact Newton on a 3x3 system
+    KINSetMaxNewtonStep(mem, 0.25);  // small steps keep the iterates on the physical branch
+  }
+  Solver(const Solver&) = delete;
+  Solver& operator=(const Solver&) = delete;
+
+  const Wheel& wheel() const noexcept { return wheel_; }
+  const Terrain& terrain() const noexcept { return terrain_; }
+  const ModelOptions& options() const noexcept { return options_; }
+  const NumericalOptions& numerics() const noexcept { return numerics_; }
+
+  /// Forget the previous solution: the next solve starts from the rest state.
+  void reset() noexcept { has_state_ = false; }
+
+  /// Equilibrium at slip i_d in [0, 1) for the wheel's load. Never throws and does not allocate: failures are
+  /// reported in Result::status.
+  Result try_solve(double slip) noexcept { return try_solve(slip, wheel_.load); }
+
+  /// Equilibrium at slip i_d and axle load W [N] (a vehicle's load changes every step; as cheap as a slip change).
+  Result try_solve(double slip, double load) noexcept {
+    Result out;
+    out.slip = slip;
+    out.load = load;
+    if (!(slip >= 0.0 && slip < 1.0) || !(std::isfinite(load) && load > 0.0)) {
+      out.status = Status::InvalidInput;
+      return out;
+    }
+    if (load != wheel_.load) {
+      wheel_.load = load;
+      has_rest_ = false;
+    }
+    iterations_ = 0;
+    evaluations_ = 0;
+    std::array<double, 3> x{};
+    Status status = Status::SolverFailure;
+    if (has_state_ && newton(slip, state_, x)) {
+      status = Status::Converged;
+    } else if (!rest_state()) {
+      status = rest_status_;
+    } else if (newton(slip, rest_, x)) {
+      status = Status::Converged;
+    } else {
+      status = continuation(slip, x, out.last_solved_slip);
+    }
+    out.kinsol_flag = flag_;
+    out.iterations = iterations_;
+    out.evaluations = evaluations_;
+    out.status = status;
+    if (status != Status::Converged) return out;
+    state_ = x;
+    has_state_ = true;
+    fill(out, x);
+    return out;
+  }
+
+  /// As try_solve(), but throws: std::invalid_argument for bad input, NoEquilibriumError, SolverError.
+  Result solve(double slip) { return solve(slip, wheel_.load); }
+  Result solve(double slip, double load) {
+    detail::require(slip >= 0.0 && slip < 1.0, "slip", slip, "in [0, 1)");
+    detail::require_positive("load", load);
+    Result r = try_solve(slip, load);
+    raise_if_failed(r);
+    return r;
+  }
+
+  /// Throws the error that matches a failed Result (nothing for a converged one).
+  void raise_if_failed(const Result& r) const {
+    char buf[160];
+    switch (r.status) {
+      case Status::Converged: return;
+      case Status::InvalidInput:
+        detail::require(r.slip >= 0.0 && r.slip < 1.0, "slip", r.slip, "in [0, 1)");
+        detail::require_positive("load", r.load);
+        return;
+      case Status::NoEquilibrium:
+        std::snprintf(buf, sizeof buf, "no equilibrium at slip %.6g: the equilibrium branch ends at slip %.6g "
+                      "(the wheel cannot move without being pushed)", r.slip, r.last_solved_slip);
+        throw NoEquilibriumError(NoEquilibriumReason::Fold, r.slip, r.last_solved_slip, buf);
+      case Status::SinksPastRadius:
+        std::snprintf(buf, sizeof buf, "no equilibrium at slip %.6g: the wheel sinks past its radius "
+                      "(load %.6g N is more than the soil can carry above the axle)", r.slip, r.load);
+        throw NoEquilibriumError(NoEquilibriumReason::SinksPastRadius, r.slip, r.last_solved_slip, buf);
+      case Status::SolverFailure:
+        throw SolverError(r.kinsol_flag, std::string("solver did not converge at slip ") + std::to_string(r.slip) +
+                                             ": " + (*last_message() ? last_message() : "no KINSOL message"));
+    }
+  }
+
+  /// KINSOL's message for the last error or warning of this Solver ("" if none).
+  const char* last_message() const noexcept { return kinsol_.message(); }
+
+  /// Forces and residuals at any trial state (theta_f, theta_r, Td) for slip i_d; for tests and diagnostics.
+  ContactForces evaluate(double slip, double theta_f, double theta_r, double td) const {
+    return evaluate_forces(wheel_, terrain_, options_, *rule_, slip, theta_f, theta_r, td);
+  }
+
+  /// Stresses of a converged Result on `points` angles evenly spaced from -theta_r to theta_f.
+  Distribution distribution(const Result& r, int points = 101) const {
+    if (!r.converged()) throw std::invalid_argument("distribution: the result did not converge");
+    detail::require(points >= 2 && points <= 1000000, "points", points, "an integer in [2, 1000000]");
+    Wheel w = wheel_;
+    w.load = r.load;
+    const ContactStress c(w, terrain_, options_, r.slip, r.theta_f, r.theta_r, r.td);
+    Distribution out;
+    for (auto* v : {&out.theta, &out.sigma, &out.tau, &out.p, &out.q, &out.delta, &out.d, &out.jd, &out.vp})
+      v->resize(points);
+    for (int k = 0; k < points; ++k) {
+      const double th = k + 1 == points ? r.theta_f : -r.theta_r + (r.theta_f + r.theta_r) * k / (points - 1);
+      const StressPoint s = c.at(th);
+      out.theta[k] = th; out.sigma[k] = s.sigma; out.tau[k] = s.tau; out.p[k] = s.p; out.q[k] = s.q;
+      out.delta[k] = s.delta; out.d[k] = s.d; out.jd[k] = s.jd; out.vp[k] = s.vp;
+    }
+    return out;
+  }
+
+ private:
+  template <class T>
+  static const T& checked(const T& value) {
+    validate(value);
+    return value;
+  }
+
+  static int residual_callback(N_Vector u, N_Vector fu, void* self_ptr) {
+    auto* self = static_cast<Solver*>(self_ptr);
+    const double* x = N_VGetArrayPointer(u);
+    double* f = N_VGetArrayPointer(fu);
+    ++self->evaluations_;
+    const ContactForces r = self->evaluate(self->slip_, x[0], x[1], x[2] * self->wheel_.load);
+    self->last_domain_ = r.domain;
+    if (r.domain != Domain::Inside) return 1;  // recoverable: KINSOL shortens the step
+    for (int k = 0; k < 3; ++k) f[k] = r.residual[k];
+    return 0;
+  }
+
+  /// One KINSOL solve at `slip` from x0 = (theta_f, theta_r, Td/W); true if it converged inside the domain.
+  bool newton(double slip, const std::array<double, 3>& x0, std::array<double, 3>& x) noexcept {
+    slip_ = slip;
+    double* u = kinsol_.u();
+    std::copy(x0.begin(), x0.end(), u);
+    flag_ = kinsol_.solve();
+    long int nni = 0;
+    KINGetNumNonlinSolvIters(kinsol_.mem(), &nni);
+    iterations_ += static_cast<int>(nni);
+    if (flag_ < 0) return false;
+    std::copy(u, u + 3, x.begin());
+    const ContactForces r = evaluate(slip, x[0], x[1], x[2] * wheel_.load);
+    if (r.domain != Domain::Inside || !(std::abs(r.ed) < wheel_.radius)) return false;
+    double worst = 0.0;
+    for (double v : r.residual) worst = std::max(worst, std::abs(v));
+    return worst <= 10.0 * numerics_.tolerance;  // KIN_STEP_LT_STPTOL can stop short of the tolerance
+  }
+
+  /// The rest state of the flow chart (i_d = 0, alpha = 0): theta_r from the exit condition for each theta_f,
+  /// theta_f from the vertical balance, both by bracketed root finding. Cached until the load changes.
+  bool rest_state() noexcept {
+    if (has_rest_) return rest_status_ == Status::Converged;
+    has_rest_ = true;
+    const double half_pi = 0.5 * M_PI, tiny = 1e-9;
+    auto theta_r_for = [&](double theta_f) -> double {
+      auto exit = [&](double tr) {
+        return ContactStress(wheel_, terrain_, options_, 0.0, theta_f, tr, 0.0).exit_residual();
+      };
+      const double lo = std::max(-ContactStress(wheel_, terrain_, options_, 0.0, theta_f, 0.0, 0.0).theta_switch(),
+                                 -theta_f) + tiny;
+      const double hi = half_pi - tiny;
+      const double flo = exit(lo), fhi = exit(hi);
+      if (!(flo > 0.0) || !(fhi < 0.0)) return NAN;
+      return detail::illinois(exit, lo, hi, flo, fhi, 1e-13);
+    };
+    auto vertical = [&](double theta_f) -> double {
+      const ContactForces f = evaluate(0.0, theta_f, theta_r_for(theta_f), 0.0);
+      evaluations_++;
+      return f.domain == Domain::Inside ? f.residual[0] : NAN;
+    };
+    const double lo = 1e-6, hi = half_pi - 1e-6;
+    const double flo = vertical(lo), fhi = vertical(hi);
+    if (!(fhi > 0.0)) {  // even at theta_f -> pi/2 the soil cannot carry the load
+      rest_status_ = std::isnan(fhi) ? Status::SolverFailure : Status::SinksPastRadius;
+      return false;
+    }
+    if (!(flo < 0.0)) {
+      rest_status_ = Status::SolverFailure;
+      return false;
+    }
+    const double tf = detail::illinois(vertical, lo, hi, flo, fhi, 1e-10);
+    rest_ = {tf, theta_r_for(tf), 0.0};
+    rest_status_ = std::isfinite(rest_[1]) ? Status::Converged : Status::SolverFailure;
+    return rest_status_ == Status::Converged;
+  }
+
+  /// Continuation in slip from the rest state; the branch ending before `slip` means no equilibrium.
+  Status continuation(double slip, std::array<double, 3>& x, double& last_solved) noexcept {
+    std::array<double, 3> at = rest_;
+    double done = -1.0, step = 0.05;
+    constexpr double min_step = 1e-4;
+    while (done < slip) {
+      const double target = done < 0.0 ? 0.0 : std::min(slip, done + step);
+      if (newton(target, at, x)) {
+        at = x;
+        done = target;
+        step = std::min(1.5 * step, 0.1);
+      } else if (done < 0.0 || (step *= 0.5) < min_step) {
+        last_solved = done < 0.0 ? NAN : done;
+        if (last_domain_ == Domain::SinksPastRadius) return Status::SinksPastRadius;
+        return done < 0.0 ? Status::SolverFailure : Status::NoEquilibrium;
+      }
+    }
+    return Status::Converged;
+  }
+
+  /// Every output of Result from a converged state.
+  void fill(Result& out, const std::array<double, 3>& x) const {
+    const double R = wheel_.radius, slip = out.slip, td = x[2] * wheel_.load;
+    const ContactForces f = evaluate(slip, x[0], x[1], td);
+    const ContactStress c(wheel_, terrain_, options_, slip, x[0], x[1], td);
+    out.theta_f = x[0];
+    out.theta_r = x[1];
+    out.theta_switch = c.theta_switch();
+    out.td = td;
+    out.alpha = c.alpha();
+    out.qd = f.torque;
+    out.driving_force = f.torque / R;
+    out.lcd = f.compaction;
+    out.s0 = f.s0;
+    out.u0 = f.u0;
+    out.ss = f.slip_sinkage;
+    out.s = f.sinkage;
+    out.ed0 = f.ed0;
+    out.ed = f.ed;
+    out.theta_ed = f.theta_ed;
+    out.contact_length = c.contact_length();
+    out.residual = f.residual;
+    const double omega = wheel_.peripheral_speed / R;
+    out.speed = wheel_.peripheral_speed * (1.0 - slip);  // eq. 2
+    out.e1 = f.torque * omega;                           // eq. 39
+    out.e2 = f.compaction * out.speed;                   // eq. 40
+    out.e3 = f.torque * omega * slip;                    // eq. 41
+    out.e4 = td * out.speed;                             // eq. 42
+    out.energy_residual = out.e1 - out.e2 - out.e3 - out.e4;
+    out.efficiency = td * R * (1.0 - slip) / f.torque;   // eq. 43
+    // largest normal stress: the best of a uniform scan, refined by golden section between its neighbours
+    constexpr int scan = 64;
+    const double lo = -x[1], h = (x[0] + x[1]) / scan;
+    int best = 0;
+    double best_sigma = -1.0;
+    for (int k = 0; k <= scan; ++k) {
+      const double sigma = c.at(lo + h * k).sigma;
+      if (sigma > best_sigma) best_sigma = sigma, best = k;
+    }
+    const double a = lo + h * std::max(best - 1, 0), b = lo + h * std::min(best + 1, scan);
+    out.theta_n = detail::golden_max([&](double th) { return c.at(th).sigma; }, a, b);
+    out.sigma_max = c.at(out.theta_n).sigma;
+  }
+
+  Wheel wheel_;
+  Terrain terrain_;
+  ModelOptions options_;
+  NumericalOptions numerics_;
+  const QuadratureRule* rule_;
+  detail::Kinsol kinsol_;
+  double slip_ = 0.0;
+  std::array<double, 3> state_{}, rest_{};
+  bool has_state_ = false, has_rest_ = false;
+  Status rest_status_ = Status::SolverFailure;
+  Domain last_domain_ = Domain::Inside;
+  int flag_ = 0, iterations_ = 0, evaluations_ = 0;
+};
+
+}  // namespace terrawheel
