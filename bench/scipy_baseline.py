@@ -273,15 +273,16 @@ def total_sinkage(s0, u0, ss):
     return s0 - u0 + ss
 
 
-def compaction_resistance(c, s):
+def compaction_resistance(c, s, bottom):
     # eq. 31, option A5 (depth from the surface, k1 of the contact length):
-    # Lcd = B k1 int_0^s F(R omega sin theta_z) z^n1 dz, cos theta_z = 1 - (s - z)/R
+    # Lcd = B k1 int_0^s F(R omega sin theta_z) z^n1 dz, cos theta_z = 1 - (bottom - z)/R,
+    # bottom = s0 + s_s the depth of the rim's lowest point
     if s <= 0.0:
         return 0.0
     R, n1 = c.R, c.terrain["n1"]
 
     def f(z):
-        cz = min(max(1.0 - (s - z) / R, -1.0), 1.0)
+        cz = min(max(1.0 - (bottom - z) / R, -1.0), 1.0)
         vz = c.rw * math.sqrt(max(1.0 - cz * cz, 0.0))
         return velocity_factor(vz, c.terrain) * max(z, 0.0) ** n1
 
@@ -347,7 +348,7 @@ def evaluate(wheel, terrain, slip, theta_f, theta_r, Td):
     u0 = rebound(R, theta_r)
     ss = slip_sinkage(c)
     s = total_sinkage(s0, u0, ss)
-    Lcd = compaction_resistance(c, s)
+    Lcd = compaction_resistance(c, s, s0 + ss)
     ed0 = eccentricity_no_slip(c)
     ed, theta_fc = eccentricity(c, ed0, s0, ss)
     theta_ed = resultant_angle(ed, R)

@@ -13,7 +13,7 @@ namespace terrawheel {
 
 /// Why no equilibrium exists at the requested slip.
 enum class NoEquilibriumReason {
-  Fold,             ///< the equilibrium branch ends (the wheel cannot move without being pushed)
+  Fold,             ///< the equilibrium branch ends: Td falls to -W (the wheel cannot move without being pushed)
   SinksPastRadius,  ///< the wheel would sink to its axle (entry angle reaching pi/2)
 };
 

@@ -25,6 +25,7 @@ struct ContactForces {
   double compaction = NAN;     ///< Lcd (eq. 31) [N]
   double ed0 = NAN;            ///< eccentricity without slip sinkage (eq. 32) [m]
   double ed = NAN;             ///< eccentricity (eq. 33) [m]
+  double ld = NAN;             ///< vertical distance of G below the axle, N ed / Lcd (eq. 37) [m]
   double theta_ed = NAN;       ///< angle of G (eq. 35) [rad]
   double td_model = NAN;       ///< (Qd/R) cos theta_ed - Lcd (eq. 35) [N]
   /// Vertical force W(eq. 21)/W - 1, exit condition (over R), (Td - td_model)/W.
@@ -112,8 +113,9 @@ inline ContactForces evaluate_forces(const Wheel& w, const Terrain& t, const Mod
     f.compaction = B * k1p * std::pow(s, t.n1 + 1.0) / (t.n1 + 1.0);
   } else {
     const bool from_surface = o.compaction_speed == CompactionSpeed::DepthFromSurface;
+    const double bottom = f.s0 + f.slip_sinkage;  // depth of the rim's lowest point below the surface
     f.compaction = B * k1p * integrate(rule, 0.0, s, [&](double z) {
-      const double cz = 1.0 - (from_surface ? s - z : z) / R;  // cos of the rim angle at depth z
+      const double cz = 1.0 - (from_surface ? bottom - z : z) / R;  // cos of the rim angle at depth z
       return c.velocity_factor(w.peripheral_speed * std::sqrt(std::max(1.0 - cz * cz, 0.0))) * detail::cpow(z, t.n1);
     });
   }
@@ -123,9 +125,14 @@ inline ContactForces evaluate_forces(const Wheel& w, const Terrain& t, const Mod
   const double theta_fc = std::acos(std::clamp(1.0 - depth / R, -1.0, 1.0));
   const double sin_r = std::sin(theta_r);
   f.ed = (std::sin(theta_fc) + sin_r) * (R * sin_r + f.ed0) / (std::sin(theta_f) + sin_r) - R * sin_r;  // eq. 33
-  // A7; |ed| < R holds at an equilibrium (checked there), the clamp only keeps trial states defined
-  f.theta_ed =
-      o.resultant_angle == ResultantAngle::FromEccentricity ? std::asin(std::clamp(f.ed / R, -1.0, 1.0)) : 0.0;
+  f.ld = w.load * f.ed / f.compaction;  // eq. 37 with N = W (eq. 34)
+  switch (o.resultant_angle) {           // A7
+    case ResultantAngle::FromEccentricity:  // |ed| < R holds at an equilibrium; the clamp keeps trial states defined
+      f.theta_ed = std::asin(std::clamp(f.ed / R, -1.0, 1.0));
+      break;
+    case ResultantAngle::MomentBalance: f.theta_ed = std::atan2(f.compaction, w.load); break;  // atan(ed / ld)
+    case ResultantAngle::Zero: f.theta_ed = 0.0; break;
+  }
   f.td_model = f.torque / R * std::cos(f.theta_ed) - f.compaction;  // eq. 35
 
   f.residual = {f.load / w.load - 1.0, c.exit_residual(), (td - f.td_model) / w.load};

@@ -47,7 +47,8 @@ enum class EccentricityMoment {
 
 /// A7: angle theta_ed of G in eq. 35.
 enum class ResultantAngle {
-  FromEccentricity,  ///< asin(ed/R); default
+  FromEccentricity,  ///< asin(ed/R): G on the rim; default
+  MomentBalance,     ///< atan(ed/ld) = atan(Lcd/W): G where eqs. 36-37 put it
   Zero,              ///< 0
 };
 

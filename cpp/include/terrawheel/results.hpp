@@ -50,6 +50,7 @@ struct Result {
   double s = NAN;                ///< total sinkage (eq. 30) [m]
   double ed0 = NAN;              ///< eccentricity without slip sinkage (eq. 32) [m]
   double ed = NAN;               ///< eccentricity of the vertical reaction (eq. 33) [m]
+  double ld = NAN;               ///< vertical distance of G below the axle (eq. 37) [m]
   double theta_ed = NAN;         ///< angle of G (eq. 35) [rad]
   double e1 = NAN;               ///< effective input energy per second (eq. 39) [W]
   double e2 = NAN;               ///< sinkage deformation energy per second (eq. 40) [W]
@@ -76,7 +77,7 @@ struct ResultField {
 };
 
 /// Every scalar output, in display order.
-inline constexpr std::array<ResultField, 27> result_fields{{
+inline constexpr std::array<ResultField, 28> result_fields{{
     {"slip", &Result::slip, "-"},
     {"load", &Result::load, "N"},
     {"theta_f", &Result::theta_f, "rad"},
@@ -95,6 +96,7 @@ inline constexpr std::array<ResultField, 27> result_fields{{
     {"s", &Result::s, "m"},
     {"ed0", &Result::ed0, "m"},
     {"ed", &Result::ed, "m"},
+    {"ld", &Result::ld, "m"},
     {"theta_ed", &Result::theta_ed, "rad"},
     {"e1", &Result::e1, "W"},
     {"e2", &Result::e2, "W"},

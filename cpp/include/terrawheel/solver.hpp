@@ -284,6 +284,7 @@ class Solver {
     out.s = f.sinkage;
     out.ed0 = f.ed0;
     out.ed = f.ed;
+    out.ld = f.ld;
     out.theta_ed = f.theta_ed;
     out.contact_length = c.contact_length();
     out.residual = f.residual;
