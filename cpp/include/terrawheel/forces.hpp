@@ -55,7 +55,7 @@ void integrate_contact(const ContactStress& c, const QuadratureRule& rule, F&& f
   const int n = breakpoints(c, pts);
   for (int k = 0; k + 1 < n; ++k) {
     const double a = pts[k], h = pts[k + 1] - pts[k];
-    for (int i = 0; i < rule.size(); ++i) f(c.at(a + h * rule.x(i)), h * rule.w(i));
+    for (int i = 0; i < rule.size(); ++i) f(c.stresses(a + h * rule.x(i)), h * rule.w(i));
   }
 }
 
@@ -75,10 +75,10 @@ inline ContactForces evaluate_forces(const Wheel& w, const Terrain& t, const Mod
   const bool cos_moment = o.eccentricity_moment == EccentricityMoment::Literal;
   double vertical = 0.0, shear = 0.0, sink = 0.0, moment = 0.0;
   detail::integrate_contact(c, rule, [&](const StressPoint& s, double wt) {
-    const double pv = s.sigma * std::cos(s.theta) + s.tau * std::sin(s.theta);  // p cos(theta - delta)
-    vertical += wt * pv;                                                        // eq. 21
-    shear += wt * s.tau;                                                        // eq. 22
-    moment += wt * pv * std::sin(s.theta) * (cos_moment ? std::cos(s.theta) : 1.0);  // eq. 32, A6
+    const double pv = s.sigma * s.cos_t + s.tau * s.sin_t;  // p cos(theta - delta)
+    vertical += wt * pv;                                    // eq. 21
+    shear += wt * s.tau;                                    // eq. 22
+    moment += wt * pv * s.sin_t * (cos_moment ? s.cos_t : 1.0);  // eq. 32, A6
     if (o.slip_sinkage == SlipSinkage::Integral)  // eq. 29, A4: c0 p^c1 d(j^c2), j = j_s t
       sink += wt * detail::cpow(pv, t.c1) * detail::cpow((theta_f - s.theta) / span, t.c2 - 1.0);
   });
@@ -92,8 +92,8 @@ inline ContactForces evaluate_forces(const Wheel& w, const Terrain& t, const Mod
     const int N = o.slip_sinkage_steps;
     double sum = 0.0;
     for (int n = 1; n <= N; ++n) {
-      const StressPoint s = c.at(theta_f - n * span / N);
-      sum += detail::cpow(s.sigma * std::cos(s.theta) + s.tau * std::sin(s.theta), t.c1);
+      const StressPoint s = c.stresses(theta_f - n * span / N);
+      sum += detail::cpow(s.sigma * s.cos_t + s.tau * s.sin_t, t.c1);
     }
     f.slip_sinkage = t.c0 * detail::cpow(f.ground_slip / N, t.c2) * sum;
   }

@@ -73,7 +73,7 @@ struct ModelOptions {
 
 /// Numerical settings. The defaults give about 1e-12 relative accuracy.
 struct NumericalOptions {
-  int quadrature_nodes = 32;   ///< Gauss-Legendre nodes per smooth piece of every integral
+  int quadrature_nodes = 24;   ///< Gauss-Legendre nodes per smooth piece of every integral
   double tolerance = 1e-11;    ///< max-norm of the scaled residuals (each relative to W or R)
   int max_iterations = 100;    ///< Newton iterations per KINSOL call
 };

@@ -55,7 +55,7 @@ class Solver {
     KINSetFuncNormTol(mem, numerics_.tolerance);
     KINSetScaledStepTol(mem, 1e-15);
     KINSetNumMaxIters(mem, numerics_.max_iterations);
-    KINSetMaxSetupCalls(mem, 1);     // a fresh Jacobian every iteration: exact Newton on a 3x3 system
+    KINSetMaxSetupCalls(mem, 10);    // modified Newton: a Jacobian lasts until convergence slows
     KINSetMaxNewtonStep(mem, 0.25);  // small steps keep the iterates on the physical branch
   }
   Solver(const Solver&) = delete;
@@ -90,7 +90,7 @@ class Solver {
     evaluations_ = 0;
     std::array<double, 3> x{};
     Status status = Status::SolverFailure;
-    if (has_state_ && newton(slip, state_, x)) {
+    if (has_state_ && newton(slip, state_, x, true)) {
       status = Status::Converged;
     } else if (!rest_state()) {
       status = rest_status_;
@@ -190,14 +190,18 @@ class Solver {
   }
 
   /// One KINSOL solve at `slip` from x0 = (theta_f, theta_r, Td/W); true if it converged inside the domain.
-  bool newton(double slip, const std::array<double, 3>& x0, std::array<double, 3>& x) noexcept {
+  /// `reuse_jacobian`: start with the Jacobian of the previous solve (a warm start from a nearby state).
+  bool newton(double slip, const std::array<double, 3>& x0, std::array<double, 3>& x,
+              bool reuse_jacobian = false) noexcept {
     slip_ = slip;
+    KINSetNoInitSetup(kinsol_.mem(), reuse_jacobian && has_jacobian_ ? SUNTRUE : SUNFALSE);
     double* u = kinsol_.u();
     std::copy(x0.begin(), x0.end(), u);
     flag_ = kinsol_.solve();
     long int nni = 0;
     KINGetNumNonlinSolvIters(kinsol_.mem(), &nni);
     iterations_ += static_cast<int>(nni);
+    has_jacobian_ = flag_ >= 0;
     if (flag_ < 0) return false;
     std::copy(u, u + 3, x.begin());
     const ContactForces r = evaluate(slip, x[0], x[1], x[2] * wheel_.load);
@@ -302,12 +306,12 @@ class Solver {
     int best = 0;
     double best_sigma = -1.0;
     for (int k = 0; k <= scan; ++k) {
-      const double sigma = c.at(lo + h * k).sigma;
+      const double sigma = c.stresses(lo + h * k).sigma;
       if (sigma > best_sigma) best_sigma = sigma, best = k;
     }
     const double a = lo + h * std::max(best - 1, 0), b = lo + h * std::min(best + 1, scan);
-    out.theta_n = detail::golden_max([&](double th) { return c.at(th).sigma; }, a, b);
-    out.sigma_max = c.at(out.theta_n).sigma;
+    out.theta_n = detail::golden_max([&](double th) { return c.stresses(th).sigma; }, a, b);
+    out.sigma_max = c.stresses(out.theta_n).sigma;
   }
 
   Wheel wheel_;
@@ -318,7 +322,7 @@ class Solver {
   detail::Kinsol kinsol_;
   double slip_ = 0.0;
   std::array<double, 3> state_{}, rest_{};
-  bool has_state_ = false, has_rest_ = false;
+  bool has_state_ = false, has_rest_ = false, has_jacobian_ = false;
   Status rest_status_ = Status::SolverFailure;
   Domain last_domain_ = Domain::Inside;
   int flag_ = 0, iterations_ = 0, evaluations_ = 0;

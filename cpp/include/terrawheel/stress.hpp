@@ -16,6 +16,8 @@ namespace terrawheel {
 /// Stresses on the rim at one angle. Stresses in Pa, lengths in m, speeds in m/s, angles in rad.
 struct StressPoint {
   double theta;  ///< central angle
+  double sin_t;  ///< sin(theta)
+  double cos_t;  ///< cos(theta)
   double d;      ///< rolling locus along the resultant force (eq. 15)
   double vp;     ///< loading speed (eq. 16)
   double jd;     ///< amount of slip (eq. 4)
@@ -61,7 +63,8 @@ class ContactStress {
   ContactStress(const Wheel& wheel, const Terrain& terrain, const ModelOptions& options, double slip, double theta_f,
                 double theta_r, double td) noexcept
       : w_(wheel), t_(terrain), o_(options), theta_f_(theta_f), theta_r_(theta_r),
-        kin_(wheel.radius, wheel.peripheral_speed, slip, theta_f, std::atan(td / wheel.load)) {
+        kin_(wheel.radius, wheel.peripheral_speed, slip, theta_f, std::atan(td / wheel.load)),
+        inv_static_(1.0 / (1.0 + terrain.lam * std::pow(terrain.v0, terrain.kappa))) {
     const double half_pi = 0.5 * M_PI;
     if (theta_f >= half_pi) {
       domain_ = Domain::SinksPastRadius;
@@ -119,7 +122,7 @@ class ContactStress {
 
   /// Velocity factor (1 + lambda V^kappa) / (1 + lambda V0^kappa) (eq. 17).
   double velocity_factor(double speed) const noexcept {
-    return (1.0 + t_.lam * detail::cpow(speed, t_.kappa)) / (1.0 + t_.lam * std::pow(t_.v0, t_.kappa));
+    return (1.0 + t_.lam * detail::cpow(speed, t_.kappa)) * inv_static_;
   }
 
   /// Loading branch of eq. 17: F(Vp) k1 d^n1.
@@ -136,23 +139,35 @@ class ContactStress {
 
   /// Stresses at theta (eqs. 4, 15-20).
   StressPoint at(double theta) const noexcept {
+    StressPoint s = stresses(theta);
+    s.p = std::hypot(s.sigma, s.tau);
+    s.delta = std::atan2(s.tau, s.sigma);  // eq. 20
+    return s;
+  }
+
+  /// As at(), without p and delta (which the integrals do not need).
+  StressPoint stresses(double theta) const noexcept {
     StressPoint s;
+    const RimPoint k = kin_.point(theta);
     s.theta = theta;
-    s.d = kin_.locus(theta);
-    s.vp = kin_.loading_speed(theta);
-    s.jd = std::max(kin_.slip_amount(theta), 0.0);
+    s.sin_t = k.sin_t;
+    s.cos_t = k.cos_t;
+    s.d = k.d;
+    s.vp = k.vp;
+    s.jd = std::max(k.jd, 0.0);
     if (theta >= theta_s_)
       s.q = velocity_factor(s.vp) * k1_ * detail::cpow(s.d, t_.n1);
     else
       s.q = std::max(q_s_ - unloading_factor(theta) * k2_ * detail::cpow(d_s_ - s.d, t_.n2), 0.0);
     const double g = 1.0 - std::exp(-t_.a * s.jd);  // eq. 19
-    const double c = std::cos(kin_.alpha() + theta), sn = std::sin(kin_.alpha() + theta);
+    const double ca = kin_.cos_alpha(), sa = kin_.sin_alpha();
+    const double c = s.cos_t * ca - s.sin_t * sa, sn = s.sin_t * ca + s.cos_t * sa;  // of alpha + theta
     // q = sigma cos(alpha + theta) + tau sin(alpha + theta) with tau = (ca + sigma tan phi) g (eqs. 17-19)
     const double den = c + g * t_.tan_phi * sn;
     s.sigma = den > 0.0 ? std::max((s.q - t_.ca * g * sn) / den, 0.0) : NAN;
     s.tau = (t_.ca + s.sigma * t_.tan_phi) * g;
-    s.p = std::hypot(s.sigma, s.tau);
-    s.delta = std::atan2(s.tau, s.sigma);  // eq. 20
+    s.p = NAN;
+    s.delta = NAN;
     return s;
   }
 
@@ -169,6 +184,7 @@ class ContactStress {
   const ModelOptions& o_;
   double theta_f_, theta_r_;
   Kinematics kin_;
+  double inv_static_;  ///< 1 / (1 + lambda V0^kappa)
   Domain domain_ = Domain::Inside;
   double b_ = NAN, k1_ = NAN, k2_ = NAN;
   double theta_dmax_ = NAN, theta_s_ = NAN, theta_back_ = NAN, d_s_ = NAN, q_s_ = NAN;
