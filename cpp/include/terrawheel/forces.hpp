@@ -13,50 +13,142 @@
 namespace terrawheel {
 
 /// Everything eqs. 21-35 give for one trial state, with the three equilibrium residuals.
-struct ContactForces {
+template <class T>
+struct BasicContactForces {
   Domain domain = Domain::Outside;
-  double load = NAN;           ///< W from the stresses (eq. 21) [N]
-  double torque = NAN;         ///< Qd (eq. 22) [N m]
-  double ground_slip = NAN;    ///< j_s (eq. 28) [m]
-  double slip_sinkage = NAN;   ///< s_s (eq. 29) [m]
-  double s0 = NAN;             ///< static sinkage (eq. 12) [m]
-  double u0 = NAN;             ///< rebound (eq. 13) [m]
-  double sinkage = NAN;        ///< total sinkage s (eq. 30) [m]
-  double compaction = NAN;     ///< Lcd (eq. 31) [N]
-  double ed0 = NAN;            ///< eccentricity without slip sinkage (eq. 32) [m]
-  double ed = NAN;             ///< eccentricity (eq. 33) [m]
-  double ld = NAN;             ///< vertical distance of G below the axle, N ed / Lcd (eq. 37) [m]
-  double theta_ed = NAN;       ///< angle of G (eq. 35) [rad]
-  double td_model = NAN;       ///< (Qd/R) cos theta_ed - Lcd (eq. 35) [N]
+  T load = T(NAN);          ///< W from the stresses (eq. 21) [N]
+  T torque = T(NAN);        ///< Qd (eq. 22) [N m]
+  T ground_slip = T(NAN);   ///< j_s (eq. 28) [m]
+  T slip_sinkage = T(NAN);  ///< s_s (eq. 29) [m]
+  T s0 = T(NAN);            ///< static sinkage (eq. 12) [m]
+  T u0 = T(NAN);            ///< rebound (eq. 13) [m]
+  T sinkage = T(NAN);       ///< total sinkage s (eq. 30) [m]
+  T compaction = T(NAN);    ///< Lcd (eq. 31) [N]
+  T ed0 = T(NAN);           ///< eccentricity without slip sinkage (eq. 32) [m]
+  T ed = T(NAN);            ///< eccentricity (eq. 33) [m]
+  T ld = T(NAN);            ///< vertical distance of G below the axle, N ed / Lcd (eq. 37) [m]
+  T theta_ed = T(NAN);      ///< angle of G (eq. 35) [rad]
+  T td_model = T(NAN);      ///< (Qd/R) cos theta_ed - Lcd (eq. 35) [N]
   /// Vertical force W(eq. 21)/W - 1, exit condition (over R), (Td - td_model)/W.
-  std::array<double, 3> residual{{NAN, NAN, NAN}};
+  std::array<T, 3> residual{{T(NAN), T(NAN), T(NAN)}};
 };
+using ContactForces = BasicContactForces<double>;
 
 namespace detail {
 
 /// Sorted breakpoints of [-theta_r, theta_f] where an integrand is not smooth: the switch, theta_dmax (a kink of
 /// Vp's clamp) and, for MaxStress, the end of the plateau. Returns the number of points written (2 to 5).
-inline int breakpoints(const ContactStress& c, std::array<double, 5>& out) {
-  const double lo = -c.theta_r(), hi = c.theta_f();
-  std::array<double, 3> inner{{c.theta_back(), c.theta_switch(), c.theta_dmax()}};
+template <class T>
+int breakpoints(const BasicContactStress<T>& c, std::array<T, 5>& out) {
+  const T lo = -c.theta_r(), hi = c.theta_f();
+  std::array<T, 3> inner{{c.theta_back(), c.theta_switch(), c.theta_dmax()}};
   std::sort(inner.begin(), inner.end());
   int n = 0;
   out[n++] = lo;
-  for (double x : inner)
+  for (const T& x : inner)
     if (x > out[n - 1] + 1e-13 && x < hi - 1e-13) out[n++] = x;
   out[n++] = hi;
   return n;
 }
 
 /// Integral of f(StressPoint) over the contact, piece by piece.
-template <class F>
-void integrate_contact(const ContactStress& c, const QuadratureRule& rule, F&& f) {
-  std::array<double, 5> pts;
+template <class T, class F>
+void integrate_contact(const BasicContactStress<T>& c, const QuadratureRule& rule, F&& f) {
+  std::array<T, 5> pts;
   const int n = breakpoints(c, pts);
   for (int k = 0; k + 1 < n; ++k) {
-    const double a = pts[k], h = pts[k + 1] - pts[k];
+    const T a = pts[k], h = pts[k + 1] - pts[k];
     for (int i = 0; i < rule.size(); ++i) f(c.stresses(a + h * rule.x(i)), h * rule.w(i));
   }
+}
+
+/// Evaluates eqs. 21-35 at the trial state (theta_f, theta_r, Td) for slip i_d.
+template <class T>
+BasicContactForces<T> evaluate_forces(const Wheel& w, const Terrain& t, const ModelOptions& o,
+                                      const QuadratureRule& rule, double slip, const T& theta_f, const T& theta_r,
+                                      const T& td) {
+  using std::acos;
+  using std::asin;
+  using std::atan2;
+  using std::cos;
+  using std::pow;
+  using std::sin;
+  using std::sqrt;
+  BasicContactForces<T> f;
+  const BasicContactStress<T> c(w, t, o, slip, theta_f, theta_r, td);
+  f.domain = c.domain();
+  if (f.domain != Domain::Inside) return f;
+
+  const double R = w.radius, B = w.width;
+  const T span = theta_f + theta_r;
+  const bool cos_moment = o.eccentricity_moment == EccentricityMoment::Literal;
+  T vertical(0.0), shear(0.0), sink(0.0), moment(0.0);
+  integrate_contact(c, rule, [&](const BasicStressPoint<T>& s, const T& wt) {
+    const T pv = s.sigma * s.cos_t + s.tau * s.sin_t;  // p cos(theta - delta)
+    vertical += wt * pv;                               // eq. 21
+    shear += wt * s.tau;                               // eq. 22
+    moment += wt * pv * s.sin_t * (cos_moment ? s.cos_t : T(1.0));  // eq. 32, A6
+    if (o.slip_sinkage == SlipSinkage::Integral)  // eq. 29, A4: c0 p^c1 d(j^c2), j = j_s t
+      sink += wt * cpow(pv, t.c1) * cpow((theta_f - s.theta) / span, t.c2 - 1.0);
+  });
+  f.load = B * R * vertical;
+  f.torque = B * R * R * shear;
+
+  f.ground_slip = c.contact_length() * (slip / (1.0 - slip));  // eq. 28
+  if (o.slip_sinkage == SlipSinkage::Integral) {
+    f.slip_sinkage = t.c0 * t.c2 * cpow(f.ground_slip, t.c2) / span * sink;
+  } else {
+    const int N = o.slip_sinkage_steps;
+    T sum(0.0);
+    for (int n = 1; n <= N; ++n) {
+      const BasicStressPoint<T> s = c.stresses(theta_f - span * (double(n) / N));
+      sum += cpow(s.sigma * s.cos_t + s.tau * s.sin_t, t.c1);
+    }
+    f.slip_sinkage = t.c0 * cpow(f.ground_slip / double(N), t.c2) * sum;
+  }
+  f.s0 = R * (1.0 - cos(theta_f));  // eq. 12
+  f.u0 = R * (1.0 - cos(theta_r));  // eq. 13
+  f.sinkage = f.s0 - f.u0 + f.slip_sinkage;  // eq. 30
+  if (!(f.s0 + f.slip_sinkage < R)) {
+    f.domain = Domain::SinksPastRadius;
+    return f;
+  }
+
+  // eq. 31, A5: Lcd = B k1' int_0^s F(V_z) z^n1 dz
+  const T plate = o.rut_plate == RutPlate::ContactLength ? c.contact_length() : T(2.0 * M_PI * R * (1.0 - slip));
+  const T k1p = t.kc1 / plate + t.kphi1;
+  const T s = std::max(f.sinkage, T(0.0));
+  if (o.compaction_speed == CompactionSpeed::None) {
+    f.compaction = B * k1p * cpow(s, t.n1 + 1.0) / (t.n1 + 1.0);
+  } else {
+    const bool from_surface = o.compaction_speed == CompactionSpeed::DepthFromSurface;
+    const T bottom = f.s0 + f.slip_sinkage;  // depth of the rim's lowest point below the surface
+    f.compaction = B * k1p * integrate(rule, T(0.0), s, [&](const T& z) {
+      const T cz = 1.0 - (from_surface ? bottom - z : z) / R;  // cos of the rim angle at depth z
+      return c.velocity_factor(w.peripheral_speed * sqrt(std::max(1.0 - cz * cz, T(0.0)))) * cpow(z, t.n1);
+    });
+  }
+
+  f.ed0 = B * R * R * moment / w.load;  // eq. 32
+  const T depth = o.corrected_entry == CorrectedEntry::WheelDepth ? f.s0 + f.slip_sinkage : f.sinkage;  // A8
+  const T theta_fc = acos(std::clamp(1.0 - depth / R, T(-1.0), T(1.0)));
+  const T sin_r = sin(theta_r);
+  f.ed = (sin(theta_fc) + sin_r) * (R * sin_r + f.ed0) / (sin(theta_f) + sin_r) - R * sin_r;  // eq. 33
+  f.ld = w.load * f.ed / f.compaction;  // eq. 37 with N = W (eq. 34)
+  switch (o.resultant_angle) {           // A7
+    case ResultantAngle::FromEccentricity:  // |ed| < R holds at an equilibrium; the clamp keeps trial states defined
+      f.theta_ed = asin(std::clamp(f.ed / R, T(-1.0), T(1.0)));
+      break;
+    case ResultantAngle::MomentBalance: f.theta_ed = atan2(f.compaction, T(w.load)); break;  // atan(ed / ld)
+    case ResultantAngle::Zero: f.theta_ed = T(0.0); break;
+  }
+  f.td_model = f.torque / R * cos(f.theta_ed) - f.compaction;  // eq. 35
+
+  f.residual = {f.load / w.load - 1.0, c.exit_residual(), (td - f.td_model) / w.load};
+  using std::isfinite;
+  for (const T& r : f.residual)
+    if (!isfinite(r)) f.domain = Domain::Outside;
+  return f;
 }
 
 }  // namespace detail
@@ -65,80 +157,7 @@ void integrate_contact(const ContactStress& c, const QuadratureRule& rule, F&& f
 inline ContactForces evaluate_forces(const Wheel& w, const Terrain& t, const ModelOptions& o,
                                      const QuadratureRule& rule, double slip, double theta_f, double theta_r,
                                      double td) {
-  ContactForces f;
-  const ContactStress c(w, t, o, slip, theta_f, theta_r, td);
-  f.domain = c.domain();
-  if (f.domain != Domain::Inside) return f;
-
-  const double R = w.radius, B = w.width;
-  const double span = theta_f + theta_r;
-  const bool cos_moment = o.eccentricity_moment == EccentricityMoment::Literal;
-  double vertical = 0.0, shear = 0.0, sink = 0.0, moment = 0.0;
-  detail::integrate_contact(c, rule, [&](const StressPoint& s, double wt) {
-    const double pv = s.sigma * s.cos_t + s.tau * s.sin_t;  // p cos(theta - delta)
-    vertical += wt * pv;                                    // eq. 21
-    shear += wt * s.tau;                                    // eq. 22
-    moment += wt * pv * s.sin_t * (cos_moment ? s.cos_t : 1.0);  // eq. 32, A6
-    if (o.slip_sinkage == SlipSinkage::Integral)  // eq. 29, A4: c0 p^c1 d(j^c2), j = j_s t
-      sink += wt * detail::cpow(pv, t.c1) * detail::cpow((theta_f - s.theta) / span, t.c2 - 1.0);
-  });
-  f.load = B * R * vertical;
-  f.torque = B * R * R * shear;
-
-  f.ground_slip = c.contact_length() * slip / (1.0 - slip);  // eq. 28
-  if (o.slip_sinkage == SlipSinkage::Integral) {
-    f.slip_sinkage = t.c0 * detail::cpow(f.ground_slip, t.c2) * t.c2 / span * sink;
-  } else {
-    const int N = o.slip_sinkage_steps;
-    double sum = 0.0;
-    for (int n = 1; n <= N; ++n) {
-      const StressPoint s = c.stresses(theta_f - n * span / N);
-      sum += detail::cpow(s.sigma * s.cos_t + s.tau * s.sin_t, t.c1);
-    }
-    f.slip_sinkage = t.c0 * detail::cpow(f.ground_slip / N, t.c2) * sum;
-  }
-  f.s0 = R * (1.0 - std::cos(theta_f));  // eq. 12
-  f.u0 = R * (1.0 - std::cos(theta_r));  // eq. 13
-  f.sinkage = f.s0 - f.u0 + f.slip_sinkage;  // eq. 30
-  if (!(f.s0 + f.slip_sinkage < R)) {
-    f.domain = Domain::SinksPastRadius;
-    return f;
-  }
-
-  // eq. 31, A5: Lcd = B k1' int_0^s F(V_z) z^n1 dz
-  const double plate = o.rut_plate == RutPlate::ContactLength ? c.contact_length() : 2.0 * M_PI * R * (1.0 - slip);
-  const double k1p = t.kc1 / plate + t.kphi1;
-  const double s = std::max(f.sinkage, 0.0);
-  if (o.compaction_speed == CompactionSpeed::None) {
-    f.compaction = B * k1p * std::pow(s, t.n1 + 1.0) / (t.n1 + 1.0);
-  } else {
-    const bool from_surface = o.compaction_speed == CompactionSpeed::DepthFromSurface;
-    const double bottom = f.s0 + f.slip_sinkage;  // depth of the rim's lowest point below the surface
-    f.compaction = B * k1p * integrate(rule, 0.0, s, [&](double z) {
-      const double cz = 1.0 - (from_surface ? bottom - z : z) / R;  // cos of the rim angle at depth z
-      return c.velocity_factor(w.peripheral_speed * std::sqrt(std::max(1.0 - cz * cz, 0.0))) * detail::cpow(z, t.n1);
-    });
-  }
-
-  f.ed0 = B * R * R * moment / w.load;  // eq. 32
-  const double depth = o.corrected_entry == CorrectedEntry::WheelDepth ? f.s0 + f.slip_sinkage : f.sinkage;  // A8
-  const double theta_fc = std::acos(std::clamp(1.0 - depth / R, -1.0, 1.0));
-  const double sin_r = std::sin(theta_r);
-  f.ed = (std::sin(theta_fc) + sin_r) * (R * sin_r + f.ed0) / (std::sin(theta_f) + sin_r) - R * sin_r;  // eq. 33
-  f.ld = w.load * f.ed / f.compaction;  // eq. 37 with N = W (eq. 34)
-  switch (o.resultant_angle) {           // A7
-    case ResultantAngle::FromEccentricity:  // |ed| < R holds at an equilibrium; the clamp keeps trial states defined
-      f.theta_ed = std::asin(std::clamp(f.ed / R, -1.0, 1.0));
-      break;
-    case ResultantAngle::MomentBalance: f.theta_ed = std::atan2(f.compaction, w.load); break;  // atan(ed / ld)
-    case ResultantAngle::Zero: f.theta_ed = 0.0; break;
-  }
-  f.td_model = f.torque / R * std::cos(f.theta_ed) - f.compaction;  // eq. 35
-
-  f.residual = {f.load / w.load - 1.0, c.exit_residual(), (td - f.td_model) / w.load};
-  for (double r : f.residual)
-    if (!std::isfinite(r)) f.domain = Domain::Outside;
-  return f;
+  return detail::evaluate_forces<double>(w, t, o, rule, slip, theta_f, theta_r, td);
 }
 
 }  // namespace terrawheel

@@ -75,7 +75,7 @@ struct ModelOptions {
 struct NumericalOptions {
   int quadrature_nodes = 24;   ///< Gauss-Legendre nodes per smooth piece of every integral
   double tolerance = 1e-11;    ///< max-norm of the scaled residuals (each relative to W or R)
-  int max_iterations = 100;    ///< Newton iterations per KINSOL call
+  int max_iterations = 30;     ///< Newton iterations per KINSOL call (continuation in slip takes over beyond)
 };
 
 inline void validate(const ModelOptions& o) {

@@ -76,11 +76,11 @@ inline const QuadratureRule& smoothed_gauss_legendre(int n) {
   return *slot;
 }
 
-/// Integral of f over [a, b] with the rule (a > b gives the negative).
-template <class F>
-double integrate(const QuadratureRule& rule, double a, double b, F&& f) {
-  const double h = b - a;
-  double sum = 0.0;
+/// Integral of f over [a, b] with the rule (a > b gives the negative). T is double or a dual number.
+template <class T, class F>
+T integrate(const QuadratureRule& rule, const T& a, const T& b, F&& f) {
+  const T h = b - a;
+  T sum(0.0);
   for (int i = 0; i < rule.size(); ++i) sum += rule.w(i) * f(a + h * rule.x(i));
   return h * sum;
 }

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <string>
 
+#include "terrawheel/detail/dual.hpp"
 #include "terrawheel/detail/kinsol.hpp"
 #include "terrawheel/errors.hpp"
 #include "terrawheel/forces.hpp"
@@ -51,11 +52,12 @@ class Solver {
          const NumericalOptions& numerics = {})
       : wheel_(checked(wheel)), terrain_(checked(terrain)), options_(checked(options)), numerics_(checked(numerics)),
         rule_(&smoothed_gauss_legendre(numerics.quadrature_nodes)), kinsol_(3, &Solver::residual_callback, this) {
+    kinsol_.set_jacobian(&Solver::jacobian_callback);
     void* mem = kinsol_.mem();
     KINSetFuncNormTol(mem, numerics_.tolerance);
     KINSetScaledStepTol(mem, 1e-15);
     KINSetNumMaxIters(mem, numerics_.max_iterations);
-    KINSetMaxSetupCalls(mem, 10);    // modified Newton: a Jacobian lasts until convergence slows
+    KINSetMaxSetupCalls(mem, 1);     // exact Newton: the Jacobian comes with every residual evaluation
     KINSetMaxNewtonStep(mem, 0.25);  // small steps keep the iterates on the physical branch
   }
   Solver(const Solver&) = delete;
@@ -85,12 +87,16 @@ class Solver {
     if (load != wheel_.load) {
       wheel_.load = load;
       has_rest_ = false;
+      branch_end_ = INFINITY;
     }
     iterations_ = 0;
     evaluations_ = 0;
     std::array<double, 3> x{};
     Status status = Status::SolverFailure;
-    if (has_state_ && newton(slip, state_, x, true)) {
+    if (slip > branch_end_) {  // found before by continuation from the rest state at this load
+      status = branch_end_status_;
+      out.last_solved_slip = branch_end_;
+    } else if (has_state_ && newton(slip, state_, x)) {
       status = Status::Converged;
     } else if (!rest_state()) {
       status = rest_status_;
@@ -98,6 +104,10 @@ class Solver {
       status = Status::Converged;
     } else {
       status = continuation(slip, x, out.last_solved_slip);
+      if (status == Status::NoEquilibrium || status == Status::SinksPastRadius) {
+        branch_end_ = out.last_solved_slip;
+        branch_end_status_ = status;
+      }
     }
     out.kinsol_flag = flag_;
     out.iterations = iterations_;
@@ -177,31 +187,51 @@ class Solver {
     return value;
   }
 
-  static int residual_callback(N_Vector u, N_Vector fu, void* self_ptr) {
+  using Dual3 = detail::Dual<3>;
+
+  /// Residuals and their exact Jacobian in one dual-number pass; the Jacobian is kept for jacobian_callback,
+  /// which KINSOL calls at the point it has just evaluated. Returns false outside the physical domain.
+  bool evaluate_with_jacobian(const double* x, double* f) noexcept {
+    ++evaluations_;
+    const BasicContactForces<Dual3> r = detail::evaluate_forces<Dual3>(
+        wheel_, terrain_, options_, *rule_, slip_, Dual3::variable(x[0], 0), Dual3::variable(x[1], 1),
+        Dual3::variable(x[2], 2) * wheel_.load);
+    last_domain_ = r.domain;
+    if (r.domain != Domain::Inside) return false;
+    for (int i = 0; i < 3; ++i) {
+      if (f) f[i] = r.residual[i].v;
+      jacobian_[i] = r.residual[i].g;
+      jacobian_at_[i] = x[i];
+    }
+    jacobian_valid_ = true;
+    return true;
+  }
+
+  static int residual_callback(N_Vector u, N_Vector fu, void* self) {
+    // recoverable (1) outside the domain: KINSOL shortens the step
+    return static_cast<Solver*>(self)->evaluate_with_jacobian(N_VGetArrayPointer(u), N_VGetArrayPointer(fu)) ? 0 : 1;
+  }
+
+  static int jacobian_callback(N_Vector u, N_Vector, SUNMatrix jac, void* self_ptr, N_Vector, N_Vector) {
     auto* self = static_cast<Solver*>(self_ptr);
     const double* x = N_VGetArrayPointer(u);
-    double* f = N_VGetArrayPointer(fu);
-    ++self->evaluations_;
-    const ContactForces r = self->evaluate(self->slip_, x[0], x[1], x[2] * self->wheel_.load);
-    self->last_domain_ = r.domain;
-    if (r.domain != Domain::Inside) return 1;  // recoverable: KINSOL shortens the step
-    for (int k = 0; k < 3; ++k) f[k] = r.residual[k];
+    const bool cached = self->jacobian_valid_ && std::equal(x, x + 3, self->jacobian_at_.begin());
+    if (!cached && !self->evaluate_with_jacobian(x, nullptr)) return 1;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) SM_ELEMENT_D(jac, i, j) = self->jacobian_[i][j];
     return 0;
   }
 
   /// One KINSOL solve at `slip` from x0 = (theta_f, theta_r, Td/W); true if it converged inside the domain.
-  /// `reuse_jacobian`: start with the Jacobian of the previous solve (a warm start from a nearby state).
-  bool newton(double slip, const std::array<double, 3>& x0, std::array<double, 3>& x,
-              bool reuse_jacobian = false) noexcept {
+  bool newton(double slip, const std::array<double, 3>& x0, std::array<double, 3>& x) noexcept {
     slip_ = slip;
-    KINSetNoInitSetup(kinsol_.mem(), reuse_jacobian && has_jacobian_ ? SUNTRUE : SUNFALSE);
+    jacobian_valid_ = false;
     double* u = kinsol_.u();
     std::copy(x0.begin(), x0.end(), u);
     flag_ = kinsol_.solve();
     long int nni = 0;
     KINGetNumNonlinSolvIters(kinsol_.mem(), &nni);
     iterations_ += static_cast<int>(nni);
-    has_jacobian_ = flag_ >= 0;
     if (flag_ < 0) return false;
     std::copy(u, u + 3, x.begin());
     const ContactForces r = evaluate(slip, x[0], x[1], x[2] * wheel_.load);
@@ -322,8 +352,13 @@ class Solver {
   detail::Kinsol kinsol_;
   double slip_ = 0.0;
   std::array<double, 3> state_{}, rest_{};
-  bool has_state_ = false, has_rest_ = false, has_jacobian_ = false;
+  bool has_state_ = false, has_rest_ = false;
+  bool jacobian_valid_ = false;     // jacobian_ belongs to jacobian_at_
+  std::array<double, 3> jacobian_at_{};
+  std::array<std::array<double, 3>, 3> jacobian_{};
   Status rest_status_ = Status::SolverFailure;
+  double branch_end_ = INFINITY;  // largest slip the continuation from rest reached before the branch ended
+  Status branch_end_status_ = Status::NoEquilibrium;
   Domain last_domain_ = Domain::Inside;
   int flag_ = 0, iterations_ = 0, evaluations_ = 0;
 };

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "terrawheel/detail/dual.hpp"
 #include "terrawheel/kinematics.hpp"
 #include "terrawheel/options.hpp"
 #include "terrawheel/parameters.hpp"
@@ -14,19 +15,21 @@
 namespace terrawheel {
 
 /// Stresses on the rim at one angle. Stresses in Pa, lengths in m, speeds in m/s, angles in rad.
-struct StressPoint {
-  double theta;  ///< central angle
-  double sin_t;  ///< sin(theta)
-  double cos_t;  ///< cos(theta)
-  double d;      ///< rolling locus along the resultant force (eq. 15)
-  double vp;     ///< loading speed (eq. 16)
-  double jd;     ///< amount of slip (eq. 4)
-  double q;      ///< stress component along the resultant force (eq. 17)
-  double sigma;  ///< normal stress (eq. 18)
-  double tau;    ///< shear stress (eq. 19)
-  double p;      ///< resultant of sigma and tau
-  double delta;  ///< angle of p from the radius (eq. 20)
+template <class T>
+struct BasicStressPoint {
+  T theta;  ///< central angle
+  T sin_t;  ///< sin(theta)
+  T cos_t;  ///< cos(theta)
+  T d;      ///< rolling locus along the resultant force (eq. 15)
+  T vp;     ///< loading speed (eq. 16)
+  T jd;     ///< amount of slip (eq. 4)
+  T q;      ///< stress component along the resultant force (eq. 17)
+  T sigma;  ///< normal stress (eq. 18)
+  T tau;    ///< shear stress (eq. 19)
+  T p;      ///< resultant of sigma and tau
+  T delta;  ///< angle of p from the radius (eq. 20)
 };
+using StressPoint = BasicStressPoint<double>;
 
 /// Where a trial state (theta_f, theta_r, Td) lies relative to the model's physical domain.
 enum class Domain {
@@ -37,7 +40,11 @@ enum class Domain {
 
 namespace detail {
 /// Clamped power: round-off can make a base that is zero in exact arithmetic slightly negative.
-inline double cpow(double x, double e) noexcept { return x > 0.0 ? std::pow(x, e) : 0.0; }
+template <class T>
+T cpow(const T& x, double e) noexcept {
+  using std::pow;
+  return x > 0.0 ? pow(x, e) : T(0.0);
+}
 
 /// Maximum of a unimodal f on [lo, hi] by golden-section search; returns its abscissa.
 template <class F>
@@ -57,33 +64,37 @@ double golden_max(F&& f, double lo, double hi, int iterations = 80) {
 }  // namespace detail
 
 /// The stress field of one trial state: slip i_d, entry angle theta_f, exit angle theta_r and effective driving
-/// force Td (which sets alpha = atan(Td/W)).
-class ContactStress {
+/// force Td (which sets alpha = atan(Td/W)). T is double, or a dual number for the Jacobian.
+template <class T>
+class BasicContactStress {
  public:
-  ContactStress(const Wheel& wheel, const Terrain& terrain, const ModelOptions& options, double slip, double theta_f,
-                double theta_r, double td) noexcept
+  BasicContactStress(const Wheel& wheel, const Terrain& terrain, const ModelOptions& options, double slip,
+                     const T& theta_f, const T& theta_r, const T& td) noexcept
       : w_(wheel), t_(terrain), o_(options), theta_f_(theta_f), theta_r_(theta_r),
-        kin_(wheel.radius, wheel.peripheral_speed, slip, theta_f, std::atan(td / wheel.load)),
+        kin_(wheel.radius, wheel.peripheral_speed, slip, theta_f, atan_(td / wheel.load)),
         inv_static_(1.0 / (1.0 + terrain.lam * std::pow(terrain.v0, terrain.kappa))) {
+    using std::sin;
     const double half_pi = 0.5 * M_PI;
     if (theta_f >= half_pi) {
       domain_ = Domain::SinksPastRadius;
       return;
     }
-    if (!(theta_f > 0.0) || !(std::abs(td) < wheel.load) || !(theta_r < half_pi) || !(theta_r > -theta_f)) {
+    const double tf = detail::value(theta_f), tr = detail::value(theta_r);
+    if (!(tf > 0.0) || !(std::abs(detail::value(td)) < wheel.load) || !(tr < half_pi) || !(tr > -tf)) {
       domain_ = Domain::Outside;
       return;
     }
-    b_ = wheel.radius * (std::sin(theta_f) + std::sin(theta_r));  // size effect: contact length
-    k1_ = terrain.kc1 / b_ + terrain.kphi1;                          // eq. 17
+    b_ = wheel.radius * (sin(theta_f) + sin(theta_r));  // size effect: contact length
+    k1_ = terrain.kc1 / b_ + terrain.kphi1;               // eq. 17
     k2_ = terrain.kc2 / b_ + terrain.kphi2;
     theta_dmax_ = kin_.theta_dmax();
     switch (options.switch_point) {  // A1
       case SwitchPoint::MaxDeformation: theta_s_ = theta_dmax_; break;
-      case SwitchPoint::BottomDeadCentre: theta_s_ = 0.0; break;
-      case SwitchPoint::MaxStress:
+      case SwitchPoint::BottomDeadCentre: theta_s_ = T(0.0); break;
+      case SwitchPoint::MaxStress:  // located on values; q is stationary there, so its gradient needs no dtheta_s
         theta_s_ = theta_dmax_ < theta_f
-                       ? detail::golden_max([this](double th) { return loading_stress(th); }, theta_dmax_, theta_f)
+                       ? T(detail::golden_max([this](double th) { return detail::value(loading_stress(T(th))); },
+                                              detail::value(theta_dmax_), tf))
                        : theta_dmax_;
         break;
     }
@@ -91,103 +102,117 @@ class ContactStress {
       domain_ = Domain::Outside;
       return;
     }
-    d_s_ = std::max(kin_.locus(theta_s_), 0.0);
+    d_s_ = std::max(kin_.locus(theta_s_), T(0.0));
     q_s_ = loading_stress(theta_s_);
     theta_back_ = theta_s_;
     if (theta_s_ > theta_dmax_) {  // MaxStress: d >= d_s until the angle behind theta_dmax where d returns to d_s
-      double lo = -theta_r, hi = theta_dmax_;
-      if (kin_.locus(lo) >= d_s_) {
-        theta_back_ = lo;
+      double lo = -tr, hi = detail::value(theta_dmax_);
+      const double ds = detail::value(d_s_);
+      auto locus = [&](double th) { return detail::value(kin_.locus(T(th))); };
+      if (locus(lo) >= ds) {
+        theta_back_ = T(lo);
       } else {
         for (int k = 0; k < 200 && hi - lo > 1e-15; ++k) {
           const double mid = 0.5 * (lo + hi);
-          (kin_.locus(mid) < d_s_ ? lo : hi) = mid;
+          (locus(mid) < ds ? lo : hi) = mid;
         }
-        theta_back_ = 0.5 * (lo + hi);
+        theta_back_ = T(0.5 * (lo + hi));  // q is continuous here: the integrals need no gradient of this point
       }
     }
   }
 
   Domain domain() const noexcept { return domain_; }
-  const Kinematics& kinematics() const noexcept { return kin_; }
-  double theta_f() const noexcept { return theta_f_; }
-  double theta_r() const noexcept { return theta_r_; }
-  double alpha() const noexcept { return kin_.alpha(); }
-  double contact_length() const noexcept { return b_; }
-  double k1() const noexcept { return k1_; }
-  double theta_switch() const noexcept { return theta_s_; }
-  double theta_dmax() const noexcept { return theta_dmax_; }
+  const BasicKinematics<T>& kinematics() const noexcept { return kin_; }
+  const T& theta_f() const noexcept { return theta_f_; }
+  const T& theta_r() const noexcept { return theta_r_; }
+  const T& alpha() const noexcept { return kin_.alpha(); }
+  const T& contact_length() const noexcept { return b_; }
+  const T& k1() const noexcept { return k1_; }
+  const T& theta_switch() const noexcept { return theta_s_; }
+  const T& theta_dmax() const noexcept { return theta_dmax_; }
   /// Angle where d has fallen back to d_s behind theta_dmax (MaxStress only; else theta_switch).
-  double theta_back() const noexcept { return theta_back_; }
+  const T& theta_back() const noexcept { return theta_back_; }
 
   /// Velocity factor (1 + lambda V^kappa) / (1 + lambda V0^kappa) (eq. 17).
-  double velocity_factor(double speed) const noexcept {
+  T velocity_factor(const T& speed) const noexcept {
     return (1.0 + t_.lam * detail::cpow(speed, t_.kappa)) * inv_static_;
   }
 
   /// Loading branch of eq. 17: F(Vp) k1 d^n1.
-  double loading_stress(double theta) const noexcept {
-    return velocity_factor(kin_.loading_speed(theta)) * k1_ * detail::cpow(kin_.locus(theta), t_.n1);
+  T loading_stress(const T& theta) const noexcept {
+    const BasicRimPoint<T> k = kin_.point(theta);
+    return velocity_factor(k.vp) * k1_ * detail::cpow(k.d, t_.n1);
   }
 
   /// Residual of the exit condition q(-theta_r) = 0, written in d and divided by R (smooth in theta_r).
-  double exit_residual() const noexcept {
-    const double exit = -theta_r_;
-    const double unload = unloading_factor(exit) * k2_;
-    return (kin_.locus(exit) - (d_s_ - std::pow(q_s_ / unload, 1.0 / t_.n2))) / w_.radius;
+  T exit_residual() const noexcept {
+    using std::pow;
+    const T exit = -theta_r_;
+    const T unload = unloading_factor(exit) * k2_;
+    return (kin_.locus(exit) - (d_s_ - pow(q_s_ / unload, 1.0 / t_.n2))) / w_.radius;
   }
 
   /// Stresses at theta (eqs. 4, 15-20).
-  StressPoint at(double theta) const noexcept {
-    StressPoint s = stresses(theta);
-    s.p = std::hypot(s.sigma, s.tau);
-    s.delta = std::atan2(s.tau, s.sigma);  // eq. 20
+  BasicStressPoint<T> at(const T& theta) const noexcept {
+    using std::atan2;
+    using std::hypot;
+    BasicStressPoint<T> s = stresses(theta);
+    s.p = hypot(s.sigma, s.tau);
+    s.delta = atan2(s.tau, s.sigma);  // eq. 20
     return s;
   }
 
   /// As at(), without p and delta (which the integrals do not need).
-  StressPoint stresses(double theta) const noexcept {
-    StressPoint s;
-    const RimPoint k = kin_.point(theta);
+  BasicStressPoint<T> stresses(const T& theta) const noexcept {
+    using std::exp;
+    BasicStressPoint<T> s;
+    const BasicRimPoint<T> k = kin_.point(theta);
     s.theta = theta;
     s.sin_t = k.sin_t;
     s.cos_t = k.cos_t;
     s.d = k.d;
     s.vp = k.vp;
-    s.jd = std::max(k.jd, 0.0);
+    s.jd = std::max(k.jd, T(0.0));
     if (theta >= theta_s_)
       s.q = velocity_factor(s.vp) * k1_ * detail::cpow(s.d, t_.n1);
     else
-      s.q = std::max(q_s_ - unloading_factor(theta) * k2_ * detail::cpow(d_s_ - s.d, t_.n2), 0.0);
-    const double g = 1.0 - std::exp(-t_.a * s.jd);  // eq. 19
-    const double ca = kin_.cos_alpha(), sa = kin_.sin_alpha();
-    const double c = s.cos_t * ca - s.sin_t * sa, sn = s.sin_t * ca + s.cos_t * sa;  // of alpha + theta
+      s.q = std::max(q_s_ - unloading_factor(theta) * k2_ * detail::cpow(d_s_ - s.d, t_.n2), T(0.0));
+    const T g = 1.0 - exp(-t_.a * s.jd);  // eq. 19
+    const T& ca = kin_.cos_alpha();
+    const T& sa = kin_.sin_alpha();
+    const T c = s.cos_t * ca - s.sin_t * sa, sn = s.sin_t * ca + s.cos_t * sa;  // of alpha + theta
     // q = sigma cos(alpha + theta) + tau sin(alpha + theta) with tau = (ca + sigma tan phi) g (eqs. 17-19)
-    const double den = c + g * t_.tan_phi * sn;
-    s.sigma = den > 0.0 ? std::max((s.q - t_.ca * g * sn) / den, 0.0) : NAN;
+    const T den = c + g * t_.tan_phi * sn;
+    s.sigma = den > 0.0 ? std::max((s.q - t_.ca * g * sn) / den, T(0.0)) : T(NAN);
     s.tau = (t_.ca + s.sigma * t_.tan_phi) * g;
-    s.p = NAN;
-    s.delta = NAN;
+    s.p = T(NAN);
+    s.delta = T(NAN);
     return s;
   }
 
  private:
+  static T atan_(const T& x) {
+    using std::atan;
+    return atan(x);
+  }
+
   /// A2: velocity factor of the unloading branch, at the unloading speed |Vp|.
-  double unloading_factor(double theta) const noexcept {
-    return o_.velocity_effect == VelocityEffect::LoadingAndUnloading
-               ? velocity_factor(std::abs(kin_.loading_speed(theta)))
-               : 1.0;
+  T unloading_factor(const T& theta) const noexcept {
+    using std::abs;
+    return o_.velocity_effect == VelocityEffect::LoadingAndUnloading ? velocity_factor(abs(kin_.loading_speed(theta)))
+                                                                      : T(1.0);
   }
 
   const Wheel& w_;
   const Terrain& t_;
   const ModelOptions& o_;
-  double theta_f_, theta_r_;
-  Kinematics kin_;
+  T theta_f_, theta_r_;
+  BasicKinematics<T> kin_;
   double inv_static_;  ///< 1 / (1 + lambda V0^kappa)
   Domain domain_ = Domain::Inside;
-  double b_ = NAN, k1_ = NAN, k2_ = NAN;
-  double theta_dmax_ = NAN, theta_s_ = NAN, theta_back_ = NAN, d_s_ = NAN, q_s_ = NAN;
+  T b_ = T(NAN), k1_ = T(NAN), k2_ = T(NAN);
+  T theta_dmax_ = T(NAN), theta_s_ = T(NAN), theta_back_ = T(NAN), d_s_ = T(NAN), q_s_ = T(NAN);
 };
+using ContactStress = BasicContactStress<double>;
 
 }  // namespace terrawheel

@@ -42,7 +42,10 @@ class Kinsol {
   Kinsol& operator=(const Kinsol&) = delete;
   ~Kinsol() { release(); }
 
+  using Jacobian = int (*)(N_Vector, N_Vector, SUNMatrix, void*, N_Vector, N_Vector);
+
   void* mem() const noexcept { return mem_; }
+  void set_jacobian(Jacobian jac) noexcept { KINSetJacFn(mem_, jac); }
   double* u() const noexcept { return N_VGetArrayPointer(u_); }
 
   /// Solves from the current content of u(); returns KINSOL's flag.

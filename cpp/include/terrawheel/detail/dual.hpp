@@ -1,0 +1,108 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file detail/dual.hpp
+/// Forward-mode dual numbers: a value and its gradient with respect to N unknowns. The equilibrium residuals are
+/// evaluated once in Dual<3> to give both the residuals and their exact Jacobian (of the discretised integrals).
+
+#include <array>
+#include <cmath>
+
+namespace terrawheel {
+namespace detail {
+
+template <int N>
+struct Dual {
+  double v = 0.0;
+  std::array<double, N> g{};
+
+  Dual() = default;
+  Dual(double value) : v(value) {}  // NOLINT: constants mix freely with duals
+  /// The i-th unknown, with value x.
+  static Dual variable(double x, int i) {
+    Dual d(x);
+    d.g[i] = 1.0;
+    return d;
+  }
+  /// f(v) with f'(v) = dfdv, by the chain rule.
+  Dual chain(double fv, double dfdv) const {
+    Dual r(fv);
+    for (int i = 0; i < N; ++i) r.g[i] = dfdv * g[i];
+    return r;
+  }
+  Dual& operator+=(const Dual& b) { v += b.v; for (int i = 0; i < N; ++i) g[i] += b.g[i]; return *this; }
+  Dual& operator-=(const Dual& b) { v -= b.v; for (int i = 0; i < N; ++i) g[i] -= b.g[i]; return *this; }
+  Dual& operator*=(const Dual& b) {
+    for (int i = 0; i < N; ++i) g[i] = g[i] * b.v + v * b.g[i];
+    v *= b.v;
+    return *this;
+  }
+  Dual& operator/=(const Dual& b) {
+    const double inv = 1.0 / b.v;
+    v *= inv;
+    for (int i = 0; i < N; ++i) g[i] = (g[i] - v * b.g[i]) * inv;
+    return *this;
+  }
+};
+
+template <int N> Dual<N> operator+(Dual<N> a, const Dual<N>& b) { return a += b; }
+template <int N> Dual<N> operator-(Dual<N> a, const Dual<N>& b) { return a -= b; }
+template <int N> Dual<N> operator*(Dual<N> a, const Dual<N>& b) { return a *= b; }
+template <int N> Dual<N> operator/(Dual<N> a, const Dual<N>& b) { return a /= b; }
+template <int N> Dual<N> operator+(Dual<N> a, double b) { a.v += b; return a; }
+template <int N> Dual<N> operator+(double a, Dual<N> b) { b.v += a; return b; }
+template <int N> Dual<N> operator-(Dual<N> a, double b) { a.v -= b; return a; }
+template <int N> Dual<N> operator-(double a, const Dual<N>& b) { return Dual<N>(a) -= b; }
+template <int N> Dual<N> operator*(Dual<N> a, double b) { a.v *= b; for (double& x : a.g) x *= b; return a; }
+template <int N> Dual<N> operator*(double a, Dual<N> b) { return b * a; }
+template <int N> Dual<N> operator/(Dual<N> a, double b) { return a * (1.0 / b); }
+template <int N> Dual<N> operator/(double a, const Dual<N>& b) { return Dual<N>(a) /= b; }
+template <int N> Dual<N> operator-(Dual<N> a) { a.v = -a.v; for (double& x : a.g) x = -x; return a; }
+
+// Comparisons look at values only: branches of the model are taken on values.
+template <int N> bool operator<(const Dual<N>& a, const Dual<N>& b) { return a.v < b.v; }
+template <int N> bool operator>(const Dual<N>& a, const Dual<N>& b) { return a.v > b.v; }
+template <int N> bool operator<=(const Dual<N>& a, const Dual<N>& b) { return a.v <= b.v; }
+template <int N> bool operator>=(const Dual<N>& a, const Dual<N>& b) { return a.v >= b.v; }
+template <int N> bool operator<(const Dual<N>& a, double b) { return a.v < b; }
+template <int N> bool operator>(const Dual<N>& a, double b) { return a.v > b; }
+template <int N> bool operator<=(const Dual<N>& a, double b) { return a.v <= b; }
+template <int N> bool operator>=(const Dual<N>& a, double b) { return a.v >= b; }
+template <int N> bool operator<(double a, const Dual<N>& b) { return a < b.v; }
+template <int N> bool operator>(double a, const Dual<N>& b) { return a > b.v; }
+
+template <int N> Dual<N> sin(const Dual<N>& a) { return a.chain(std::sin(a.v), std::cos(a.v)); }
+template <int N> Dual<N> cos(const Dual<N>& a) { return a.chain(std::cos(a.v), -std::sin(a.v)); }
+template <int N> Dual<N> exp(const Dual<N>& a) { const double e = std::exp(a.v); return a.chain(e, e); }
+template <int N> Dual<N> log(const Dual<N>& a) { return a.chain(std::log(a.v), 1.0 / a.v); }
+template <int N> Dual<N> sqrt(const Dual<N>& a) { const double s = std::sqrt(a.v); return a.chain(s, 0.5 / s); }
+template <int N> Dual<N> pow(const Dual<N>& a, double e) {
+  const double p = std::pow(a.v, e);
+  return a.chain(p, e * p / a.v);
+}
+template <int N> Dual<N> atan(const Dual<N>& a) { return a.chain(std::atan(a.v), 1.0 / (1.0 + a.v * a.v)); }
+template <int N> Dual<N> asin(const Dual<N>& a) { return a.chain(std::asin(a.v), 1.0 / std::sqrt(1.0 - a.v * a.v)); }
+template <int N> Dual<N> acos(const Dual<N>& a) { return a.chain(std::acos(a.v), -1.0 / std::sqrt(1.0 - a.v * a.v)); }
+template <int N> Dual<N> atan2(const Dual<N>& y, const Dual<N>& x) {
+  Dual<N> r(std::atan2(y.v, x.v));
+  const double inv = 1.0 / (x.v * x.v + y.v * y.v);
+  for (int i = 0; i < N; ++i) r.g[i] = (x.v * y.g[i] - y.v * x.g[i]) * inv;
+  return r;
+}
+template <int N> Dual<N> hypot(const Dual<N>& x, const Dual<N>& y) {
+  Dual<N> r(std::hypot(x.v, y.v));
+  for (int i = 0; i < N; ++i) r.g[i] = r.v > 0.0 ? (x.v * x.g[i] + y.v * y.g[i]) / r.v : 0.0;
+  return r;
+}
+template <int N> Dual<N> abs(const Dual<N>& a) { return a.v < 0.0 ? -a : a; }
+template <int N> bool isfinite(const Dual<N>& a) {
+  bool ok = std::isfinite(a.v);
+  for (double x : a.g) ok = ok && std::isfinite(x);
+  return ok;
+}
+
+/// The value of a double or a dual.
+inline double value(double x) { return x; }
+template <int N> double value(const Dual<N>& a) { return a.v; }
+
+}  // namespace detail
+}  // namespace terrawheel
