@@ -20,29 +20,6 @@
 
 namespace terrawheel {
 
-namespace detail {
-/// Root of f in [a, b] (f(a), f(b) of opposite signs) by the Illinois variant of regula falsi.
-template <class F>
-double illinois(F&& f, double a, double b, double fa, double fb, double xtol, int max_iterations = 100) {
-  int side = 0;
-  double c = a;
-  for (int k = 0; k < max_iterations && std::abs(b - a) > xtol; ++k) {
-    c = (a * fb - b * fa) / (fb - fa);
-    const double fc = f(c);
-    if (fc == 0.0) return c;
-    if ((fc > 0.0) == (fb > 0.0)) {
-      b = c; fb = fc;
-      if (side == -1) fa *= 0.5;
-      side = -1;
-    } else {
-      a = c; fa = fc;
-      if (side == 1) fb *= 0.5;
-      side = 1;
-    }
-  }
-  return c;
-}
-}  // namespace detail
 
 /// Solves the driven-wheel equilibrium for one wheel on one terrain. Construct once (per wheel, per thread),
 /// then call solve() for each slip (and load): each solve starts from the previous solution of this Solver.
@@ -263,14 +240,15 @@ class Solver {
       evaluations_++;
       return f.domain == Domain::Inside ? f.residual[0] : NAN;
     };
-    const double lo = 1e-6, hi = half_pi - 1e-6;
-    const double flo = vertical(lo), fhi = vertical(hi);
-    if (!(fhi > 0.0)) {  // even at theta_f -> pi/2 the soil cannot carry the load
-      rest_status_ = std::isnan(fhi) ? Status::SolverFailure : Status::SinksPastRadius;
-      return false;
+    // bracket the vertical balance by growing theta_f from a shallow contact towards pi/2
+    constexpr std::array<double, 9> grid{{1e-4, 0.05, 0.1, 0.2, 0.35, 0.6, 0.9, 1.25, half_pi - 1e-6}};
+    double lo = grid[0], flo = vertical(lo), hi = lo, fhi = flo;
+    for (std::size_t k = 1; k < grid.size() && !(fhi > 0.0) && !std::isnan(fhi); ++k) {
+      lo = hi, flo = fhi;
+      hi = grid[k], fhi = vertical(hi);
     }
-    if (!(flo < 0.0)) {
-      rest_status_ = Status::SolverFailure;
+    if (!(flo < 0.0) || !(fhi > 0.0)) {  // at theta_f -> pi/2 the soil still cannot carry the load, or no state
+      rest_status_ = fhi <= 0.0 ? Status::SinksPastRadius : Status::SolverFailure;
       return false;
     }
     const double tf = detail::illinois(vertical, lo, hi, flo, fhi, 1e-10);

@@ -46,6 +46,28 @@ T cpow(const T& x, double e) noexcept {
   return x > 0.0 ? pow(x, e) : T(0.0);
 }
 
+/// Root of f in [a, b] (f(a), f(b) of opposite signs) by the Illinois variant of regula falsi.
+template <class F>
+double illinois(F&& f, double a, double b, double fa, double fb, double xtol, int max_iterations = 100) {
+  int side = 0;
+  double c = a;
+  for (int k = 0; k < max_iterations && std::abs(b - a) > xtol; ++k) {
+    c = (a * fb - b * fa) / (fb - fa);
+    const double fc = f(c);
+    if (fc == 0.0) return c;
+    if ((fc > 0.0) == (fb > 0.0)) {
+      b = c; fb = fc;
+      if (side == -1) fa *= 0.5;
+      side = -1;
+    } else {
+      a = c; fa = fc;
+      if (side == 1) fb *= 0.5;
+      side = 1;
+    }
+  }
+  return c;
+}
+
 /// Maximum of a unimodal f on [lo, hi] by golden-section search; returns its abscissa.
 template <class F>
 double golden_max(F&& f, double lo, double hi, int iterations = 80) {
@@ -91,12 +113,7 @@ class BasicContactStress {
     switch (options.switch_point) {  // A1
       case SwitchPoint::MaxDeformation: theta_s_ = theta_dmax_; break;
       case SwitchPoint::BottomDeadCentre: theta_s_ = T(0.0); break;
-      case SwitchPoint::MaxStress:  // located on values; q is stationary there, so its gradient needs no dtheta_s
-        theta_s_ = theta_dmax_ < theta_f
-                       ? T(detail::golden_max([this](double th) { return detail::value(loading_stress(T(th))); },
-                                              detail::value(theta_dmax_), tf))
-                       : theta_dmax_;
-        break;
+      case SwitchPoint::MaxStress: theta_s_ = max_stress_angle(); break;
     }
     if (!(theta_s_ < theta_f) || !(-theta_r < theta_s_)) {  // the exit must lie behind the switch
       domain_ = Domain::Outside;
@@ -142,6 +159,16 @@ class BasicContactStress {
   T loading_stress(const T& theta) const noexcept {
     const BasicRimPoint<T> k = kin_.point(theta);
     return velocity_factor(k.vp) * k1_ * detail::cpow(k.d, t_.n1);
+  }
+
+  /// d/dtheta of the loading stress over k1: F'(Vp) Vp' d^n1 + F n1 d^(n1 - 1) d', with d' = -Vp/omega (eq. 16)
+  /// and Vp' = R omega cos(theta + alpha).
+  T loading_slope(const T& theta) const noexcept {
+    const BasicRimPoint<T> k = kin_.point(theta);
+    const T dd = -k.vp * (kin_.radius() / w_.peripheral_speed);
+    const T dvp = w_.peripheral_speed * (k.cos_t * kin_.cos_alpha() - k.sin_t * kin_.sin_alpha());
+    const T df = k.vp > 0.0 ? t_.lam * t_.kappa * detail::cpow(k.vp, t_.kappa - 1.0) * inv_static_ * dvp : T(0.0);
+    return df * detail::cpow(k.d, t_.n1) + velocity_factor(k.vp) * t_.n1 * detail::cpow(k.d, t_.n1 - 1.0) * dd;
   }
 
   /// Residual of the exit condition q(-theta_r) = 0, written in d and divided by R (smooth in theta_r).
@@ -191,6 +218,20 @@ class BasicContactStress {
   }
 
  private:
+  /// A1 MaxStress: the angle of the largest loading stress in (theta_dmax, theta_f), a root of loading_slope
+  /// (theta_dmax itself when q falls from there on). Located on values, then given its gradient by one Newton
+  /// step in T (implicit function theorem).
+  T max_stress_angle() const noexcept {
+    auto slope = [this](double th) { return detail::value(loading_slope(T(th))); };
+    const double lo = detail::value(theta_dmax_), hi = detail::value(theta_f_);
+    const double eps = 1e-9 * (hi - lo);
+    const double a = lo + eps, b = hi - eps, fa = slope(a), fb = slope(b);
+    if (!(hi > lo) || !(fa > 0.0) || !(fb < 0.0)) return theta_dmax_;
+    const double root = detail::illinois(slope, a, b, fa, fb, 1e-15);
+    const double h = 1e-7 * (hi - lo), curvature = (slope(root + h) - slope(root - h)) / (2.0 * h);
+    return root - (loading_slope(T(root)) - slope(root)) / curvature;
+  }
+
   static T atan_(const T& x) {
     using std::atan;
     return atan(x);
