@@ -45,8 +45,13 @@ class Solver {
   const ModelOptions& options() const noexcept { return options_; }
   const NumericalOptions& numerics() const noexcept { return numerics_; }
 
-  /// Forget the previous solution: the next solve starts from the rest state.
-  void reset() noexcept { has_state_ = false; }
+  /// Forget the previous solution, the rest state and the end of the branch: the next solve does exactly what it
+  /// would do on a new Solver.
+  void reset() noexcept {
+    has_state_ = false;
+    has_rest_ = false;
+    branch_end_ = INFINITY;
+  }
 
   /// Equilibrium at slip i_d in [0, 1) for the wheel's load. Never throws and does not allocate: failures are
   /// reported in Result::status.
