@@ -3,13 +3,15 @@
 /// \file solver.hpp
 /// The coupled equilibrium of theta_f, theta_r and Td (eqs. 21, 17, 35), solved by KINSOL.
 ///
-/// Thread safety: a Solver keeps mutable state (its KINSOL memory and the last solution), so one Solver must be
-/// used by one thread at a time. Distinct Solvers share nothing mutable (the quadrature cache is read-only once
-/// built, and locked while it is built) and may run concurrently on distinct threads.
+/// Thread safety: distinct Solvers share nothing mutable (the quadrature cache is read-only once built, and locked
+/// while it is built) and run concurrently on distinct threads. A Solver keeps mutable state (its KINSOL memory and
+/// the last solution): calls on one Solver from several threads are serialised by its mutex, so they are safe, but
+/// each starts from whichever solve ran before it. Use one Solver per thread (per wheel) for reproducible results.
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <mutex>
 #include <string>
 
 #include "terrawheel/detail/dual.hpp"
@@ -59,6 +61,7 @@ class Solver {
 
   /// Equilibrium at slip i_d and axle load W [N] (a vehicle's load changes every step; as cheap as a slip change).
   Result try_solve(double slip, double load) noexcept {
+    const std::lock_guard<std::mutex> lock(mutex_);
     Result out;
     out.slip = slip;
     out.load = load;
@@ -140,14 +143,19 @@ class Solver {
 
   /// Forces and residuals at any trial state (theta_f, theta_r, Td) for slip i_d; for tests and diagnostics.
   ContactForces evaluate(double slip, double theta_f, double theta_r, double td) const {
-    return evaluate_forces(wheel_, terrain_, options_, *rule_, slip, theta_f, theta_r, td);
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return forces(slip, theta_f, theta_r, td);
   }
 
   /// Stresses of a converged Result on `points` angles evenly spaced from -theta_r to theta_f.
   Distribution distribution(const Result& r, int points = 101) const {
     if (!r.converged()) throw std::invalid_argument("distribution: the result did not converge");
     detail::require(points >= 2 && points <= 1000000, "points", points, "an integer in [2, 1000000]");
-    Wheel w = wheel_;
+    Wheel w;
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      w = wheel_;
+    }
     w.load = r.load;
     const ContactStress c(w, terrain_, options_, r.slip, r.theta_f, r.theta_r, r.td);
     Distribution out;
@@ -167,6 +175,10 @@ class Solver {
   static const T& checked(const T& value) {
     validate(value);
     return value;
+  }
+
+  ContactForces forces(double slip, double theta_f, double theta_r, double td) const {
+    return evaluate_forces(wheel_, terrain_, options_, *rule_, slip, theta_f, theta_r, td);
   }
 
   using Dual3 = detail::Dual<3>;
@@ -216,7 +228,7 @@ class Solver {
     iterations_ += static_cast<int>(nni);
     if (flag_ < 0) return false;
     std::copy(u, u + 3, x.begin());
-    const ContactForces r = evaluate(slip, x[0], x[1], x[2] * wheel_.load);
+    const ContactForces r = forces(slip, x[0], x[1], x[2] * wheel_.load);
     if (r.domain != Domain::Inside || !(std::abs(r.ed) < wheel_.radius)) return false;
     double worst = 0.0;
     for (double v : r.residual) worst = std::max(worst, std::abs(v));
@@ -241,7 +253,7 @@ class Solver {
       return detail::illinois(exit, lo, hi, flo, fhi, 1e-13);
     };
     auto vertical = [&](double theta_f) -> double {
-      const ContactForces f = evaluate(0.0, theta_f, theta_r_for(theta_f), 0.0);
+      const ContactForces f = forces(0.0, theta_f, theta_r_for(theta_f), 0.0);
       evaluations_++;
       return f.domain == Domain::Inside ? f.residual[0] : NAN;
     };
@@ -285,7 +297,7 @@ class Solver {
   /// Every output of Result from a converged state.
   void fill(Result& out, const std::array<double, 3>& x) const {
     const double R = wheel_.radius, slip = out.slip, td = x[2] * wheel_.load;
-    const ContactForces f = evaluate(slip, x[0], x[1], td);
+    const ContactForces f = forces(slip, x[0], x[1], td);
     const ContactStress c(wheel_, terrain_, options_, slip, x[0], x[1], td);
     out.theta_f = x[0];
     out.theta_r = x[1];
@@ -327,6 +339,7 @@ class Solver {
     out.sigma_max = c.stresses(out.theta_n).sigma;
   }
 
+  mutable std::mutex mutex_;  // serialises calls on one Solver
   Wheel wheel_;
   Terrain terrain_;
   ModelOptions options_;
