@@ -3,7 +3,7 @@
 
 A peer baseline and accuracy cross-check for the benchmark suite. It implements the default options of
 docs/model.md: switch at theta_dmax (A1), velocity factor on loading only (A2), slip sinkage in integral
-form (A4), compaction speed from the surface with the contact-length k1 (A5), eccentricity of the vertical
+form (A4), compaction speed from the surface with the rut-plate k1 (A5), eccentricity of the vertical
 traction (A6), theta_ed = asin(ed/R) (A7) and the corrected entry from the wheel depth (A8).
 
 Integrals use adaptive QUADPACK (scipy.integrate.quad) split at the switch angle; the equilibrium in
@@ -274,8 +274,8 @@ def total_sinkage(s0, u0, ss):
 
 
 def compaction_resistance(c, s, bottom):
-    # eq. 31, option A5 (depth from the surface, k1 of the contact length):
-    # Lcd = B k1 int_0^s F(R omega sin theta_z) z^n1 dz, cos theta_z = 1 - (bottom - z)/R,
+    # eq. 31, option A5 (depth from the surface, size effect of the rut plate of length 2 pi R (1 - i_d)):
+    # Lcd = B k1' int_0^s F(R omega sin theta_z) z^n1 dz, cos theta_z = 1 - (bottom - z)/R,
     # bottom = s0 + s_s the depth of the rim's lowest point
     if s <= 0.0:
         return 0.0
@@ -286,7 +286,8 @@ def compaction_resistance(c, s, bottom):
         vz = c.rw * math.sqrt(max(1.0 - cz * cz, 0.0))
         return velocity_factor(vz, c.terrain) * max(z, 0.0) ** n1
 
-    return c.B * c.k1 * c.quad(f, 0.0, s)
+    k1_rut, _ = plate_moduli(c.terrain, 2.0 * math.pi * R * (1.0 - c.slip))
+    return c.B * k1_rut * c.quad(f, 0.0, s)
 
 
 def eccentricity_no_slip(c):

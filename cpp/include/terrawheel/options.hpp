@@ -35,8 +35,8 @@ enum class CompactionSpeed {
 
 /// A5: plate length in the size effect of k1 in eq. 31.
 enum class RutPlate {
-  ContactLength,  ///< b = R(sin theta_f + sin theta_r), as in eq. 17; default
-  WheelAdvance,   ///< 2 pi R (1 - i_d)
+  ContactLength,  ///< b = R(sin theta_f + sin theta_r), as in eq. 17
+  WheelAdvance,   ///< 2 pi R (1 - i_d), the plate eq. 31 describes; default
 };
 
 /// A6: integrand of eq. 32.
@@ -65,7 +65,7 @@ struct ModelOptions {
   SlipSinkage slip_sinkage = SlipSinkage::Integral;
   int slip_sinkage_steps = 100;  ///< N of eq. 29 for SlipSinkage::LiteralSum
   CompactionSpeed compaction_speed = CompactionSpeed::DepthFromSurface;
-  RutPlate rut_plate = RutPlate::ContactLength;
+  RutPlate rut_plate = RutPlate::WheelAdvance;
   EccentricityMoment eccentricity_moment = EccentricityMoment::VerticalTraction;
   ResultantAngle resultant_angle = ResultantAngle::FromEccentricity;
   CorrectedEntry corrected_entry = CorrectedEntry::WheelDepth;
