@@ -1,0 +1,30 @@
+# SPDX-License-Identifier: MIT
+# Benchmarks (TERRAWHEEL_BUILD_BENCHMARKS=ON). `python bench/run.py` configures, builds and runs all of them.
+find_package(benchmark REQUIRED)
+
+# Google Benchmark suite: cold, warm, sweeps, batches, one residual evaluation.
+add_executable(bench_solver cpp/bench_solver.cpp)
+target_link_libraries(bench_solver PRIVATE terrawheel::terrawheel benchmark::benchmark)
+
+# Zero allocations per steady-state solve (a plain executable; exit status 0 = pass).
+add_executable(alloc_check cpp/alloc_check.cpp)
+target_link_libraries(alloc_check PRIVATE terrawheel::terrawheel)
+
+# Accuracy against a high-order reference vs the cost of a warm solve, per (quadrature_nodes, tolerance).
+add_executable(accuracy cpp/accuracy.cpp)
+target_link_libraries(accuracy PRIVATE terrawheel::terrawheel)
+
+# JSON results of the baseline's cases, for the cross-check with the SciPy implementation.
+add_executable(cases cpp/cases.cpp)
+target_link_libraries(cases PRIVATE terrawheel::terrawheel)
+
+# Fixed work for callgrind (`python bench/run.py --profile`).
+add_executable(profile_driver cpp/profile_driver.cpp)
+target_link_libraries(profile_driver PRIVATE terrawheel::terrawheel)
+
+foreach(target bench_solver alloc_check accuracy cases profile_driver)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+endforeach()
+
+# Registered under ctest when the tests are enabled (the top level calls enable_testing() before this file).
+add_test(NAME bench_allocation COMMAND alloc_check)

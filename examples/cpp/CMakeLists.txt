@@ -1,0 +1,25 @@
+# SPDX-License-Identifier: MIT
+# C++ examples. Built with the project (-DTERRAWHEEL_BUILD_EXAMPLES=ON), or on their own against an installed
+# terrawheel: cmake -S examples/cpp -B build-examples -DCMAKE_PREFIX_PATH=<prefix>
+cmake_minimum_required(VERSION 3.18)
+if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
+  project(terrawheel_examples LANGUAGES CXX)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+  find_package(terrawheel CONFIG REQUIRED)
+endif()
+
+# A four-wheel vehicle driving off from rest on the paper's sand, one Solver per wheel, 1 kHz for 10 s.
+add_executable(vehicle_on_sand vehicle_on_sand.cpp)
+target_link_libraries(vehicle_on_sand PRIVATE terrawheel::terrawheel)
+target_compile_options(vehicle_on_sand PRIVATE -Wall -Wextra -Wpedantic)
+
+# Smoke tests under ctest when the project's tests are enabled: a short moderate run and a short spin-up run
+# (the example exits non-zero if its state becomes non-finite or a wheel cannot be solved at rest).
+if(TERRAWHEEL_BUILD_TESTS)
+  add_test(NAME example_vehicle_on_sand_moderate
+    COMMAND vehicle_on_sand --duration 3 ${CMAKE_CURRENT_BINARY_DIR}/vehicle_on_sand_moderate.csv)
+  add_test(NAME example_vehicle_on_sand_spin_up
+    COMMAND vehicle_on_sand --torque 110 --ramp 1 --duration 3 ${CMAKE_CURRENT_BINARY_DIR}/vehicle_on_sand_spin_up.csv)
+endif()

@@ -1,0 +1,447 @@
+// SPDX-License-Identifier: MIT
+/// \file fuzz_solve.cpp
+/// libFuzzer target for the C++ solve entry point (Solver construction, try_solve, solve, raise_if_failed,
+/// distribution).
+///
+/// Input format (read front to back; every byte past the end reads as 0, and 0 always means "the paper's value",
+/// so the empty input is the paper's case at 10 % slip):
+///
+///   8 bytes   the enums of ModelOptions, in declaration order: switch_point, velocity_effect, slip_sinkage,
+///             compaction_speed, rut_plate, eccentricity_moment, resultant_angle, corrected_entry.
+///             b % count, except b == 255: the first value past the enum's range (not validated by the engine).
+///   3 ints    slip_sinkage_steps, quadrature_nodes, max_iterations, each an "int field" (below)
+///   1 double  numerics.tolerance
+///   4 doubles wheel: load, radius, width, peripheral_speed
+///  15 doubles terrain, in declaration order (kc1 ... c2)
+///   1 byte    number of solves: 1 + b % kMaxSolves
+///   per solve: 1 control byte (kUseLoad, kReset, kSolve, kDistribution, kFreshSolver bits), slip, load
+///
+/// A "double field" starts with a mode byte m:
+///   m <  96            the nominal value (no payload)
+///   96 <= m < 144      near the nominal: nominal * 2^(near * (2u - 1)), u from a little-endian u16
+///   144 <= m < 192     wide: a range of the field (log-uniform for scales, uniform for exponents), from a u16
+///   192 <= m < 240     special value: kSpecial[byte % kSpecial.size()] (NaN, inf, 0, -1, 1e300, ...)
+///   240 <= m           raw IEEE-754 binary64 from 8 little-endian bytes
+/// An "int field" is one byte b: 0 = default, 1..239 = b, 240.. = kSpecialInt[b - 240].
+///
+/// fuzz/make_corpus.py writes the seed corpus in this format.
+
+#include <chrono>
+#include <cinttypes>
+#include <climits>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <terrawheel/terrawheel.hpp>
+
+namespace {
+
+using namespace terrawheel;
+
+constexpr int kMaxSolves = 6;
+constexpr unsigned kUseLoad = 1, kReset = 2, kSolve = 4, kDistribution = 8, kFreshSolver = 16;
+
+/// Special doubles; index 0..5 are the non-finite and sign cases.
+constexpr double kSpecial[] = {
+    std::numeric_limits<double>::quiet_NaN(),
+    std::numeric_limits<double>::infinity(),
+    -std::numeric_limits<double>::infinity(),
+    0.0,
+    -0.0,
+    -1.0,
+    1e300,
+    -1e300,
+    1e-300,
+    std::numeric_limits<double>::denorm_min(),
+    std::numeric_limits<double>::max(),
+    std::numeric_limits<double>::min(),
+    1.0,
+    2.0,
+    0.5,
+    3.0,
+    5.0,
+    2.0000000000000004,  // just above the largest exponent n1, n2
+    5.000000000000001,   // just above the largest c1, c2, tan_phi
+    0.9999999999999999,  // largest slip below 1
+    0.999,
+    1e-12,
+    1e12,
+    1e-6,
+    1e7,
+    0.3148,  // the fold of the paper's case
+    0.32,
+    -std::numeric_limits<double>::quiet_NaN(),
+};
+constexpr int kSpecialCount = sizeof kSpecial / sizeof kSpecial[0];
+constexpr int kSpecialInt[] = {0, -1, INT_MIN, INT_MAX, 256, 257, 10000, 10001, 100000, 100001, 1000, 2, 3, 500, 4, 5};
+
+class Reader {
+ public:
+  Reader(const uint8_t* data, size_t size) : data_(data), size_(size) {}
+  uint8_t byte() { return pos_ < size_ ? data_[pos_++] : 0; }
+  double unit() {  // u in [0, 1]
+    const unsigned lo = byte(), hi = byte();
+    return (lo | hi << 8) / 65535.0;
+  }
+  double raw() {
+    uint64_t bits = 0;
+    for (int k = 0; k < 8; ++k) bits |= uint64_t{byte()} << (8 * k);
+    double x;
+    std::memcpy(&x, &bits, sizeof x);
+    return x;
+  }
+
+ private:
+  const uint8_t* data_;
+  size_t size_;
+  size_t pos_ = 0;
+};
+
+/// How a double field is perturbed around its nominal value.
+struct Spec {
+  double nominal;
+  double near;  ///< log2 spread of "near" (for a zero nominal: fraction of hi)
+  double lo, hi;
+  bool log_scale;  ///< wide values log-uniform in [nominal lo, nominal hi], else uniform in [lo, hi]
+};
+
+double decode(Reader& in, const Spec& s) {
+  const uint8_t m = in.byte();
+  if (m < 96) return s.nominal;
+  if (m < 144) {
+    const double u = in.unit();
+    return s.nominal == 0.0 ? s.hi * s.near * u : s.nominal * std::exp2(s.near * (2.0 * u - 1.0));
+  }
+  if (m < 192) {
+    const double u = in.unit();
+    if (s.log_scale) return s.nominal * std::exp(std::log(s.lo) + (std::log(s.hi) - std::log(s.lo)) * u);
+    return u >= 1.0 ? s.hi : s.lo + (s.hi - s.lo) * u;  // both ends reachable exactly
+  }
+  if (m < 240) return kSpecial[in.byte() % kSpecialCount];
+  return in.raw();
+}
+
+int decode_int(Reader& in, int fallback) {
+  const uint8_t b = in.byte();
+  if (b == 0) return fallback;
+  if (b < 240) return b;
+  return kSpecialInt[b - 240];
+}
+
+template <class E>
+E decode_enum(Reader& in, int count) {
+  const uint8_t b = in.byte();
+  return static_cast<E>(b == 255 ? count : b % count);
+}
+
+[[noreturn]] void fail(const char* what, const char* detail = "") {
+  std::fprintf(stderr, "\nINVARIANT VIOLATED: %s %s\n", what, detail);
+  std::fflush(stderr);
+  std::abort();
+}
+
+#define FUZZ_CHECK(cond, ...)                                            \
+  do {                                                                   \
+    if (!(cond)) {                                                       \
+      char fuzz_buf_[512];                                               \
+      std::snprintf(fuzz_buf_, sizeof fuzz_buf_, __VA_ARGS__);           \
+      fail(#cond, fuzz_buf_);                                            \
+    }                                                                    \
+  } while (0)
+
+bool in_range(double x, double lo, double hi) { return std::isfinite(x) && x > lo && x <= hi; }
+bool positive(double x) { return std::isfinite(x) && x > 0.0; }
+bool non_negative(double x) { return std::isfinite(x) && x >= 0.0; }
+
+/// The documented validity of the inputs (parameters.hpp, options.hpp), written independently of validate().
+bool expected_valid(const Wheel& w, const Terrain& t, const ModelOptions& o, const NumericalOptions& n) {
+  return positive(w.load) && positive(w.radius) && positive(w.width) && positive(w.peripheral_speed) &&
+         non_negative(t.kc1) && non_negative(t.kphi1) && t.kc1 + t.kphi1 > 0.0 && in_range(t.n1, 0.0, 2.0) &&
+         non_negative(t.kc2) && non_negative(t.kphi2) && t.kc2 + t.kphi2 > 0.0 && in_range(t.n2, 0.0, 2.0) &&
+         non_negative(t.lam) && in_range(t.kappa, 0.0, 3.0) && positive(t.v0) && non_negative(t.ca) &&
+         in_range(t.tan_phi, 0.0, 5.0) && positive(t.a) && non_negative(t.c0) && in_range(t.c1, 0.0, 5.0) &&
+         in_range(t.c2, 0.0, 5.0) && o.slip_sinkage_steps >= 1 && o.slip_sinkage_steps <= 100000 &&
+         n.quadrature_nodes >= 2 && n.quadrature_nodes <= 256 && n.tolerance >= 1e-15 && n.tolerance <= 1e-3 &&
+         n.max_iterations >= 1 && n.max_iterations <= 10000;
+}
+
+bool valid_status(Status s) {
+  switch (s) {
+    case Status::Converged:
+    case Status::NoEquilibrium:
+    case Status::SinksPastRadius:
+    case Status::SolverFailure:
+    case Status::InvalidInput: return true;
+  }
+  return false;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+/// Every field, status and counter equal, bit for bit.
+bool identical(const Result& a, const Result& b) {
+  for (const ResultField& f : result_fields)
+    if (!same_bits(a.*f.member, b.*f.member)) return false;
+  for (int k = 0; k < 3; ++k)
+    if (!same_bits(a.residual[k], b.residual[k])) return false;
+  return a.status == b.status && a.iterations == b.iterations && a.evaluations == b.evaluations &&
+         a.kinsol_flag == b.kinsol_flag && same_bits(a.last_solved_slip, b.last_solved_slip);
+}
+
+void check_result(const Result& r, double slip, double load, const Wheel& wheel, const NumericalOptions& num) {
+  FUZZ_CHECK(valid_status(r.status), "status %d", static_cast<int>(r.status));
+  FUZZ_CHECK(same_bits(r.slip, slip) && same_bits(r.load, load), "slip %.17g/%.17g load %.17g/%.17g", r.slip, slip,
+             r.load, load);
+  const bool valid_input = slip >= 0.0 && slip < 1.0 && std::isfinite(load) && load > 0.0;
+  FUZZ_CHECK((r.status == Status::InvalidInput) == !valid_input, "status %s for slip %.17g load %.17g",
+             to_string(r.status), slip, load);
+  FUZZ_CHECK(r.iterations >= 0 && r.evaluations >= 0, "iterations %d evaluations %d", r.iterations, r.evaluations);
+  if (!r.converged()) {
+    for (const ResultField& f : result_fields) {
+      if (f.member == &Result::slip || f.member == &Result::load) continue;
+      FUZZ_CHECK(std::isnan(r.*f.member), "%s = %.17g in a %s result", f.name, r.*f.member, to_string(r.status));
+    }
+    const double ls = r.last_solved_slip;
+    FUZZ_CHECK(std::isnan(ls) || (ls >= 0.0 && ls < slip), "last_solved_slip %.17g at slip %.17g", ls, slip);
+    if (r.status == Status::NoEquilibrium)
+      FUZZ_CHECK(std::isfinite(ls), "NoEquilibrium without last_solved_slip (slip %.17g)", slip);
+    return;
+  }
+  for (const ResultField& f : result_fields) {
+    const double v = r.*f.member;
+    if (f.member == &Result::ld && std::isinf(v) && r.lcd == 0.0) continue;
+    // Ed = Td R (1 - i_d) / Qd overflows to -inf when the wheel transmits (next to) no torque (Td = -Lcd < 0),
+    // e.g. ca = 0 with tan_phi or a ~ 1e-300
+    if (f.member == &Result::efficiency && r.qd < 1e-290 && r.td < 0.0 && v == -std::numeric_limits<double>::infinity())
+      continue;
+    FUZZ_CHECK(std::isfinite(v), "converged %s = %.17g (slip %.17g load %.17g lcd %.17g)", f.name, v, slip, load,
+               r.lcd);
+  }
+  for (int k = 0; k < 3; ++k)
+    FUZZ_CHECK(std::abs(r.residual[k]) <= 10.0 * num.tolerance, "converged residual[%d] = %.17g (tolerance %.3g)",
+               k, r.residual[k], num.tolerance);
+  const double half_pi = 0.5 * M_PI;
+  FUZZ_CHECK(r.theta_f > 0.0 && r.theta_f < half_pi, "theta_f %.17g", r.theta_f);
+  FUZZ_CHECK(r.theta_r > -r.theta_f && r.theta_r < half_pi, "theta_r %.17g theta_f %.17g", r.theta_r, r.theta_f);
+  FUZZ_CHECK(std::abs(r.td) < load, "td %.17g load %.17g", r.td, load);
+  FUZZ_CHECK(std::abs(r.ed) < wheel.radius, "ed %.17g R %.17g", r.ed, wheel.radius);
+  FUZZ_CHECK(r.s0 + r.ss < wheel.radius, "s0 %.17g + ss %.17g >= R", r.s0, r.ss);
+  FUZZ_CHECK(r.sigma_max >= 0.0 && r.lcd >= 0.0, "sigma_max %.17g lcd %.17g", r.sigma_max, r.lcd);
+  FUZZ_CHECK(r.theta_n >= -r.theta_r - 1e-12 && r.theta_n <= r.theta_f + 1e-12, "theta_n %.17g outside [%.17g, %.17g]",
+             r.theta_n, -r.theta_r, r.theta_f);
+}
+
+/// raise_if_failed must throw exactly the error that matches the status.
+void check_raise(const Solver& solver, const Result& r) {
+  const char* thrown = "nothing";
+  try {
+    solver.raise_if_failed(r);
+  } catch (const NoEquilibriumError& e) {
+    thrown = e.reason() == NoEquilibriumReason::Fold ? "fold" : "sinks";
+  } catch (const SolverError&) {
+    thrown = "solver";
+  } catch (const std::invalid_argument& e) {
+    thrown = "invalid";
+    FUZZ_CHECK(std::strstr(e.what(), " is invalid: must be ") != nullptr, "message: %s", e.what());
+  }
+  const char* expected = "nothing";
+  switch (r.status) {
+    case Status::Converged: break;
+    case Status::NoEquilibrium: expected = "fold"; break;
+    case Status::SinksPastRadius: expected = "sinks"; break;
+    case Status::SolverFailure: expected = "solver"; break;
+    case Status::InvalidInput: expected = "invalid"; break;
+  }
+  FUZZ_CHECK(std::strcmp(thrown, expected) == 0, "status %s threw %s", to_string(r.status), thrown);
+}
+
+bool verbose() {
+  static const bool on = std::getenv("TERRAWHEEL_FUZZ_VERBOSE") != nullptr;
+  return on;
+}
+
+double slow_limit() {
+  static const double limit = [] {
+    const char* env = std::getenv("TERRAWHEEL_FUZZ_SLOW_SECONDS");
+    return env ? std::atof(env) : 1.0;
+  }();
+  return limit;
+}
+
+/// The input being run, for report_slow.
+const uint8_t* current_data = nullptr;
+size_t current_size = 0;
+bool current_saved = false;
+
+/// Writes the current input to $TERRAWHEEL_FUZZ_SLOW_DIR/slow-<hash>.bin (once per input), if that is set.
+void save_slow_input() {
+  const char* dir = std::getenv("TERRAWHEEL_FUZZ_SLOW_DIR");
+  if (!dir || current_saved) return;
+  current_saved = true;
+  uint64_t hash = 1469598103934665603ull;  // FNV-1a
+  for (size_t k = 0; k < current_size; ++k) hash = (hash ^ current_data[k]) * 1099511628211ull;
+  char path[4096];
+  std::snprintf(path, sizeof path, "%s/slow-%016" PRIx64 ".bin", dir, hash);
+  if (FILE* f = std::fopen(path, "wb")) {
+    if (current_size) std::fwrite(current_data, 1, current_size, f);
+    std::fclose(f);
+    std::fprintf(stderr, "SLOW input saved as %s\n", path);
+  }
+}
+
+void report_slow(double seconds, const char* what, double slip, double load, const Wheel& w, const Terrain& t,
+                 const ModelOptions& o, const NumericalOptions& n) {
+  save_slow_input();
+  std::fprintf(stderr,
+               "SLOW %s: %.3f s at slip %.17g load %.17g | wheel %.17g %.17g %.17g %.17g | terrain %.17g %.17g "
+               "%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g | options %d %d %d "
+               "%d %d %d %d %d steps %d | nodes %d tol %.3g iters %d\n",
+               what, seconds, slip, load, w.load, w.radius, w.width, w.peripheral_speed, t.kc1, t.kphi1, t.n1, t.kc2,
+               t.kphi2, t.n2, t.lam, t.kappa, t.v0, t.ca, t.tan_phi, t.a, t.c0, t.c1, t.c2,
+               static_cast<int>(o.switch_point), static_cast<int>(o.velocity_effect), static_cast<int>(o.slip_sinkage),
+               static_cast<int>(o.compaction_speed), static_cast<int>(o.rut_plate),
+               static_cast<int>(o.eccentricity_moment), static_cast<int>(o.resultant_angle),
+               static_cast<int>(o.corrected_entry), o.slip_sinkage_steps, n.quadrature_nodes, n.tolerance,
+               n.max_iterations);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  current_data = data;
+  current_size = size;
+  current_saved = false;
+  Reader in(data, size);
+  const Wheel w0 = presets::muro1993_wheel();
+  const Terrain t0 = presets::muro1993_terrain();
+
+  ModelOptions options;
+  options.switch_point = decode_enum<SwitchPoint>(in, 3);
+  options.velocity_effect = decode_enum<VelocityEffect>(in, 2);
+  options.slip_sinkage = decode_enum<SlipSinkage>(in, 2);
+  options.compaction_speed = decode_enum<CompactionSpeed>(in, 3);
+  options.rut_plate = decode_enum<RutPlate>(in, 2);
+  options.eccentricity_moment = decode_enum<EccentricityMoment>(in, 2);
+  options.resultant_angle = decode_enum<ResultantAngle>(in, 3);
+  options.corrected_entry = decode_enum<CorrectedEntry>(in, 2);
+  options.slip_sinkage_steps = decode_int(in, 100);
+  NumericalOptions numerics;
+  numerics.quadrature_nodes = decode_int(in, 24);
+  numerics.max_iterations = decode_int(in, 100);
+  numerics.tolerance = decode(in, {1e-11, 3.0, 1e-5, 1e9, true});
+
+  Wheel wheel;
+  wheel.load = decode(in, {w0.load, 1.0, 1e-3, 1e3, true});
+  wheel.radius = decode(in, {w0.radius, 1.0, 1e-2, 1e2, true});
+  wheel.width = decode(in, {w0.width, 1.0, 1e-2, 1e2, true});
+  wheel.peripheral_speed = decode(in, {w0.peripheral_speed, 2.0, 1e-3, 1e3, true});
+
+  Terrain terrain;
+  terrain.kc1 = decode(in, {t0.kc1, 1.0, 1e-3, 1e3, true});
+  terrain.kphi1 = decode(in, {t0.kphi1, 1.0, 1e-3, 1e3, true});
+  terrain.n1 = decode(in, {t0.n1, 0.3, 0.0, 2.0, false});
+  terrain.kc2 = decode(in, {t0.kc2, 1.0, 1e-3, 1e3, true});
+  terrain.kphi2 = decode(in, {t0.kphi2, 1.0, 1e-3, 1e3, true});
+  terrain.n2 = decode(in, {t0.n2, 0.3, 0.0, 2.0, false});
+  terrain.lam = decode(in, {t0.lam, 1.0, 1e-3, 1e3, true});
+  terrain.kappa = decode(in, {t0.kappa, 0.3, 0.0, 3.0, false});
+  terrain.v0 = decode(in, {t0.v0, 1.0, 1e-3, 1e3, true});
+  terrain.ca = decode(in, {t0.ca, 0.05, 0.0, 5e4, false});
+  terrain.tan_phi = decode(in, {t0.tan_phi, 0.5, 0.0, 5.0, false});
+  terrain.a = decode(in, {t0.a, 1.0, 1e-3, 1e3, true});
+  terrain.c0 = decode(in, {t0.c0, 2.0, 1e-4, 1e4, true});
+  terrain.c1 = decode(in, {t0.c1, 0.3, 0.0, 5.0, false});
+  terrain.c2 = decode(in, {t0.c2, 0.3, 0.0, 5.0, false});
+
+  const bool valid = expected_valid(wheel, terrain, options, numerics);
+  std::unique_ptr<Solver> solver;
+  try {
+    solver = std::make_unique<Solver>(wheel, terrain, options, numerics);
+  } catch (const std::invalid_argument& e) {
+    if (verbose()) std::fprintf(stderr, "  Solver: %s\n", e.what());
+    FUZZ_CHECK(!valid, "valid input rejected: %s", e.what());
+    FUZZ_CHECK(std::strstr(e.what(), " is invalid: must be ") != nullptr &&
+                   (std::strncmp(e.what(), "wheel.", 6) == 0 || std::strncmp(e.what(), "terrain.", 8) == 0 ||
+                    std::strncmp(e.what(), "options.", 8) == 0 || std::strncmp(e.what(), "numerics.", 9) == 0),
+               "message does not name the field and its range: %s", e.what());
+    return 0;
+  }
+  FUZZ_CHECK(valid, "invalid input accepted (load %.17g radius %.17g n1 %.17g tolerance %.17g)", wheel.load,
+             wheel.radius, terrain.n1, numerics.tolerance);
+
+  const int solves = 1 + in.byte() % kMaxSolves;
+  for (int k = 0; k < solves; ++k) {
+    const unsigned control = in.byte();
+    const double slip = decode(in, {0.1, 1.0, 0.0, 1.0, false});
+    const double load = decode(in, {wheel.load, 1.0, 1e-3, 1e3, true});
+    if (control & kReset) solver->reset();
+    const bool explicit_load = control & kUseLoad;
+    const double used_load = explicit_load ? load : solver->wheel().load;
+    const bool fresh = (control & kFreshSolver) && k == 0;  // the first solve of a fresh Solver is reproducible
+
+    const auto start = std::chrono::steady_clock::now();
+    const Result r = explicit_load ? solver->try_solve(slip, load) : solver->try_solve(slip);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (seconds > slow_limit())
+      report_slow(seconds, "try_solve", slip, used_load, solver->wheel(), terrain, options, numerics);
+    if (verbose())
+      std::fprintf(stderr, "  try_solve(%.17g, %.17g): %s in %.3f ms, %d iterations, %d evaluations, flag %d, td %.17g\n",
+                   slip, used_load, to_string(r.status), 1e3 * seconds, r.iterations, r.evaluations, r.kinsol_flag,
+                   r.td);
+    check_result(r, slip, used_load, solver->wheel(), numerics);
+    check_raise(*solver, r);
+    if (r.converged()) FUZZ_CHECK(solver->wheel().load == used_load, "wheel load not updated");
+
+    if (fresh) {
+      Solver other(wheel, terrain, options, numerics);
+      const Result again = explicit_load ? other.try_solve(slip, load) : other.try_solve(slip);
+      FUZZ_CHECK(identical(r, again), "a fresh Solver gives a different result: %s vs %s, td %.17g vs %.17g",
+                 to_string(r.status), to_string(again.status), r.td, again.td);
+    }
+
+    if ((control & kDistribution) && r.converged()) {
+      const int points = 2 + static_cast<int>(control >> 5);
+      const Distribution d = solver->distribution(r, points);
+      FUZZ_CHECK(d.theta.size() == static_cast<size_t>(points) && d.sigma.size() == d.theta.size(),
+                 "distribution size %zu", d.theta.size());
+      FUZZ_CHECK(d.theta.front() == -r.theta_r && d.theta.back() == r.theta_f, "distribution ends %.17g %.17g",
+                 d.theta.front(), d.theta.back());
+      for (int i = 0; i < points; ++i)
+        FUZZ_CHECK(std::isfinite(d.sigma[i]) && d.sigma[i] >= 0.0 && std::isfinite(d.tau[i]) && std::isfinite(d.q[i]),
+                   "distribution point %d (theta %.17g): sigma %.17g tau %.17g q %.17g", i, d.theta[i], d.sigma[i],
+                   d.tau[i], d.q[i]);
+    }
+
+    if (control & kSolve) {
+      const bool valid_call = slip >= 0.0 && slip < 1.0 && std::isfinite(used_load) && used_load > 0.0;
+      const char* thrown = "nothing";
+      const auto start2 = std::chrono::steady_clock::now();
+      try {
+        const Result s = explicit_load ? solver->solve(slip, load) : solver->solve(slip);
+        FUZZ_CHECK(s.converged(), "solve returned a %s result", to_string(s.status));
+        check_result(s, slip, used_load, solver->wheel(), numerics);
+      } catch (const NoEquilibriumError&) {
+        thrown = "no equilibrium";
+      } catch (const SolverError&) {
+        thrown = "solver";
+      } catch (const std::invalid_argument& e) {
+        thrown = "invalid";
+        FUZZ_CHECK(!valid_call, "solve rejected a valid call: %s", e.what());
+        FUZZ_CHECK(std::strncmp(e.what(), "slip = ", 7) == 0 || std::strncmp(e.what(), "load = ", 7) == 0,
+                   "message: %s", e.what());
+      }
+      const double seconds2 = std::chrono::duration<double>(std::chrono::steady_clock::now() - start2).count();
+      if (seconds2 > slow_limit())
+        report_slow(seconds2, "solve", slip, used_load, solver->wheel(), terrain, options, numerics);
+      if (!valid_call) FUZZ_CHECK(std::strcmp(thrown, "invalid") == 0, "invalid call threw %s", thrown);
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,117 @@
+# SPDX-License-Identifier: MIT
+"""Writes the seed corpus of fuzz_solve (fuzz/corpus/*.bin) in the input format documented in fuzz_solve.cpp.
+
+Usage: python3 fuzz/make_corpus.py [output directory]
+"""
+import struct
+import sys
+from pathlib import Path
+
+# the mode bytes of a double field
+NOMINAL = b"\x00"
+# index into kSpecial of fuzz_solve.cpp
+SPECIAL = {"nan": 0, "inf": 1, "-inf": 2, "0": 3, "-0": 4, "-1": 5, "1e300": 6, "-1e300": 7, "1e-300": 8,
+           "denorm": 9, "max": 10, "min": 11, "1": 12, "2": 13, "0.5": 14, "3": 15, "5": 16, "2+": 17, "5+": 18,
+           "1-": 19, "0.999": 20, "1e-12": 21, "1e12": 22, "1e-6": 23, "1e7": 24, "fold": 25, "0.32": 26,
+           "-nan": 27}
+# index into kSpecialInt of fuzz_solve.cpp (int fields): byte = 240 + index
+SPECIAL_INT = {0: 0, -1: 1, 256: 4, 257: 5, 10000: 6, 100000: 8, 100001: 9, 1000: 10}
+
+# control bits of one solve
+USE_LOAD, RESET, SOLVE, DISTRIBUTION, FRESH = 1, 2, 4, 8, 16
+
+WHEEL = ["load", "radius", "width", "peripheral_speed"]
+TERRAIN = ["kc1", "kphi1", "n1", "kc2", "kphi2", "n2", "lam", "kappa", "v0", "ca", "tan_phi", "a", "c0", "c1", "c2"]
+
+
+def raw(x):
+    """A double field holding exactly x."""
+    return b"\xf0" + struct.pack("<d", x)
+
+
+def special(name):
+    return bytes([192, SPECIAL[name]])
+
+
+def integer(n):
+    """An int field: 0 = default."""
+    if n is None:
+        return b"\x00"
+    if 1 <= n < 240:
+        return bytes([n])
+    return bytes([240 + SPECIAL_INT[n]])
+
+
+def value(v):
+    if v is None:
+        return NOMINAL
+    if isinstance(v, str):
+        return special(v)
+    return raw(float(v))
+
+
+def case(enums=(0,) * 8, steps=None, nodes=None, iterations=None, tolerance=None, wheel=None, terrain=None,
+         solves=((0, 0.1, None),)):
+    """solves: (control bits, slip, load); None = the paper's value."""
+    wheel = wheel or {}
+    terrain = terrain or {}
+    out = bytes(enums) + integer(steps) + integer(nodes) + integer(iterations) + value(tolerance)
+    out += b"".join(value(wheel.get(k)) for k in WHEEL)
+    out += b"".join(value(terrain.get(k)) for k in TERRAIN)
+    assert 1 <= len(solves) <= 6
+    out += bytes([len(solves) - 1])
+    for control, slip, load in solves:
+        out += bytes([control]) + value(slip) + value(load)
+    return out
+
+
+SEEDS = {
+    # the paper's case along its branch, through the fold (0.3148) and past it
+    "paper_sweep": case(solves=[(SOLVE | DISTRIBUTION | FRESH, 0.0, None), (SOLVE, 0.1, None), (0, 0.2, None),
+                                (DISTRIBUTION, 0.3, None), (SOLVE, 0.31, None), (SOLVE, 0.4, None)]),
+    # straight to the fold region from the rest state (continuation), then a reset
+    "paper_fold": case(solves=[(FRESH, 0.3148, None), (RESET | SOLVE, 0.32, None), (RESET, 0.25, None)]),
+    # every alternative reading (index 1 of each enum), literal sum with 100 steps
+    "options_alt": case(enums=(1,) * 8, steps=100,
+                        solves=[(SOLVE | FRESH, 0.05, None), (DISTRIBUTION, 0.15, None), (0, 0.25, None)]),
+    # the third readings where there are three (MaxStress, None, Zero)
+    "options_third": case(enums=(2, 0, 0, 2, 0, 0, 2, 0),
+                          solves=[(DISTRIBUTION | FRESH, 0.1, None), (SOLVE, 0.2, None)]),
+    "options_moment_balance": case(enums=(0, 0, 0, 1, 1, 0, 1, 1), solves=[(FRESH, 0.1, None), (0, 0.3, None)]),
+    # load changes between solves: heavy, tiny, absurd
+    "loads": case(solves=[(USE_LOAD, 0.1, 1520.0), (USE_LOAD, 0.1, 3000.0), (USE_LOAD | SOLVE, 0.1, "1e7"),
+                          (USE_LOAD, 0.1, "1e-6"), (USE_LOAD | SOLVE, 0.1, 800.0), (USE_LOAD, 0.1, "1")]),
+    # invalid slips and loads: InvalidInput / invalid_argument
+    "invalid_calls": case(solves=[(SOLVE, "nan", None), (SOLVE, "1", None), (SOLVE, "-1", None),
+                                  (SOLVE, "1-", None), (USE_LOAD | SOLVE, 0.1, "inf"), (USE_LOAD | SOLVE, 0.1, "-0")]),
+    # invalid construction (the first invalid field is named)
+    "invalid_n1": case(terrain={"n1": "2+"}),
+    "invalid_load": case(wheel={"load": "nan"}),
+    "invalid_steps": case(steps=0),
+    # extreme but valid values
+    "huge_radius": case(wheel={"radius": "1e300"}, solves=[(SOLVE, 0.1, None)]),
+    "huge_stiffness": case(terrain={"kc1": "1e300", "kphi1": "1e300"}, solves=[(SOLVE, 0.1, None)]),
+    "soft_soil": case(terrain={"kc1": 1.0, "kphi1": 1.0}, solves=[(SOLVE, 0.1, None)]),
+    "tiny_speed": case(wheel={"peripheral_speed": "1e-300"}, solves=[(0, 0.0, None), (0, 0.5, None)]),
+    "exponents_max": case(terrain={"n1": "2", "n2": "2", "kappa": "3", "c1": "5", "c2": "5", "tan_phi": "5"},
+                          solves=[(FRESH, 0.1, None), (0, 0.5, None)]),
+    "cohesive": case(terrain={"ca": 5000.0, "lam": "0", "c0": "0"}, solves=[(DISTRIBUTION, 0.2, None)]),
+    # coarse numerics: 2 nodes, 1 iteration, loose tolerance
+    "coarse_numerics": case(nodes=2, iterations=1, tolerance=1e-3, solves=[(FRESH, 0.1, None), (0, 0.2, None)]),
+    "fine_numerics": case(nodes=256, tolerance=1e-15, solves=[(0, 0.1, None)]),
+    # out-of-range enum values (not validated by the engine)
+    "enum_out_of_range": case(enums=(0, 255, 255, 255, 255, 255, 0, 255), solves=[(0, 0.1, None)]),
+    "empty": b"",
+}
+
+
+def main():
+    out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).resolve().parent / "corpus"
+    out.mkdir(parents=True, exist_ok=True)
+    for name, data in SEEDS.items():
+        (out / f"{name}.bin").write_bytes(data)
+    print(f"{len(SEEDS)} seeds in {out}")
+
+
+if __name__ == "__main__":
+    main()

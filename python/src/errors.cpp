@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: MIT
+// NoEquilibriumError and SolverError, raised with their attributes set. std::invalid_argument becomes
+// ValueError (pybind11's own translation).
+#include <pybind11/gil_safe_call_once.h>
+
+#include "prelude.hpp"
+
+namespace terrawheel::python {
+
+namespace {
+PYBIND11_CONSTINIT py::gil_safe_call_once_and_store<py::object> no_equilibrium_type;
+PYBIND11_CONSTINIT py::gil_safe_call_once_and_store<py::object> solver_error_type;
+
+/// Raises an instance of `type` with message `what` and the given attributes.
+void raise(const py::object& type, const char* what, const py::dict& attributes) {
+  py::object error = type(what);
+  for (auto item : attributes) py::setattr(error, item.first, item.second);
+  py::set_error(type, error);
+}
+}  // namespace
+
+void register_errors(py::module_& m) {
+  const py::object nan = py::float_(NAN);
+  no_equilibrium_type.call_once_and_store_result([&] {
+    py::object type = py::exception<NoEquilibriumError>(m, "NoEquilibriumError", PyExc_RuntimeError);
+    type.attr("__doc__") = "No equilibrium exists at the requested slip.\n\n"
+                           "Attributes\n----------\n"
+                           "reason : str\n    'fold' (the branch ends: Td falls to -W) or 'sinks_past_radius'\n"
+                           "    (the wheel would sink to its axle).\n"
+                           "slip : float\n    The slip requested.\n"
+                           "last_solved_slip : float\n"
+                           "    Largest slip of the continuation that solved (NaN if none).\n";
+    type.attr("reason") = py::none();
+    type.attr("slip") = nan;
+    type.attr("last_solved_slip") = nan;
+    return type;
+  });
+  solver_error_type.call_once_and_store_result([&] {
+    py::object type = py::exception<SolverError>(m, "SolverError", PyExc_RuntimeError);
+    type.attr("__doc__") = "The nonlinear solver failed for a reason other than a missing equilibrium.\n\n"
+                           "Attributes\n----------\n"
+                           "flag : int\n    KINSOL's return flag (negative).\n"
+                           "message : str\n    What failed, with KINSOL's message.\n";
+    type.attr("flag") = 0;
+    type.attr("message") = "";
+    return type;
+  });
+
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const NoEquilibriumError& e) {
+      const char* reason = e.reason() == NoEquilibriumReason::Fold ? "fold" : "sinks_past_radius";
+      raise(no_equilibrium_type.get_stored(), e.what(),
+            py::dict(py::arg("reason") = reason, py::arg("slip") = e.slip(),
+                     py::arg("last_solved_slip") = e.last_solved_slip()));
+    } catch (const SolverError& e) {
+      raise(solver_error_type.get_stored(), e.what(),
+            py::dict(py::arg("flag") = e.flag(), py::arg("message") = e.what()));
+    }
+  });
+}
+
+}  // namespace terrawheel::python

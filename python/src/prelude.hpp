@@ -1,0 +1,190 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file prelude.hpp
+/// Shared by every binding file: the pybind11 headers, one register function per concept, and the generic
+/// binding of a plain record (Wheel, Terrain, ModelOptions, NumericalOptions) from one table of its fields.
+
+#include <pybind11/native_enum.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <string>
+#include <tuple>
+#include <utility>
+
+#include <terrawheel/terrawheel.hpp>
+
+namespace py = pybind11;
+
+namespace terrawheel::python {
+
+void register_errors(py::module_& m);
+void register_parameters(py::module_& m);
+void register_options(py::module_& m);
+void register_units(py::module_& m);
+void register_solver(py::module_& m);
+
+/// One member of a record: its name, pointer, SI and paper units ("" for options) and docstring.
+template <class T, class M>
+struct Field {
+  using type = M;
+  const char* name;
+  M T::*ptr;
+  const char* unit;
+  const char* paper_unit;
+  const char* doc;
+};
+
+template <class T, class M>
+constexpr Field<T, M> field(const char* name, M T::*ptr, const char* doc) {
+  return {name, ptr, "", "", doc};
+}
+
+template <class T, class M>
+constexpr Field<T, M> quantity(const char* name, M T::*ptr, const char* unit, const char* paper_unit,
+                               const char* doc) {
+  return {name, ptr, unit, paper_unit, doc};
+}
+
+/// Specialised per record type: `name`, `doc` (a summary; the Parameters section is generated), `fields` (a
+/// tuple of Field) and `required` (true: the keyword constructor has no defaults; false: each keyword defaults to
+/// the C++ default).
+template <class T>
+struct Record;
+
+namespace records {
+
+template <class T, class F>
+void for_each_field(F&& f) {
+  std::apply([&](const auto&... fields) { (f(fields), ...); }, Record<T>::fields);
+}
+
+template <class T>
+std::string repr(const T& value) {
+  std::string out = std::string(Record<T>::name) + "(";
+  bool first = true;
+  for_each_field<T>([&](const auto& fld) {
+    out += (first ? "" : ", ") + std::string(fld.name) + "=" + std::string(py::str(py::cast(value.*fld.ptr)));
+    first = false;
+  });
+  return out + ")";
+}
+
+template <class T>
+py::dict to_dict(const T& value) {
+  py::dict out;
+  for_each_field<T>([&](const auto& fld) { out[fld.name] = py::cast(value.*fld.ptr); });
+  return out;
+}
+
+template <class T>
+bool has_field(const std::string& name) {
+  bool found = false;
+  for_each_field<T>([&](const auto& fld) { found = found || name == fld.name; });
+  return found;
+}
+
+/// The record from a mapping of field names (missing fields take the C++ default unless required); validated.
+template <class T>
+T from_dict(const py::dict& d) {
+  for (auto item : d)
+    if (!py::isinstance<py::str>(item.first) || !has_field<T>(item.first.cast<std::string>()))
+      throw py::value_error(std::string(Record<T>::name) + ": unknown field " + std::string(py::repr(item.first)));
+  T value{};
+  for_each_field<T>([&](const auto& fld) {
+    if (!d.contains(fld.name)) {
+      if (Record<T>::required)
+        throw py::value_error(std::string(Record<T>::name) + ": missing field '" + fld.name + "'");
+      return;
+    }
+    try {
+      value.*fld.ptr = d[fld.name].template cast<typename std::decay_t<decltype(fld)>::type>();
+    } catch (const py::cast_error&) {
+      throw py::type_error(std::string(Record<T>::name) + ": invalid value " + std::string(py::repr(d[fld.name])) +
+                           " for field '" + fld.name + "'");
+    }
+  });
+  validate(value);
+  return value;
+}
+
+/// The class docstring: Record<T>::doc, then a numpydoc Parameters section from the field table (type, C++
+/// default, field doc) and the ValueError of validate().
+template <class T>
+std::string class_doc() {
+  std::string doc = std::string(Record<T>::doc) + "\n\nParameters\n----------\n";
+  const T defaults{};
+  for_each_field<T>([&](const auto& fld) {
+    const py::object value = py::cast(defaults.*fld.ptr);
+    doc += std::string(fld.name) + " : " + std::string(py::str(py::type::handle_of(value).attr("__name__")));
+    if (!Record<T>::required) doc += ", default " + std::string(py::str(value));
+    doc += "\n    " + std::string(fld.doc) + "\n";
+  });
+  return doc + "\nRaises\n------\nValueError\n    Naming the first invalid field, its value and its valid range.\n";
+}
+
+template <class T, std::size_t... I>
+void def_constructor(py::class_<T>& cls, std::index_sequence<I...>) {
+  using Fields = std::decay_t<decltype(Record<T>::fields)>;
+  auto make = [](typename std::tuple_element_t<I, Fields>::type... values) {
+    T value{};
+    ((value.*std::get<I>(Record<T>::fields).ptr = values), ...);
+    validate(value);
+    return value;
+  };
+  constexpr const Fields& fields = Record<T>::fields;
+  if constexpr (Record<T>::required) {
+    cls.def(py::init(make), py::kw_only(), py::arg(std::get<I>(fields).name)...);
+  } else {
+    const T defaults{};
+    cls.def(py::init(make), py::kw_only(),
+            (py::arg(std::get<I>(fields).name) = defaults.*std::get<I>(fields).ptr)...);
+  }
+}
+
+}  // namespace records
+
+/// Binds a record: a keyword constructor that validates, one read/write attribute per field, `__repr__`,
+/// `==`, `to_dict`/`from_dict`, pickling, `validate()`, and the class attributes `fields` (names), `units` and
+/// `paper_units` (name -> unit, for records of physical quantities).
+template <class T>
+py::class_<T> bind_record(py::module_& m) {
+  py::class_<T> cls(m, Record<T>::name, records::class_doc<T>().c_str());
+  records::def_constructor(cls, std::make_index_sequence<std::tuple_size_v<decltype(Record<T>::fields)>>{});
+  py::tuple names(std::tuple_size_v<decltype(Record<T>::fields)>);
+  py::dict units, paper_units;
+  std::size_t k = 0;
+  records::for_each_field<T>([&](const auto& fld) {
+    cls.def_readwrite(fld.name, fld.ptr, fld.doc);
+    names[k++] = fld.name;
+    if (*fld.unit) {
+      units[fld.name] = fld.unit;
+      paper_units[fld.name] = fld.paper_unit;
+    }
+  });
+  cls.attr("fields") = names;
+  if (py::len(units)) {
+    cls.attr("units") = units;
+    cls.attr("paper_units") = paper_units;
+  }
+  cls.def("__repr__", &records::repr<T>);
+  cls.def("__eq__", [](const T& a, const T& b) {
+    bool equal = true;
+    records::for_each_field<T>([&](const auto& fld) { equal = equal && a.*fld.ptr == b.*fld.ptr; });
+    return equal;
+  }, py::is_operator());
+  cls.def("to_dict", &records::to_dict<T>,
+          "The fields as a dict.\n\nReturns\n-------\ndict\n    Field name -> value, in the order of `fields`.");
+  cls.def_static("from_dict", &records::from_dict<T>, py::arg("mapping"),
+                 "Build from a mapping of field names to values (the inverse of `to_dict`).\n\n"
+                 "Parameters\n----------\nmapping : dict\n    Field name -> value; fields with a default may be "
+                 "omitted.\n\nRaises\n------\nValueError\n    For a missing or unknown field or an invalid value.\n"
+                 "TypeError\n    For a value of the wrong type.");
+  cls.def("validate", [](const T& value) { validate(value); },
+          "Check every field.\n\nRaises\n------\nValueError\n    Naming the first invalid field and its valid range.");
+  cls.def(py::pickle(&records::to_dict<T>, &records::from_dict<T>));
+  return cls;
+}
+
+}  // namespace terrawheel::python

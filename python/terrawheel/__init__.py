@@ -1,0 +1,74 @@
+# SPDX-License-Identifier: MIT
+"""terrawheel: tractive performance of a driven rigid wheel on soft ground, after T. Muro (1993).
+
+>>> import terrawheel as tw
+>>> wheel, terrain = tw.presets.muro1993()
+>>> solver = tw.Solver(wheel, terrain)
+>>> result = solver.solve(0.1)            # slip ratio 10 %
+>>> sweep = solver.sweep([0.0, 0.1, 0.2])  # a SweepResult of numpy arrays
+
+Every quantity is SI (N, m, s, Pa, rad); `terrawheel.units` converts the paper's units.
+"""
+
+from . import _core, presets, units
+from ._core import (
+    CompactionSpeed,
+    CorrectedEntry,
+    Domain,
+    EccentricityMoment,
+    ModelOptions,
+    NoEquilibriumError,
+    NumericalOptions,
+    PaperSpeed,
+    Result,
+    ResultantAngle,
+    RutPlate,
+    SlipSinkage,
+    SolverError,
+    Status,
+    SwitchPoint,
+    Terrain,
+    VelocityEffect,
+    Wheel,
+    result_fields,
+    status_text,
+)
+from .params import ParameterFileError, load_parameters, load_terrain, load_wheel, save_parameters
+from .solver import Solver
+from .sweep import Optimum, SweepResult
+
+__version__ = _core.__version__
+
+__all__ = [
+    "CompactionSpeed",
+    "CorrectedEntry",
+    "Domain",
+    "EccentricityMoment",
+    "ModelOptions",
+    "NoEquilibriumError",
+    "NumericalOptions",
+    "Optimum",
+    "PaperSpeed",
+    "ParameterFileError",
+    "Result",
+    "ResultantAngle",
+    "RutPlate",
+    "SlipSinkage",
+    "Solver",
+    "SolverError",
+    "Status",
+    "SweepResult",
+    "SwitchPoint",
+    "Terrain",
+    "VelocityEffect",
+    "Wheel",
+    "__version__",
+    "load_parameters",
+    "load_terrain",
+    "load_wheel",
+    "presets",
+    "result_fields",
+    "save_parameters",
+    "status_text",
+    "units",
+]

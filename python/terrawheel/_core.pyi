@@ -1,0 +1,246 @@
+# SPDX-License-Identifier: MIT
+"""Type stubs of the compiled core terrawheel._core."""
+
+import enum
+from typing import Any, Callable, ClassVar, Dict, Mapping, Optional, Tuple
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+units: Any  # submodule: the conversions of terrawheel.units
+presets: Any  # submodule: the paper's case of terrawheel.presets
+
+class NoEquilibriumError(RuntimeError):
+    reason: Optional[str]
+    slip: float
+    last_solved_slip: float
+
+class SolverError(RuntimeError):
+    flag: int
+    message: str
+
+class Wheel:
+    fields: ClassVar[Tuple[str, ...]]
+    units: ClassVar[Dict[str, str]]
+    paper_units: ClassVar[Dict[str, str]]
+    load: float
+    radius: float
+    width: float
+    peripheral_speed: float
+    def __init__(self, *, load: float, radius: float, width: float, peripheral_speed: float) -> None: ...
+    def to_dict(self) -> Dict[str, float]: ...
+    @staticmethod
+    def from_dict(mapping: Mapping[str, float]) -> Wheel: ...
+    def validate(self) -> None: ...
+
+class Terrain:
+    fields: ClassVar[Tuple[str, ...]]
+    units: ClassVar[Dict[str, str]]
+    paper_units: ClassVar[Dict[str, str]]
+    kc1: float
+    kphi1: float
+    n1: float
+    kc2: float
+    kphi2: float
+    n2: float
+    lam: float
+    kappa: float
+    v0: float
+    ca: float
+    tan_phi: float
+    a: float
+    c0: float
+    c1: float
+    c2: float
+    def __init__(
+        self,
+        *,
+        kc1: float,
+        kphi1: float,
+        n1: float,
+        kc2: float,
+        kphi2: float,
+        n2: float,
+        lam: float,
+        kappa: float,
+        v0: float,
+        ca: float,
+        tan_phi: float,
+        a: float,
+        c0: float,
+        c1: float,
+        c2: float,
+    ) -> None: ...
+    def to_dict(self) -> Dict[str, float]: ...
+    @staticmethod
+    def from_dict(mapping: Mapping[str, float]) -> Terrain: ...
+    def validate(self) -> None: ...
+
+class SwitchPoint(enum.Enum):
+    MAX_DEFORMATION = 0
+    BOTTOM_DEAD_CENTRE = 1
+    MAX_STRESS = 2
+
+class VelocityEffect(enum.Enum):
+    LOADING_ONLY = 0
+    LOADING_AND_UNLOADING = 1
+
+class SlipSinkage(enum.Enum):
+    INTEGRAL = 0
+    LITERAL_SUM = 1
+
+class CompactionSpeed(enum.Enum):
+    DEPTH_FROM_SURFACE = 0
+    LITERAL = 1
+    NONE = 2
+
+class RutPlate(enum.Enum):
+    CONTACT_LENGTH = 0
+    WHEEL_ADVANCE = 1
+
+class EccentricityMoment(enum.Enum):
+    VERTICAL_TRACTION = 0
+    LITERAL = 1
+
+class ResultantAngle(enum.Enum):
+    FROM_ECCENTRICITY = 0
+    MOMENT_BALANCE = 1
+    ZERO = 2
+
+class CorrectedEntry(enum.Enum):
+    WHEEL_DEPTH = 0
+    LITERAL = 1
+
+class ModelOptions:
+    fields: ClassVar[Tuple[str, ...]]
+    switch_point: SwitchPoint
+    velocity_effect: VelocityEffect
+    slip_sinkage: SlipSinkage
+    slip_sinkage_steps: int
+    compaction_speed: CompactionSpeed
+    rut_plate: RutPlate
+    eccentricity_moment: EccentricityMoment
+    resultant_angle: ResultantAngle
+    corrected_entry: CorrectedEntry
+    def __init__(
+        self,
+        *,
+        switch_point: SwitchPoint = ...,
+        velocity_effect: VelocityEffect = ...,
+        slip_sinkage: SlipSinkage = ...,
+        slip_sinkage_steps: int = 100,
+        compaction_speed: CompactionSpeed = ...,
+        rut_plate: RutPlate = ...,
+        eccentricity_moment: EccentricityMoment = ...,
+        resultant_angle: ResultantAngle = ...,
+        corrected_entry: CorrectedEntry = ...,
+    ) -> None: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    @staticmethod
+    def from_dict(mapping: Mapping[str, Any]) -> ModelOptions: ...
+    def validate(self) -> None: ...
+
+class NumericalOptions:
+    fields: ClassVar[Tuple[str, ...]]
+    quadrature_nodes: int
+    tolerance: float
+    max_iterations: int
+    def __init__(self, *, quadrature_nodes: int = ..., tolerance: float = ..., max_iterations: int = ...) -> None: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    @staticmethod
+    def from_dict(mapping: Mapping[str, Any]) -> NumericalOptions: ...
+    def validate(self) -> None: ...
+
+class PaperSpeed(enum.Enum):
+    PRINTED = 0
+    ENERGY_CONSISTENT = 1
+
+class Status(enum.IntEnum):
+    CONVERGED = 0
+    NO_EQUILIBRIUM = 1
+    SINKS_PAST_RADIUS = 2
+    SOLVER_FAILURE = 3
+    INVALID_INPUT = 4
+
+class Domain(enum.Enum):
+    INSIDE = 0
+    SINKS_PAST_RADIUS = 1
+    OUTSIDE = 2
+
+def status_text(status: Status) -> str: ...
+
+result_fields: Tuple[Tuple[str, str], ...]
+
+class Result:
+    status: Status
+    residual: Tuple[float, float, float]
+    iterations: int
+    evaluations: int
+    kinsol_flag: int
+    last_solved_slip: float
+    converged: bool
+    # one float per entry of result_fields
+    slip: float
+    load: float
+    theta_f: float
+    theta_r: float
+    theta_switch: float
+    theta_n: float
+    sigma_max: float
+    td: float
+    alpha: float
+    qd: float
+    driving_force: float
+    lcd: float
+    s0: float
+    u0: float
+    ss: float
+    s: float
+    ed0: float
+    ed: float
+    ld: float
+    theta_ed: float
+    e1: float
+    e2: float
+    e3: float
+    e4: float
+    energy_residual: float
+    efficiency: float
+    speed: float
+    contact_length: float
+    def to_dict(self) -> Dict[str, Any]: ...
+
+_Progress = Optional[Callable[[int, int], object]]
+
+class Solver:
+    def __init__(
+        self,
+        wheel: Wheel,
+        terrain: Terrain,
+        options: ModelOptions = ...,
+        numerics: NumericalOptions = ...,
+    ) -> None: ...
+    @property
+    def wheel(self) -> Wheel: ...
+    @property
+    def terrain(self) -> Terrain: ...
+    @property
+    def options(self) -> ModelOptions: ...
+    @property
+    def numerics(self) -> NumericalOptions: ...
+    def solve(self, slip: float, load: Optional[float] = None) -> Result: ...
+    def try_solve(self, slip: float, load: Optional[float] = None) -> Result: ...
+    def reset(self) -> None: ...
+    def distribution(self, result: Result, points: int = 101) -> Dict[str, npt.NDArray[np.float64]]: ...
+    def evaluate(
+        self, slip: float, theta_f: float, theta_r: float, td: float, load: Optional[float] = None
+    ) -> Dict[str, Any]: ...
+    def sweep(self, slips: npt.ArrayLike, threads: Optional[int] = None, progress: _Progress = None) -> Any: ...
+    def solve_batch(
+        self,
+        slips: npt.ArrayLike,
+        loads: npt.ArrayLike,
+        threads: Optional[int] = None,
+        progress: _Progress = None,
+    ) -> Any: ...

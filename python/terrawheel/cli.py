@@ -1,0 +1,334 @@
+# SPDX-License-Identifier: MIT
+"""The ``terrawheel`` command: sweeps over slip and single solves, for the paper's case or parameter files.
+
+Exit status: 0 when the command ran (a sweep with failed points included), 1 when a single solve finds no
+equilibrium, 2 for bad arguments or parameter files.
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+import numpy as np
+
+from . import __version__, presets, validation
+from ._core import NoEquilibriumError, SolverError, Status, result_fields, status_text
+from .params import ParameterFileError, load_terrain, load_wheel
+from .solver import Solver
+from .units import paper_display
+
+UNITS = dict(result_fields)
+#: Columns of the printed sweep table (CSV and JSON carry every field of `result_fields`).
+TABLE_COLUMNS = ("slip", "theta_f", "theta_r", "td", "driving_force", "lcd", "qd", "s", "ss", "ed", "e4",
+                 "efficiency")
+
+
+class UsageError(Exception):
+    """A bad argument or parameter file: reported in one line, exit status 2."""
+
+
+def _positive_int(text):
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}")
+    return value
+
+
+def build_parser():
+    """The argument parser of the ``terrawheel`` command.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+    """
+    parser = argparse.ArgumentParser(
+        prog="terrawheel",
+        description="Tractive performance of a driven rigid wheel on soft ground (Muro 1993).",
+    )
+    parser.add_argument("--version", action="version", version=f"terrawheel {__version__}")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+
+    common = argparse.ArgumentParser(add_help=False)
+    case = common.add_argument_group("wheel and terrain (default: the paper's case, Table 1)")
+    case.add_argument("--wheel", metavar="FILE", help="TOML parameter file with a [wheel] table")
+    case.add_argument("--terrain", metavar="FILE", help="TOML parameter file with a [terrain] table")
+    case.add_argument("--load", type=float, metavar="N", help="axle load W [N]")
+    case.add_argument("--radius", type=float, metavar="M", help="wheel radius R [m]")
+    case.add_argument("--width", type=float, metavar="M", help="wheel width B [m]")
+    case.add_argument("--speed", type=float, metavar="M/S", help="peripheral speed R*omega [m/s]")
+    output = common.add_argument_group("output")
+    output.add_argument("--paper-units", action="store_true",
+                        help="kN, cm, kPa, kN cm/s, degrees and %% as in the paper (default: SI)")
+    output.add_argument("--csv", metavar="FILE", help="also write CSV to FILE ('-': to stdout, instead of the table)")
+    output.add_argument("--json", metavar="FILE", help="also write JSON to FILE ('-': to stdout, instead of the table)")
+
+    sweep = commands.add_parser("sweep", parents=[common], help="sweep over slip (default 0 to 60 %% in 1 %% steps)",
+                                description="Solve the wheel at every slip of a range and print a table.")
+    grid = sweep.add_argument_group("slip range (fractions)")
+    grid.add_argument("--slip-min", type=float, default=0.0, metavar="I", help="first slip (default 0)")
+    grid.add_argument("--slip-max", type=float, default=0.6, metavar="I", help="last slip (default 0.6)")
+    grid.add_argument("--slip-step", type=float, default=0.01, metavar="I", help="slip step (default 0.01)")
+    sweep.add_argument("--threads", type=_positive_int, metavar="N", help="worker threads (default: all cores)")
+
+    solve = commands.add_parser("solve", parents=[common], help="solve one slip",
+                                description="Solve the wheel at one slip and print its state.")
+    solve.add_argument("--slip", type=float, required=True, metavar="I", help="slip ratio i_d in [0, 1)")
+
+    validation.add_arguments(commands.add_parser(
+        "validate", help="compare with the numbers the paper reports; write figures 10-17 and tables",
+        description="Solve the paper's case and compare it with every number the paper reports (docs/validation.md)."))
+    return parser
+
+
+def _problem(args):
+    """The wheel and terrain of the arguments: files, then the SI overrides, then validation."""
+    wheel, terrain = presets.muro1993()
+    if args.wheel:
+        wheel = load_wheel(args.wheel)
+    if args.terrain:
+        terrain = load_terrain(args.terrain)
+    for option, name in (("load", "load"), ("radius", "radius"), ("width", "width"), ("speed", "peripheral_speed")):
+        value = getattr(args, option)
+        if value is not None:
+            setattr(wheel, name, value)
+    try:
+        wheel.validate()
+    except ValueError as error:
+        raise UsageError(str(error)) from None
+    return wheel, terrain
+
+
+def _slips(args):
+    """The slip grid from --slip-min/--slip-max/--slip-step, both ends included."""
+    lo, hi, step = args.slip_min, args.slip_max, args.slip_step
+    if not all(math.isfinite(v) for v in (lo, hi, step)):
+        raise UsageError("--slip-min, --slip-max and --slip-step must be finite")
+    if not step > 0:
+        raise UsageError(f"--slip-step must be > 0, got {step:g}")
+    if hi < lo:
+        raise UsageError(f"--slip-max ({hi:g}) is below --slip-min ({lo:g})")
+    count = int(math.floor((hi - lo) / step + 1e-9)) + 1
+    if count > 10_000_000:
+        raise UsageError(f"{count} slips is too many; use a larger --slip-step")
+    return np.round(lo + step * np.arange(count), 12)
+
+
+def _units(paper):
+    """name -> (unit, factor from SI) for every result field."""
+    return {name: paper_display(unit) if paper else (unit, 1.0) for name, unit in result_fields}
+
+
+def _records(points, paper):
+    """One dict per point of a list of `Result.to_dict()`-like dicts: 'status' as text and every result field,
+    in the chosen units (NaN where the point failed)."""
+    units = _units(paper)
+    return [
+        {
+            "status": status_text(Status(int(point["status"]))),
+            **{name: float(point[name]) * units[name][1] for name in UNITS},
+        }
+        for point in points
+    ]
+
+
+def _sweep_points(sweep):
+    """The points of a SweepResult as dicts of SI values."""
+    arrays = sweep.to_dict()
+    names = (*UNITS, "status")
+    return [{name: arrays[name][k] for name in names} for k in range(len(sweep))]
+
+
+def _open(target):
+    """A text stream for FILE and whether to close it; stdout for '-'."""
+    if target == "-":
+        return sys.stdout, False
+    try:
+        return open(target, "w", encoding="utf-8", newline=""), True
+    except OSError as error:
+        raise UsageError(f"cannot write {target}: {error.strerror}") from None
+
+
+def _write_csv(target, records, paper):
+    """CSV: a header 'name [unit]' per field and 'status', then one row per point (empty where it failed)."""
+    units = _units(paper)
+    stream, close = _open(target)
+    try:
+        writer = csv.writer(stream)
+        writer.writerow([f"{name} [{units[name][0]}]" for name in UNITS] + ["status"])
+        for record in records:
+            writer.writerow(["" if math.isnan(record[name]) else repr(record[name]) for name in UNITS]
+                            + [record["status"]])
+    finally:
+        if close:
+            stream.close()
+
+
+def _write_json(target, records, paper, optimum=None, td_max=None):
+    """JSON: the unit system, each field's unit, the points (null where failed), the optimum and Td_max."""
+    units = _units(paper)
+
+    def number(x):
+        return None if math.isnan(x) else x
+
+    def maximum(opt):
+        if opt is None:
+            return None
+        return {"slip": opt.slip * units["slip"][1], "td": opt.td * units["td"][1], "e4": opt.e4 * units["e4"][1]}
+
+    document = {
+        "units": "paper" if paper else "si",
+        "fields": {name: units[name][0] for name in UNITS},
+        "points": [{"status": r["status"], **{name: number(r[name]) for name in UNITS}} for r in records],
+        "optimum": maximum(optimum),
+        "td_max": maximum(td_max),
+    }
+    stream, close = _open(target)
+    try:
+        json.dump(document, stream, indent=1, allow_nan=False)
+        stream.write("\n")
+    finally:
+        if close:
+            stream.close()
+
+
+def _format(x):
+    return f"{x:.5g}"
+
+
+def _write_outputs(args, records, optimum=None, td_max=None):
+    """--csv and --json; False if one of them took stdout."""
+    if args.csv:
+        _write_csv(args.csv, records, args.paper_units)
+    if args.json:
+        _write_json(args.json, records, args.paper_units, optimum, td_max)
+    return "-" not in (args.csv, args.json)
+
+
+def _print_table(records, paper):
+    """The points as an aligned table; a failed point shows its status instead of numbers."""
+    units = _units(paper)
+    cells = [[_format(record[name]) for name in TABLE_COLUMNS] for record in records]
+    widths = [max(len(name), len(units[name][0]) + 2, *(len(row[j]) for row in cells))
+              for j, name in enumerate(TABLE_COLUMNS)]
+    print("  ".join(name.rjust(w) for name, w in zip(TABLE_COLUMNS, widths)))
+    print("  ".join(f"[{units[name][0]}]".rjust(w) for name, w in zip(TABLE_COLUMNS, widths)))
+    for record, row in zip(records, cells):
+        if record["status"] == status_text(Status.CONVERGED):
+            print("  ".join(cell.rjust(w) for cell, w in zip(row, widths)))
+        else:
+            print(f"{row[0].rjust(widths[0])}  {record['status']}")
+
+
+def _print_summary(sweep, paper):
+    """The optimum slip, Td_max and the count of converged and failed points."""
+    units = _units(paper)
+
+    def show(name, value):
+        unit = units[name][0]
+        return _format(value * units[name][1]) + ("" if unit == "-" else f" {unit}")
+
+    print()
+    if sweep.optimum is not None:
+        o = sweep.optimum
+        print(f"optimum slip (max E4): {show('slip', o.slip)}   Td_opt = {show('td', o.td)}   "
+              f"E4max = {show('e4', o.e4)}")
+    if sweep.td_max is not None:
+        print(f"Td_max = {show('td', sweep.td_max.td)} at slip {show('slip', sweep.td_max.slip)}")
+    failed = {}
+    for text, ok in zip(sweep.status_text, sweep.converged):
+        if not ok:
+            failed[text] = failed.get(text, 0) + 1
+    line = f"{int(np.count_nonzero(sweep.converged))} of {len(sweep)} points converged"
+    print(line + "".join(f"; {count} {text}" for text, count in failed.items()))
+    ends = np.unique(sweep.last_solved_slip[~np.isnan(sweep.last_solved_slip)])
+    if ends.size:
+        print("the equilibrium branch ends at slip " + ", ".join(show("slip", end) for end in ends))
+
+
+class _ProgressBar:
+    """A one-line progress bar on a terminal stream, erased when done."""
+
+    def __init__(self, stream, width=40):
+        self.stream, self.width = stream, width
+
+    def __call__(self, done, total):
+        filled = self.width * done // max(total, 1)
+        self.stream.write(f"\r[{'#' * filled}{'.' * (self.width - filled)}] {done}/{total}")
+        if done >= total:
+            self.stream.write("\r" + " " * (self.width + 32) + "\r")
+        self.stream.flush()
+
+
+def _run_sweep(args):
+    wheel, terrain = _problem(args)
+    slips = _slips(args)
+    progress = _ProgressBar(sys.stderr) if sys.stderr.isatty() else None
+    sweep = Solver(wheel, terrain).sweep(slips, threads=args.threads, progress=progress)
+    records = _records(_sweep_points(sweep), args.paper_units)
+    if _write_outputs(args, records, sweep.optimum, sweep.td_max):
+        _print_table(records, args.paper_units)
+        _print_summary(sweep, args.paper_units)
+    return 0
+
+
+def _run_solve(args):
+    wheel, terrain = _problem(args)
+    try:
+        result = Solver(wheel, terrain).solve(args.slip)
+    except ValueError as error:
+        raise UsageError(str(error)) from None
+    except (NoEquilibriumError, SolverError) as error:
+        print(f"terrawheel solve: {error}", file=sys.stderr)
+        return 1
+    records = _records([result.to_dict()], args.paper_units)
+    if _write_outputs(args, records):
+        units = _units(args.paper_units)
+        width = max(len(name) for name in UNITS)
+        print(f"{'status'.ljust(width)}  {records[0]['status']}")
+        for name in UNITS:
+            print(f"{name.ljust(width)}  {_format(records[0][name]):>12}  {units[name][0]}")
+    return 0
+
+
+def main(argv=None):
+    """Run the ``terrawheel`` command.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments after the program name; ``sys.argv[1:]`` if omitted.
+
+    Returns
+    -------
+    int
+        The exit status: 0 when the command ran, 1 when a single solve found no equilibrium, 2 for bad
+        arguments or parameter files.
+    """
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exit_:  # argparse has printed its message (or --help / --version)
+        return int(exit_.code or 0)
+    if args.command == "validate":
+        return validation.main(args)
+    try:
+        return _run_sweep(args) if args.command == "sweep" else _run_solve(args)
+    except (UsageError, ParameterFileError) as error:
+        print(f"terrawheel {args.command}: error: {error}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:  # e.g. piped into head: stop quietly
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 1
+    except KeyboardInterrupt:
+        print(file=sys.stderr)
+        return 130
+
+
+__all__ = ["build_parser", "main"]

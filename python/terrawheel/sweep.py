@@ -1,0 +1,146 @@
+# SPDX-License-Identifier: MIT
+"""Results of a sweep over slip (or of a batch of slip/load pairs) as numpy arrays."""
+
+from typing import NamedTuple, Optional
+
+import numpy as np
+
+from ._core import Status, result_fields, status_text
+
+#: Names of the scalar outputs, one array each (from the C++ ``terrawheel::result_fields``).
+FIELDS = tuple(name for name, _ in result_fields)
+#: SI unit of each field.
+UNITS = dict(result_fields)
+#: Per-point diagnostics besides the fields.
+DIAGNOSTICS = ("status", "iterations", "evaluations", "kinsol_flag", "last_solved_slip", "residual")
+#: Column names of the three equilibrium residuals (vertical force /W, exit condition /R, Td consistency /W).
+RESIDUAL_COLUMNS = ("residual_vertical", "residual_exit", "residual_td")
+
+
+class Optimum(NamedTuple):
+    """A maximum along slip, refined between the grid points around the best one.
+
+    Attributes
+    ----------
+    slip : float
+        Slip ratio i_d at the maximum.
+    td : float
+        Effective driving force Td there [N].
+    e4 : float
+        Effective drawbar pull energy per second E4 there [W].
+    """
+
+    slip: float
+    td: float
+    e4: float
+
+
+class SweepResult:
+    """The points of a sweep or batch, in the order of the slips given.
+
+    Attributes
+    ----------
+    <field> : numpy.ndarray
+        One float array per name of `FIELDS` (SI units, see `UNITS`); NaN where the point failed.
+    status : numpy.ndarray
+        `Status` codes (int).
+    iterations, evaluations, kinsol_flag : numpy.ndarray
+        Solver counters per point (int).
+    last_solved_slip : numpy.ndarray
+        For ``NO_EQUILIBRIUM`` points, the largest slip of the continuation that solved.
+    residual : numpy.ndarray
+        The three equilibrium residuals per point, shape (n, 3).
+    optimum : Optimum or None
+        The argmax of E4 (the paper's optimum slip; Td_opt = ``optimum.td``); None for a batch or when no point
+        converged.
+    td_max : Optimum or None
+        The argmax of Td; None for a batch or when no point converged.
+    """
+
+    def __init__(self, arrays):
+        """Wrap the arrays returned by the compiled ``Solver.sweep`` or ``Solver.solve_batch``.
+
+        Parameters
+        ----------
+        arrays : dict
+            One array per name of `FIELDS` and `DIAGNOSTICS`, and optionally 'optimum' and 'td_max'
+            ((slip, td, e4) tuples or None).
+        """
+        arrays = dict(arrays)
+        optimum, td_max = arrays.pop("optimum", None), arrays.pop("td_max", None)
+        self.optimum: Optional[Optimum] = None if optimum is None else Optimum(*optimum)
+        self.td_max: Optional[Optimum] = None if td_max is None else Optimum(*td_max)
+        self._arrays = {name: arrays[name] for name in FIELDS + DIAGNOSTICS}
+        self.__dict__.update(self._arrays)
+
+    def __len__(self):
+        return len(self.status)
+
+    @property
+    def converged(self):
+        """numpy.ndarray of bool: True where the point converged."""
+        return self.status == Status.CONVERGED
+
+    @property
+    def status_text(self):
+        """list of str: a short description of each point's status (e.g. 'no equilibrium')."""
+        return [status_text(Status(int(code))) for code in self.status]
+
+    def to_dict(self):
+        """The arrays by name.
+
+        Returns
+        -------
+        dict of numpy.ndarray
+            Every name of `FIELDS` and `DIAGNOSTICS` ('residual' has shape (n, 3)).
+        """
+        return dict(self._arrays)
+
+    def _columns(self):
+        """Flat columns: the fields, the diagnostics, and the residual split into `RESIDUAL_COLUMNS`."""
+        columns = {name: values for name, values in self._arrays.items() if name != "residual"}
+        columns.update(zip(RESIDUAL_COLUMNS, self.residual.T))
+        return columns
+
+    def to_records(self):
+        """The points as a numpy structured array.
+
+        Returns
+        -------
+        numpy.ndarray
+            One record per point, with the columns of `to_dataframe`.
+        """
+        columns = self._columns()
+        dtype = [(name, values.dtype) for name, values in columns.items()]
+        out = np.empty(len(self), dtype=dtype)
+        for name, values in columns.items():
+            out[name] = values
+        return out
+
+    def to_dataframe(self):
+        """The points as a pandas DataFrame (pandas is imported only here).
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per point; columns: `FIELDS`, the diagnostics, and the residual as `RESIDUAL_COLUMNS`.
+
+        Raises
+        ------
+        ImportError
+            If pandas is not installed.
+        """
+        try:
+            import pandas as pd
+        except ImportError as error:
+            raise ImportError(
+                "SweepResult.to_dataframe needs pandas: pip install pandas (or terrawheel[pandas])"
+            ) from error
+        return pd.DataFrame(self._columns())
+
+    def __repr__(self):
+        opt = "" if self.optimum is None else f", optimum slip={self.optimum.slip:.4g}"
+        return f"SweepResult({len(self)} points, {int(np.count_nonzero(self.converged))} converged{opt})"
+
+
+__all__ = ["DIAGNOSTICS", "FIELDS", "Optimum", "RESIDUAL_COLUMNS", "SweepResult", "UNITS"]

@@ -1,0 +1,467 @@
+# SPDX-License-Identifier: MIT
+"""The Python API: results, errors, input validation, sweeps, distributions, conversions to other containers."""
+
+import copy
+import math
+import pickle
+import sys
+
+import numpy as np
+import pytest
+
+import terrawheel as tw
+from terrawheel.sweep import DIAGNOSTICS, FIELDS, RESIDUAL_COLUMNS
+
+from conftest import PAPER_SLIPS
+
+BAD_NUMBERS = [math.nan, math.inf, -math.inf, -1.0]
+trapezoid = getattr(np, "trapezoid", None) or np.trapz  # numpy < 2 has only trapz
+#: Terrain fields that may be zero (moduli, lambda, adhesion, c0); every other field must be > 0.
+ZERO_ALLOWED = {"kc1", "kphi1", "kc2", "kphi2", "lam", "ca", "c0"}
+#: The end of the equilibrium branch of the paper's case with the default options, where Td reaches -W
+#: (docs/model.md, "Existence of an equilibrium"), a slip before it and one past it.
+BRANCH_END = 0.3524
+BEFORE_BRANCH_END = 0.34
+PAST_BRANCH_END = 0.37
+
+
+def nan_equal(a, b):
+    """Equal values, NaN equal to NaN, for scalars and arrays."""
+    return np.array_equal(np.asarray(a), np.asarray(b), equal_nan=True)
+
+
+# --- Result
+
+
+def test_result_fields_are_finite_at_10_percent(solver):
+    r = solver.solve(0.1)
+    assert r.converged and r.status == tw.Status.CONVERGED
+    assert tw.status_text(r.status) == "converged"
+    assert [name for name, _ in tw.result_fields] == list(FIELDS)
+    for name in FIELDS:
+        assert math.isfinite(getattr(r, name)), name
+    assert r.slip == 0.1 and r.load == solver.wheel.load
+    assert max(abs(x) for x in r.residual) < 1e-9
+    assert r.iterations > 0 and r.evaluations > 0 and r.kinsol_flag >= 0
+    assert 0.0 < r.td < r.driving_force  # a driving wheel at 10 % slip pulls
+
+
+def test_result_is_read_only(solver):
+    r = solver.solve(0.1)
+    with pytest.raises(AttributeError):
+        r.td = 0.0
+
+
+def test_result_to_dict_repr_and_pickle(solver):
+    r = solver.solve(0.1)
+    d = r.to_dict()
+    assert set(d) == set(FIELDS) | set(DIAGNOSTICS)
+    assert d["status"] is tw.Status.CONVERGED and d["td"] == r.td and d["residual"] == r.residual
+    assert repr(r).startswith("Result(status=CONVERGED, slip=0.1, ")
+    for other in (pickle.loads(pickle.dumps(r)), copy.deepcopy(r)):
+        assert other.status == r.status
+        assert all(nan_equal(getattr(other, key), getattr(r, key)) for key in d)
+
+
+# --- errors
+
+
+def test_solve_raises_past_the_branch_end(solver):
+    assert solver.solve(BEFORE_BRANCH_END).converged
+    with pytest.raises(tw.NoEquilibriumError) as info:
+        solver.solve(PAST_BRANCH_END)
+    error = info.value
+    assert isinstance(error, RuntimeError)
+    assert error.reason == "fold"
+    assert error.slip == PAST_BRANCH_END
+    assert error.last_solved_slip == pytest.approx(BRANCH_END, abs=2e-3)
+    assert f"no equilibrium at slip {PAST_BRANCH_END}" in str(error)
+
+
+def test_try_solve_reports_the_branch_end(solver):
+    r = solver.try_solve(PAST_BRANCH_END)
+    assert r.status == tw.Status.NO_EQUILIBRIUM and not r.converged
+    assert r.last_solved_slip == pytest.approx(BRANCH_END, abs=2e-3)
+    assert math.isnan(r.td) and math.isnan(r.theta_f)
+    assert "NO_EQUILIBRIUM" in repr(r)
+
+
+def test_sinks_past_radius(solver):
+    with pytest.raises(tw.NoEquilibriumError) as info:
+        solver.solve(0.1, load=1e5)
+    assert info.value.reason == "sinks_past_radius"
+    assert solver.try_solve(0.1, load=1e5).status == tw.Status.SINKS_PAST_RADIUS
+
+
+def test_solver_error_has_flag_and_message(paper):
+    solver = tw.Solver(*paper, numerics=tw.NumericalOptions(max_iterations=1))
+    with pytest.raises(tw.SolverError) as info:
+        solver.solve(0.1)
+    assert isinstance(info.value, RuntimeError)
+    assert info.value.flag < 0
+    assert "KINSOL" in info.value.message and info.value.message == str(info.value)
+
+
+def test_bad_slip_and_load_raise_value_error(solver):
+    for slip in (-0.1, 1.0, 1.5, math.nan, math.inf):
+        with pytest.raises(ValueError, match=r"^slip = .* is invalid: must be in \[0, 1\)"):
+            solver.solve(slip)
+        assert solver.try_solve(slip).status == tw.Status.INVALID_INPUT
+    for load in (0.0, -1.0, math.nan, math.inf):
+        with pytest.raises(ValueError, match="^load = "):
+            solver.solve(0.1, load=load)
+
+
+# --- parameters
+
+
+@pytest.mark.parametrize("field", tw.Wheel.fields)
+@pytest.mark.parametrize("bad", BAD_NUMBERS + [0.0])
+def test_bad_wheel_field_raises_naming_it(paper, field, bad):
+    wheel, terrain = paper
+    values = wheel.to_dict()
+    values[field] = bad
+    with pytest.raises(ValueError, match=rf"^wheel\.{field} = .* is invalid: must be finite and > 0"):
+        tw.Wheel(**values)
+    setattr(wheel, field, bad)  # attributes are not checked until used
+    with pytest.raises(ValueError, match=rf"^wheel\.{field} = "):
+        tw.Solver(wheel, terrain)
+
+
+@pytest.mark.parametrize("field", tw.Terrain.fields)
+@pytest.mark.parametrize("bad", BAD_NUMBERS + [0.0])
+def test_bad_terrain_field_raises_naming_it(paper, field, bad):
+    wheel, terrain = paper
+    values = terrain.to_dict()
+    values[field] = bad
+    if bad == 0.0 and field in ZERO_ALLOWED:
+        assert tw.Terrain(**values).to_dict()[field] == 0.0
+        return
+    with pytest.raises(ValueError, match=rf"^terrain\.{field} = .* is invalid: must be "):
+        tw.Terrain(**values)
+    setattr(terrain, field, bad)
+    with pytest.raises(ValueError, match=rf"^terrain\.{field} = "):
+        tw.Solver(wheel, terrain)
+
+
+def test_terrain_must_resist_loading_and_unloading(paper):
+    values = paper[1].to_dict()
+    with pytest.raises(ValueError, match=r"terrain\.kc1 \+ terrain\.kphi1"):
+        tw.Terrain(**{**values, "kc1": 0.0, "kphi1": 0.0})
+    with pytest.raises(ValueError, match=r"terrain\.kc2 \+ terrain\.kphi2"):
+        tw.Terrain(**{**values, "kc2": 0.0, "kphi2": 0.0})
+
+
+def test_constructors_need_every_field_by_keyword(paper):
+    wheel, _ = paper
+    with pytest.raises(TypeError):
+        tw.Wheel(load=1.0, radius=1.0, width=1.0)
+    with pytest.raises(TypeError):
+        tw.Wheel(1.0, 1.0, 1.0, 1.0)
+    with pytest.raises(TypeError):
+        tw.Wheel(**wheel.to_dict(), diameter=1.0)
+
+
+@pytest.mark.parametrize(
+    "record",
+    [
+        tw.presets.muro1993()[0],
+        tw.presets.muro1993()[1],
+        tw.ModelOptions(switch_point=tw.SwitchPoint.MAX_STRESS, slip_sinkage_steps=7),
+        tw.NumericalOptions(quadrature_nodes=40, tolerance=1e-10),
+    ],
+    ids=lambda r: type(r).__name__,
+)
+def test_records_round_trip(record):
+    cls = type(record)
+    assert pickle.loads(pickle.dumps(record)) == record
+    assert copy.deepcopy(record) == record
+    assert cls.from_dict(record.to_dict()) == record
+    assert eval(repr(record), vars(tw)) == record
+    assert repr(record).startswith(cls.__name__ + "(")
+    assert list(record.to_dict()) == list(cls.fields)
+    with pytest.raises(TypeError):
+        hash(record)  # mutable: not hashable
+
+
+def test_records_compare_by_value(paper):
+    wheel, terrain = paper
+    other = tw.Wheel(**wheel.to_dict())
+    assert other == wheel and other is not wheel
+    other.load += 1.0
+    assert other != wheel
+    assert wheel != terrain
+    assert tw.ModelOptions() == tw.ModelOptions()
+    other = next(plate for plate in tw.RutPlate if plate != tw.ModelOptions().rut_plate)
+    assert tw.ModelOptions(rut_plate=other) != tw.ModelOptions()
+
+
+def test_from_dict_rejects_missing_and_unknown_fields(paper):
+    values = paper[0].to_dict()
+    with pytest.raises(ValueError, match="missing field 'width'"):
+        tw.Wheel.from_dict({k: v for k, v in values.items() if k != "width"})
+    with pytest.raises(ValueError, match="unknown field 'diameter'"):
+        tw.Wheel.from_dict({**values, "diameter": 1.0})
+    with pytest.raises(ValueError, match=r"wheel\.radius"):
+        tw.Wheel.from_dict({**values, "radius": -1.0})
+    assert tw.ModelOptions.from_dict({}) == tw.ModelOptions()  # options have defaults
+
+
+def test_option_validation():
+    with pytest.raises(ValueError, match="options.slip_sinkage_steps"):
+        tw.ModelOptions(slip_sinkage_steps=0)
+    with pytest.raises(ValueError, match="numerics.quadrature_nodes"):
+        tw.NumericalOptions(quadrature_nodes=1)
+    with pytest.raises(ValueError, match="numerics.tolerance"):
+        tw.NumericalOptions(tolerance=math.nan)
+    with pytest.raises(TypeError):
+        tw.ModelOptions(switch_point=0)
+
+
+OPTION_VARIANTS = [
+    (field, member)
+    for field, enum in [
+        ("switch_point", tw.SwitchPoint),
+        ("velocity_effect", tw.VelocityEffect),
+        ("slip_sinkage", tw.SlipSinkage),
+        ("compaction_speed", tw.CompactionSpeed),
+        ("rut_plate", tw.RutPlate),
+        ("eccentricity_moment", tw.EccentricityMoment),
+        ("resultant_angle", tw.ResultantAngle),
+        ("corrected_entry", tw.CorrectedEntry),
+    ]
+    for member in enum
+]
+
+
+@pytest.mark.parametrize("field,member", OPTION_VARIANTS, ids=lambda v: getattr(v, "name", v))
+def test_every_option_solves_at_10_percent(paper, field, member):
+    options = tw.ModelOptions(**{field: member})
+    assert getattr(options, field) is member
+    solver = tw.Solver(*paper, options=options)
+    assert solver.options == options
+    r = solver.solve(0.1)
+    assert r.converged and all(math.isfinite(getattr(r, name)) for name in FIELDS if name != "ld")
+
+
+# --- Solver
+
+
+def test_solver_properties_are_copies(paper):
+    wheel, terrain = paper
+    solver = tw.Solver(wheel, terrain, tw.ModelOptions(), tw.NumericalOptions())
+    assert solver.wheel == wheel and solver.terrain == terrain
+    assert solver.options == tw.ModelOptions() and solver.numerics == tw.NumericalOptions()
+    copy_ = solver.wheel
+    copy_.load = 1.0
+    assert solver.wheel.load == wheel.load
+    assert repr(solver).startswith("Solver(wheel=Wheel(load=1520.0")
+
+
+def test_load_defaults_to_the_wheel(solver):
+    heavy = solver.solve(0.1, load=2000.0)
+    assert heavy.load == 2000.0
+    default = solver.solve(0.1)
+    assert default.load == solver.wheel.load == 1520.0
+    assert heavy.s > default.s  # a heavier wheel sinks deeper
+
+
+def test_reset_and_continuation_agree(solver):
+    warm = [solver.solve(s).td for s in (0.05, 0.1, 0.2)]
+    solver.reset()
+    cold = solver.solve(0.2).td
+    assert cold == pytest.approx(warm[-1], rel=1e-9)
+
+
+def test_evaluate_at_an_equilibrium(solver):
+    r = solver.solve(0.1)
+    f = solver.evaluate(0.1, r.theta_f, r.theta_r, r.td)
+    assert f["domain"] is tw.Domain.INSIDE
+    assert max(abs(x) for x in f["residual"]) < 1e-9
+    assert f["load"] == pytest.approx(r.load, rel=1e-9)
+    assert f["torque"] == pytest.approx(r.qd, rel=1e-12)
+    assert f["compaction"] == pytest.approx(r.lcd, rel=1e-12)
+    assert f["sinkage"] == pytest.approx(r.s, rel=1e-12)
+    assert f["td_model"] == pytest.approx(r.td, rel=1e-9)
+    outside = solver.evaluate(0.1, 2.0, r.theta_r, r.td)
+    assert outside["domain"] is not tw.Domain.INSIDE
+
+
+# --- distribution
+
+
+def test_distribution_shapes(solver):
+    r = solver.solve(0.1)
+    d = solver.distribution(r)
+    assert set(d) == {"theta", "sigma", "tau", "p", "q", "delta", "d", "jd", "vp"}
+    for values in d.values():
+        assert isinstance(values, np.ndarray) and values.shape == (101,) and values.dtype == np.float64
+    assert d["theta"][0] == -r.theta_r and d["theta"][-1] == r.theta_f
+    assert np.all(np.diff(d["theta"]) > 0)
+    assert np.max(d["sigma"]) <= r.sigma_max * (1 + 1e-12)
+    assert solver.distribution(r, points=7)["tau"].shape == (7,)
+
+
+@pytest.mark.parametrize("slip", [0.0, 0.1, 0.3])
+def test_distribution_reproduces_the_vertical_balance(solver, slip):
+    r = solver.solve(slip)
+    d = solver.distribution(r, points=20001)
+    wheel = solver.wheel
+    vertical = d["sigma"] * np.cos(d["theta"]) + d["tau"] * np.sin(d["theta"])  # eq. 21
+    load = wheel.width * wheel.radius * trapezoid(vertical, d["theta"])
+    torque = wheel.width * wheel.radius**2 * trapezoid(d["tau"], d["theta"])  # eq. 22
+    assert load == pytest.approx(r.load, rel=1e-6)
+    assert torque == pytest.approx(r.qd, rel=1e-6)
+
+
+def test_distribution_rejects_failed_results_and_bad_points(solver):
+    with pytest.raises(ValueError, match="did not converge"):
+        solver.distribution(solver.try_solve(PAST_BRANCH_END))
+    with pytest.raises(ValueError, match="points"):
+        solver.distribution(solver.solve(0.1), points=1)
+
+
+# --- sweeps and batches
+
+
+def test_sweep_of_the_paper_case(paper_sweep):
+    sweep = paper_sweep
+    assert isinstance(sweep, tw.SweepResult) and len(sweep) == 61
+    for name in FIELDS:
+        values = getattr(sweep, name)
+        assert values.shape == (61,) and values.dtype == np.float64
+    assert np.array_equal(sweep.slip, PAPER_SLIPS)
+    assert sweep.residual.shape == (61, 3)
+    assert sweep.converged[sweep.slip < BRANCH_END].all()
+    assert (sweep.status[sweep.slip > BRANCH_END] == tw.Status.NO_EQUILIBRIUM).all()
+    assert np.isnan(sweep.td[~sweep.converged]).all()
+    assert np.isfinite(sweep.td[sweep.converged]).all()
+    assert sweep.status_text[-1] == "no equilibrium"
+    best = np.nanargmax(sweep.e4)
+    assert abs(sweep.optimum.slip - sweep.slip[best]) <= 0.01
+    assert sweep.optimum.e4 >= sweep.e4[best]
+    assert sweep.td_max.td >= np.nanmax(sweep.td)
+    assert "61 points" in repr(sweep)
+
+
+def test_sweep_matches_single_solves(paper_sweep, solver):
+    for k in (0, 10, 30):
+        r = solver.solve(paper_sweep.slip[k])
+        for name in FIELDS:
+            # theta_n is the argmax of a smooth maximum of sigma: located to ~sqrt(machine epsilon)
+            rel = 1e-6 if name == "theta_n" else 1e-8
+            assert getattr(paper_sweep, name)[k] == pytest.approx(getattr(r, name), rel=rel, abs=1e-12), name
+
+
+def test_sweep_marks_invalid_slips_without_raising(solver):
+    slips = [-0.1, 0.05, 1.0, 0.1, 1.5, 0.5]
+    sweep = solver.sweep(slips)
+    S = tw.Status
+    expected = [S.INVALID_INPUT, S.CONVERGED, S.INVALID_INPUT, S.CONVERGED, S.INVALID_INPUT, S.NO_EQUILIBRIUM]
+    assert sweep.status.tolist() == expected
+    assert sweep.converged.tolist() == [False, True, False, True, False, False]
+    assert np.array_equal(sweep.slip, slips)  # the slip of every point, valid or not
+    assert np.isnan(sweep.td[[0, 2, 4, 5]]).all()
+    assert sweep.td[3] == pytest.approx(solver.solve(0.1).td, rel=1e-9)
+    assert sweep.status_text[0] == "invalid input"
+
+
+def test_serial_and_threaded_sweeps_are_identical(paper_sweep, solver):
+    threaded = solver.sweep(PAPER_SLIPS, threads=2)
+    for name in FIELDS + DIAGNOSTICS:
+        assert nan_equal(getattr(threaded, name), getattr(paper_sweep, name)), name
+    assert threaded.optimum == paper_sweep.optimum
+    assert threaded.td_max == paper_sweep.td_max
+
+
+def test_sweep_input_validation(solver):
+    with pytest.raises(ValueError, match=r"slips\[1\] = nan is not finite"):
+        solver.sweep([0.1, math.nan])
+    with pytest.raises(ValueError, match=r"slips\[0\] = inf is not finite"):
+        solver.sweep(np.array([math.inf]))
+    with pytest.raises(ValueError, match=r"1-D array, got shape \(2, 2\)"):
+        solver.sweep(np.zeros((2, 2)))
+    with pytest.raises(ValueError, match=r"1-D array, got shape \(\)"):
+        solver.sweep(0.1)
+    with pytest.raises(TypeError, match="slips must be an array of numbers"):
+        solver.sweep(["a", "b"])
+    with pytest.raises(TypeError, match="slips must be an array of numbers, not dict"):
+        solver.sweep({})
+    with pytest.raises(ValueError, match="threads = 0"):
+        solver.sweep([0.1], threads=0)
+
+
+def test_empty_sweep(solver):
+    sweep = solver.sweep(np.array([]))
+    assert len(sweep) == 0 and sweep.optimum is None and sweep.td_max is None
+    assert sweep.to_records().shape == (0,)
+
+
+def test_sweep_accepts_any_numeric_sequence(solver, paper_sweep):
+    for slips in (PAPER_SLIPS[:3].tolist(), tuple(PAPER_SLIPS[:3]), PAPER_SLIPS[::-1][::-1][:3]):
+        assert np.array_equal(solver.sweep(slips).td, paper_sweep.td[:3])
+    assert np.array_equal(solver.sweep(np.array([0, 1])).slip, [0.0, 1.0])  # integers are converted
+    strided = solver.sweep(PAPER_SLIPS[::10])  # a non-contiguous view
+    assert strided.td[:3] == pytest.approx(paper_sweep.td[:30:10], rel=1e-8)
+
+
+def test_progress_is_reported(solver):
+    calls = []
+    solver.sweep(np.linspace(0.0, 0.3, 301), threads=1, progress=lambda done, total: calls.append((done, total)))
+    assert calls[-1] == (301, 301)
+    assert len(calls) > 1 and all(a[0] < b[0] for a, b in zip(calls, calls[1:]))
+
+    def fail(done, total):
+        raise KeyError("stop")
+
+    with pytest.raises(KeyError, match="stop"):
+        solver.sweep(np.linspace(0.0, 0.3, 301), threads=1, progress=fail)
+
+
+def test_solve_batch(solver):
+    slips = np.array([0.1, 0.1, 0.2, 0.1, 1.2])
+    loads = np.array([1520.0, 2000.0, 1000.0, -5.0, 1520.0])
+    batch = solver.solve_batch(slips, loads, threads=2)
+    assert isinstance(batch, tw.SweepResult) and batch.optimum is None and batch.td_max is None
+    S = tw.Status
+    assert batch.status.tolist() == [S.CONVERGED, S.CONVERGED, S.CONVERGED, S.INVALID_INPUT, S.INVALID_INPUT]
+    assert np.array_equal(batch.load, loads)
+    for k in range(3):
+        r = tw.Solver(solver.wheel, solver.terrain).solve(slips[k], load=loads[k])
+        assert batch.td[k] == pytest.approx(r.td, rel=1e-8)
+    with pytest.raises(ValueError, match="differ in length: 2 and 1"):
+        solver.solve_batch([0.1, 0.2], [1520.0])
+    with pytest.raises(ValueError, match=r"loads\[0\] = nan"):
+        solver.solve_batch([0.1], [math.nan])
+
+
+# --- containers
+
+
+def test_to_dict_and_records(paper_sweep):
+    d = paper_sweep.to_dict()
+    assert list(d) == list(FIELDS + DIAGNOSTICS)
+    records = paper_sweep.to_records()
+    assert records.shape == (61,)
+    assert records.dtype.names == (*FIELDS, *DIAGNOSTICS[:-1], *RESIDUAL_COLUMNS)
+    assert nan_equal(records["td"], paper_sweep.td)
+    assert np.array_equal(records["status"], paper_sweep.status)
+    assert nan_equal(records["residual_exit"], paper_sweep.residual[:, 1])
+
+
+def test_to_dataframe(paper_sweep):
+    pd = pytest.importorskip("pandas")
+    df = paper_sweep.to_dataframe()
+    assert isinstance(df, pd.DataFrame) and df.shape == (61, len(FIELDS) + len(DIAGNOSTICS) - 1 + 3)
+    assert nan_equal(df["e4"].to_numpy(), paper_sweep.e4)
+    assert (df["status"] == tw.Status.CONVERGED).sum() == paper_sweep.converged.sum()
+
+
+def test_to_dataframe_without_pandas(paper_sweep, monkeypatch):
+    monkeypatch.setitem(sys.modules, "pandas", None)
+    with pytest.raises(ImportError, match="pip install pandas"):
+        paper_sweep.to_dataframe()
+
+
+def test_version():
+    assert tw.__version__ == "0.1.0"

@@ -1,0 +1,238 @@
+# SPDX-License-Identifier: MIT
+"""The ``terrawheel`` command line."""
+
+import csv
+import io
+import json
+import math
+import re
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+import terrawheel as tw
+from terrawheel.cli import TABLE_COLUMNS, main
+
+FIELDS = [name for name, _ in tw.result_fields]
+
+
+def run(capsys, *args):
+    """main(args) -> (exit status, stdout, stderr)."""
+    status = main(list(args))
+    out, err = capsys.readouterr()
+    return status, out, err
+
+
+def table_rows(out):
+    """The data rows of a printed table: after the two header lines, up to the blank line before the summary."""
+    lines = out.splitlines()
+    return lines[2:lines.index("")]
+
+
+def test_default_sweep_prints_61_rows(capsys):
+    status, out, err = run(capsys, "sweep")
+    assert status == 0 and err == ""
+    header, units = out.splitlines()[:2]
+    assert header.split() == list(TABLE_COLUMNS)
+    assert units.split()[:3] == ["[-]", "[rad]", "[rad]"]
+    rows = table_rows(out)
+    assert len(rows) == 61
+    assert rows[0].split()[0] == "0" and rows[-1].split()[0] == "0.6"
+    assert len(rows[10].split()) == len(TABLE_COLUMNS)  # 10 %: converged, every column
+    assert rows[-1].split()[1:] == ["no", "equilibrium"]  # 60 %: past the end of the branch
+    widths = {len(row) for row in rows if "equilibrium" not in row}
+    assert len(widths) == 1  # aligned
+    assert re.search(r"^optimum slip \(max E4\): 0\.\d+   Td_opt = [\d.]+ N   E4max = [\d.]+ W$", out, re.M)
+    assert re.search(r"^Td_max = [\d.]+ N at slip 0\.\d+$", out, re.M)
+    converged = sum(len(row.split()) > 3 for row in rows)
+    assert f"{converged} of 61 points converged; {61 - converged} no equilibrium" in out
+    assert re.search(r"^the equilibrium branch ends at slip 0\.3\d+$", out, re.M)
+
+
+def test_paper_units(capsys):
+    status, out, _ = run(capsys, "sweep", "--paper-units", "--slip-max", "0.1")
+    assert status == 0
+    units = out.splitlines()[1].split()
+    assert units[:4] == ["[%]", "[deg]", "[deg]", "[kN]"] and "[kN" in units and "[cm]" in units
+    rows = table_rows(out)
+    assert [row.split()[0] for row in rows] == [str(k) for k in range(11)]  # slip in %
+    theta_f_deg = float(rows[10].split()[1])
+    assert theta_f_deg == pytest.approx(math.degrees(tw.Solver(*tw.presets.muro1993()).solve(0.1).theta_f),
+                                        rel=1e-4)
+    assert re.search(r"^optimum slip \(max E4\): [\d.]+ %   Td_opt = [\d.]+ kN   E4max = [\d.]+ kN cm/s$", out, re.M)
+
+
+def test_csv_output(capsys, tmp_path):
+    path = tmp_path / "out.csv"
+    status, out, _ = run(capsys, "sweep", "--csv", str(path))
+    assert status == 0 and len(table_rows(out)) == 61  # the table is still printed
+    with open(path, newline="", encoding="utf-8") as stream:
+        rows = list(csv.DictReader(stream))
+    assert len(rows) == 61
+    assert list(rows[0]) == [f"{name} [{unit}]" for name, unit in tw.result_fields] + ["status"]
+    assert rows[10]["status"] == "converged" and float(rows[10]["slip [-]"]) == 0.1
+    expected = tw.Solver(*tw.presets.muro1993()).solve(0.1)
+    assert float(rows[10]["td [N]"]) == pytest.approx(expected.td, rel=1e-8)
+    assert rows[-1]["status"] == "no equilibrium" and rows[-1]["td [N]"] == "" and rows[-1]["slip [-]"] == "0.6"
+
+
+def test_csv_to_stdout_replaces_the_table(capsys):
+    status, out, _ = run(capsys, "sweep", "--csv", "-", "--slip-max", "0.05", "--paper-units")
+    assert status == 0
+    rows = list(csv.DictReader(io.StringIO(out)))
+    assert len(rows) == 6 and float(rows[5]["slip [%]"]) == pytest.approx(5.0)
+    assert "td [kN]" in rows[0]
+
+
+def test_json_output(capsys, tmp_path):
+    path = tmp_path / "out.json"
+    assert run(capsys, "sweep", "--json", str(path))[0] == 0
+    document = json.loads(path.read_text(encoding="utf-8"))
+    assert document["units"] == "si" and document["fields"]["td"] == "N"
+    points = document["points"]
+    assert len(points) == 61 and set(points[0]) == {"status", *FIELDS}
+    assert points[10]["status"] == "converged" and points[10]["slip"] == 0.1
+    assert points[-1]["status"] == "no equilibrium" and points[-1]["td"] is None and points[-1]["slip"] == 0.6
+    assert 0.05 < document["optimum"]["slip"] < 0.15 and document["optimum"]["td"] > 0
+    assert document["td_max"]["td"] >= max(p["td"] for p in points if p["td"] is not None)
+
+
+def test_json_to_stdout_in_paper_units(capsys):
+    status, out, _ = run(capsys, "sweep", "--json", "-", "--paper-units", "--slip-max", "0.02")
+    assert status == 0
+    document = json.loads(out)
+    assert document["units"] == "paper" and document["fields"]["td"] == "kN"
+    assert [p["slip"] for p in document["points"]] == pytest.approx([0.0, 1.0, 2.0])
+
+
+def test_solve_prints_one_state(capsys):
+    status, out, _ = run(capsys, "solve", "--slip", "0.1")
+    assert status == 0
+    lines = dict(line.split(None, 1) for line in out.splitlines())
+    assert lines["status"] == "converged"
+    assert set(FIELDS) <= set(lines)
+    expected = tw.Solver(*tw.presets.muro1993()).solve(0.1)
+    assert float(lines["td"].split()[0]) == pytest.approx(expected.td, rel=1e-4)
+    assert lines["td"].split()[1] == "N"
+
+
+def test_solve_json(capsys):
+    status, out, _ = run(capsys, "solve", "--slip", "0.1", "--json", "-", "--load", "2000")
+    assert status == 0
+    point = json.loads(out)["points"][0]
+    assert point["status"] == "converged" and point["load"] == 2000.0
+
+
+def test_solve_without_equilibrium_exits_1(capsys):
+    status, out, err = run(capsys, "solve", "--slip", "0.5")
+    assert status == 1 and out == ""
+    assert "no equilibrium at slip 0.5" in err and "Traceback" not in err
+
+
+def test_wheel_options_and_files(capsys, tmp_path):
+    wheel, terrain = tw.presets.muro1993()
+    tw.save_parameters(tmp_path / "wheel.toml", wheel=wheel)
+    tw.save_parameters(tmp_path / "terrain.toml", terrain=terrain, units="paper")
+    status, out, _ = run(capsys, "solve", "--slip", "0.1", "--wheel", str(tmp_path / "wheel.toml"),
+                         "--terrain", str(tmp_path / "terrain.toml"), "--radius", "0.2", "--json", "-")
+    assert status == 0
+    point = json.loads(out)["points"][0]
+    wheel.radius = 0.2
+    assert point["td"] == pytest.approx(tw.Solver(wheel, terrain).solve(0.1).td, rel=1e-9)
+    status, out, _ = run(capsys, "sweep", "--load", "1000", "--width", "0.1", "--speed", "0.1", "--slip-max",
+                         "0.02", "--json", "-", "--threads", "1")
+    assert status == 0 and json.loads(out)["points"][0]["load"] == 1000.0
+
+
+def test_failed_points_show_their_status(capsys):
+    status, out, _ = run(capsys, "sweep", "--slip-min", "0.9", "--slip-max", "1.1", "--slip-step", "0.1")
+    assert status == 0
+    rows = table_rows(out)
+    assert [row.split()[0] for row in rows] == ["0.9", "1", "1.1"]
+    assert rows[0].split()[1:] == ["no", "equilibrium"]
+    assert rows[1].split()[1:] == ["invalid", "input"] == rows[2].split()[1:]
+    assert "0 of 3 points converged; 1 no equilibrium; 2 invalid input" in out
+
+
+@pytest.mark.parametrize(
+    "args,message",
+    [
+        (["sweep", "--slip-step", "0"], "--slip-step must be > 0"),
+        (["sweep", "--slip-min", "0.5", "--slip-max", "0.1"], "is below --slip-min"),
+        (["sweep", "--slip-max", "nan"], "must be finite"),
+        (["sweep", "--load", "-1"], "wheel.load = -1 is invalid"),
+        (["sweep", "--radius", "0"], "wheel.radius = 0 is invalid"),
+        (["sweep", "--threads", "0"], "expected an integer >= 1"),
+        (["sweep", "--threads", "two"], "expected an integer >= 1"),
+        (["sweep", "--slip-step", "abc"], "invalid float value"),
+        (["sweep", "--frobnicate"], "unrecognized arguments"),
+        (["sweep", "--terrain", "absent.toml"], "absent.toml: cannot read the file"),
+        (["solve"], "the following arguments are required: --slip"),
+        (["solve", "--slip", "1.5"], "slip = 1.5 is invalid"),
+        (["explode"], "invalid choice"),
+        ([], "the following arguments are required"),
+    ],
+)
+def test_bad_arguments_exit_2(capsys, args, message):
+    status, out, err = run(capsys, *args)
+    assert status == 2
+    assert message in err and "Traceback" not in err
+
+
+def test_bad_parameter_file_exits_2(capsys, tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text("[terrain]\nkc1 = 1.0\n", encoding="utf-8")
+    status, _, err = run(capsys, "sweep", "--terrain", str(path))
+    assert status == 2 and "[terrain] missing key 'kphi1'" in err
+    status, _, err = run(capsys, "sweep", "--wheel", str(path))
+    assert status == 2 and "missing key" in err
+
+
+def test_unwritable_output_exits_2(capsys, tmp_path):
+    status, _, err = run(capsys, "sweep", "--slip-max", "0", "--csv", str(tmp_path / "absent" / "out.csv"))
+    assert status == 2 and "cannot write" in err
+
+
+class Terminal(io.StringIO):
+    """A captured stream that claims to be a terminal."""
+
+    def isatty(self):
+        return True
+
+
+def test_progress_bar_on_a_terminal(capsys, monkeypatch):
+    terminal = Terminal()
+    monkeypatch.setattr(sys, "stderr", terminal)
+    status, out, _ = run(capsys, "sweep", "--slip-max", "0.3", "--slip-step", "0.001", "--threads", "1")
+    assert status == 0 and len(table_rows(out)) == 301
+    bar = terminal.getvalue()
+    assert "\r[" in bar and "] 301/301" in bar and bar.endswith("\r")  # drawn per chunk, then erased
+    assert bar.count("/301") > 1
+
+
+def test_help_and_version(capsys):
+    status, out, _ = run(capsys, "--help")
+    assert status == 0 and "sweep" in out and "solve" in out
+    status, out, _ = run(capsys, "--version")
+    assert status == 0 and out.strip() == f"terrawheel {tw.__version__}"
+
+
+def test_python_dash_m():
+    done = subprocess.run([sys.executable, "-m", "terrawheel", "sweep", "--slip-max", "0.02"], capture_output=True,
+                          text=True, timeout=120, check=False)
+    assert done.returncode == 0, done.stderr
+    assert len(table_rows(done.stdout)) == 3 and done.stderr == ""  # no progress bar when stderr is not a terminal
+    done = subprocess.run([sys.executable, "-m", "terrawheel", "sweep", "--load", "-1"], capture_output=True,
+                          text=True, timeout=120, check=False)
+    assert done.returncode == 2 and "wheel.load = -1 is invalid" in done.stderr and "Traceback" not in done.stderr
+
+
+def test_console_script():
+    script = shutil.which("terrawheel")
+    if script is None:
+        pytest.skip("the terrawheel console script is not on PATH")
+    done = subprocess.run([script, "solve", "--slip", "0.1"], capture_output=True, text=True, timeout=120,
+                          check=False)
+    assert done.returncode == 0 and "converged" in done.stdout
