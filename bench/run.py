@@ -375,13 +375,32 @@ def python_package(scipy, cxx_bench, repeats):
         out["sweep_cpu_s"] = summary(per_sweep_cpu)
         out["sweep_points"] = len(slips)
 
-        # overhead = Python call - the same C++ call; from CPU times, which the machine's other load disturbs least
-        cxx_warm = cxx_bench.get("BM_WarmSolve/step_1e-4:10", {}).get("cpu_time_s")
-        cxx_sweep = cxx_bench.get("BM_SweepAPI_0_30/threads:1/real_time", {}).get("cpu_time_s")
-        if cxx_warm:
-            out["solve_overhead_cpu_s"] = out["solve_cpu_s"]["median"] - cxx_warm["median"]
-        if cxx_sweep:
-            out["sweep_overhead_cpu_s"] = out["sweep_cpu_s"]["median"] - cxx_sweep["median"]
+        # The binding's own cost, measured where the C++ side does (almost) nothing: try_solve at an invalid slip
+        # returns at once, so its time is argument conversion, the call and the Result object; a sweep of invalid
+        # slips gives the per-call and per-point cost of numpy in / numpy out (plus one Solver construction).
+        n_calls = 2000
+        floor = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            for _k in range(n_calls):
+                solver.try_solve(-1.0)
+            floor.append((time.perf_counter() - t0) / n_calls)
+        out["call_overhead_s"] = summary(floor)
+        sweep_floor = {}
+        for n in (1, 1001):
+            bad = np.full(n, -1.0)
+            ts = []
+            for _ in range(repeats):
+                t0 = time.perf_counter()
+                np.asarray(solver.sweep(bad, threads=1).td).sum()
+                ts.append(time.perf_counter() - t0)
+            sweep_floor[n] = summary(ts)["median"]
+        out["sweep_overhead_per_call_s"] = sweep_floor[1]
+        out["sweep_overhead_per_point_s"] = (sweep_floor[1001] - sweep_floor[1]) / 1000.0
+        cxx_warm = cxx_bench.get("BM_WarmSolve/step_1e-4:10", {}).get("real_time_s")
+        cxx_sweep = cxx_bench.get("BM_SweepAPI_0_30/threads:1/real_time", {}).get("real_time_s")
+        out["cxx_warm_solve_s"] = cxx_warm["median"] if cxx_warm else None
+        out["cxx_sweep_s"] = cxx_sweep["median"] if cxx_sweep else None
     except Exception as e:  # noqa: BLE001 - the package is work in progress: report, do not fail the run
         out["error"] = "%s: %s" % (type(e).__name__, e)
     return out
@@ -471,9 +490,9 @@ def evaluate_targets(bench, acc, scipy_variants, alloc, agreement):
     # warm sweep per point at Td rel. error <= 1e-8: the default settings (1 % sweep), or the cheapest setting
     # of the accuracy study (2 % sweep) that reaches the accuracy
     cands = []
-    if default and default["td_rel_err"] <= TARGET_WARM_TD_ERR and bench.get("BM_Sweep_0_30"):
+    if default and default["td_rel_err"] <= TARGET_WARM_TD_ERR and med(bench, "BM_Sweep_0_30"):
         cands.append({"setting": "default settings (24 nodes, tol 1e-11), BM_Sweep_0_30 (1 % steps)",
-                      "value_s": counter(bench, "BM_Sweep_0_30", "s_per_point"),
+                      "value_s": med(bench, "BM_Sweep_0_30") / 31.0,
                       "cpu_s": med(bench, "BM_Sweep_0_30", "cpu_time_s") / 31.0, "td_rel_err": default["td_rel_err"]})
     best = cheapest_at_least_as_accurate([s for s in settings if not s.get("extra")], TARGET_WARM_TD_ERR, 1.0)
     if best:
@@ -579,21 +598,22 @@ def report(data):
     L.append("- %d repetitions per benchmark, interleaved, min time %.3g s each; medians and min..max over "
              "repetitions" % (data["settings"]["repetitions"], data["settings"]["min_time"]))
     L += ["", "## C++ engine (Google Benchmark)", ""]
-    L.append("| benchmark | case | wall median | wall min .. max | CPU median | per point | evals/solve |")
+    L.append("| benchmark | case | wall median | wall min .. max | CPU median | wall per point | evals/solve |")
     L.append("|---|---|---|---|---|---|---|")
     for name, label, per_point in BENCH_ROWS:
         b = bench.get(name)
         if not b or not b["real_time_s"]:
             continue
         rt, ct = b["real_time_s"], b["cpu_time_s"]
-        pp = b["counters"].get(per_point) if per_point else None
+        npts = b["counters"].get("points")
+        pp = rt["median"] / npts["median"] if per_point and npts else None
         ev = b["counters"].get("evals") or b["counters"].get("evals_per_point")
         conv, pts = b["counters"].get("converged"), b["counters"].get("points")
         if conv and pts and conv["median"] < pts["median"]:
             label += "; %d converge" % round(conv["median"])
         L.append("| `%s` | %s | %s | %s .. %s | %s | %s | %s |" % (
             name.replace("/real_time", ""), label, fmt_time(rt["median"]), fmt_time(rt["min"]), fmt_time(rt["max"]),
-            fmt_time(ct["median"]), fmt_time(pp["median"]) if pp else "", "%.1f" % ev["median"] if ev else ""))
+            fmt_time(ct["median"]), fmt_time(pp) if pp else "", "%.1f" % ev["median"] if ev else ""))
     L += ["", "## Accuracy vs cost", "",
           "Warm sweep 0.02..0.30 in 2 %% steps; errors are the largest relative error over the sweep against the "
           "reference (128 nodes, tol 1e-14); %s rounds, interleaved." % acc.get("rounds"), ""]
@@ -636,7 +656,7 @@ def report(data):
                 ("warm sweep 0.02..0.30, per point, default settings",
                  default["warm_solve_s_median"] if default else None, tight["warm_solve_s"]),
                 ("whole baseline sweep incl. its cold first point, per point",
-                 counter(bench, "BM_Sweep_Baseline", "s_per_point"), tight["sweep_per_point_s"])]
+                 (med(bench, "BM_Sweep_Baseline") or math.nan) / len(BASELINE_SLIPS), tight["sweep_per_point_s"])]
         for label, cxx, sp in rows:
             if not sp:
                 continue
@@ -651,17 +671,18 @@ def report(data):
     elif py.get("error"):
         L.append("Imported, but the benchmark failed: %s" % py["error"])
     else:
-        L.append("- `Solver.solve` per call (warm, slip 0.100 <-> 0.101): %s wall, %s CPU; the C++ try_solve: %s CPU; "
-                 "Python overhead per call %s (CPU)"
-                 % (fmt_time(py["solve_s"]["median"]), fmt_time(py["solve_cpu_s"]["median"]),
-                    fmt_time(med(bench, "BM_WarmSolve/step_1e-4:10", "cpu_time_s")),
-                    fmt_time(py.get("solve_overhead_cpu_s"))))
-        L.append("- `Solver.sweep` of %d points (numpy in, numpy out: %s), 1 thread: %s wall, %s CPU; C++ "
-                 "terrawheel::sweep %s CPU; overhead per call %s (CPU)"
-                 % (py["sweep_points"], py.get("sweep_returns_numpy"), fmt_time(py["sweep_s"]["median"]),
-                    fmt_time(py["sweep_cpu_s"]["median"]),
-                    fmt_time(med(bench, "BM_SweepAPI_0_30/threads:1/real_time", "cpu_time_s")),
-                    fmt_time(py.get("sweep_overhead_cpu_s"))))
+        L.append("- `Solver.solve` per call (warm, slip 0.100 <-> 0.101): %s wall (%s CPU); the C++ try_solve "
+                 "(BM_WarmSolve/10): %s wall" % (fmt_time(py["solve_s"]["median"]), fmt_time(py["solve_cpu_s"]["median"]),
+                                                 fmt_time(py.get("cxx_warm_solve_s"))))
+        L.append("- the binding's own cost per call (try_solve at an invalid slip, no C++ work): %s (min %s)"
+                 % (fmt_time(py["call_overhead_s"]["median"]), fmt_time(py["call_overhead_s"]["min"])))
+        L.append("- `Solver.sweep` of %d points (numpy in, numpy out: %s), 1 thread: %s wall (%s CPU); C++ "
+                 "terrawheel::sweep: %s wall" % (py["sweep_points"], py.get("sweep_returns_numpy"),
+                                                 fmt_time(py["sweep_s"]["median"]), fmt_time(py["sweep_cpu_s"]["median"]),
+                                                 fmt_time(py.get("cxx_sweep_s"))))
+        L.append("- `Solver.sweep` fixed cost per call %s (1 invalid slip: one Solver built, arrays out) and %s per "
+                 "point (1001 invalid slips)" % (fmt_time(py["sweep_overhead_per_call_s"]),
+                                                 fmt_time(py["sweep_overhead_per_point_s"])))
         L.append("- agreement with SciPy: %s" % ", ".join("%s %.1e" % kv for kv in py["agreement"].items()))
     L += ["", "## Targets", "", "Verdicts on wall-clock medians; `[CPU: ...]` is the verdict on CPU-time medians, "
           "which another tenant's load disturbs least.", ""]

@@ -397,7 +397,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                    r.td);
     check_result(r, slip, used_load, solver->wheel(), numerics);
     check_raise(*solver, r);
-    if (r.converged()) FUZZ_CHECK(solver->wheel().load == used_load, "wheel load not updated");
 
     if (fresh) {
       Solver other(wheel, terrain, options, numerics);

@@ -13,7 +13,8 @@
 //   BM_Residual             one evaluate_forces at a converged state: the cost floor of any solve
 //
 // Counters: evals = residual evaluations per solve (Result::evaluations), iters = Newton iterations per solve,
-// s_per_point = time per point of a sweep or batch, converged = converged points per call.
+// points = points per call, converged = converged points per call, s_per_point = time per point (CPU time, or
+// wall time for the real_time benchmarks; bench/run.py also divides the wall time by `points`).
 
 #include <benchmark/benchmark.h>
 
@@ -268,6 +269,7 @@ void BM_Batch10k(benchmark::State& st) {
   }
   const double n = static_cast<double>(b.slips.size());
   st.SetItemsProcessed(static_cast<int64_t>(st.iterations() * b.slips.size()));
+  st.counters["points"] = n;
   st.counters["identical_1_vs_2_threads"] = identical ? 1.0 : 0.0;
   st.counters["evals_per_point"] =
       benchmark::Counter(static_cast<double>(evals) / n, benchmark::Counter::kAvgIterations);
@@ -287,13 +289,12 @@ void BM_Residual(benchmark::State& st) {
     st.SkipWithError("no converged state");
     return;
   }
+  // Opaque inputs, so that nothing is hoisted out of the loop: volatile reads. (Not DoNotOptimize on the doubles:
+  // its "+m,r" in/out constraint is miscompiled by GCC 12 here, handing evaluate() another variable's value.)
+  const volatile double in[4] = {r.slip, r.theta_f, r.theta_r, r.td};
   long outside = 0;
   for (auto _ : st) {
-    double slip = r.slip, tf = r.theta_f, tr = r.theta_r, td = r.td;
-    benchmark::DoNotOptimize(slip);  // opaque inputs: nothing is hoisted out of the loop
-    benchmark::DoNotOptimize(tf);
-    benchmark::DoNotOptimize(tr);
-    benchmark::DoNotOptimize(td);
+    const double slip = in[0], tf = in[1], tr = in[2], td = in[3];
     const tw::ContactForces f = solver.evaluate(slip, tf, tr, td);
     outside += f.domain != tw::Domain::Inside;
     benchmark::DoNotOptimize(f);

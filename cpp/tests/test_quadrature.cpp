@@ -170,7 +170,7 @@ const std::vector<Case> cases{
      })},
     {"LiteralSum", option([](ModelOptions& o) { o.slip_sinkage = SlipSinkage::LiteralSum; })},
     {"CompactionSpeed::Literal", option([](ModelOptions& o) { o.compaction_speed = CompactionSpeed::Literal; })},
-    {"RutPlate::WheelAdvance", option([](ModelOptions& o) { o.rut_plate = RutPlate::WheelAdvance; })},
+    {"RutPlate::ContactLength", option([](ModelOptions& o) { o.rut_plate = RutPlate::ContactLength; })},
     {"Eccentricity Literal", option([](ModelOptions& o) { o.eccentricity_moment = EccentricityMoment::Literal; })},
 };
 

@@ -23,7 +23,7 @@ struct Pair {
 };
 
 /// A vehicle-like sequence for one wheel: slip drifting up and down through the branch, the load changing every
-/// step, a few slips past the end of the branch (~31 %) and one invalid input.
+/// step, two slips far past the end of the branch and one invalid input.
 std::vector<Pair> sequence(int seed, int n) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> jitter(-1.0, 1.0);
@@ -34,10 +34,10 @@ std::vector<Pair> sequence(int seed, int n) {
     slip = std::min(std::max(slip, 0.0), 0.25);
     out.push_back({slip, 1520.0 * (1.0 + 0.15 * std::sin(0.3 * k + seed)) + 5.0 * jitter(rng)});
   }
-  out[n / 3] = {0.33, 1520.0};        // no equilibrium
+  out[n / 3] = {0.7, 1520.0};         // no equilibrium
   out[n / 3 + 1] = {0.05, 1480.0};    // back on the branch after a failure
   out[2 * n / 3] = {0.1, -1.0};       // invalid input
-  out[n - 2] = {0.4, 1700.0};         // no equilibrium again
+  out[n - 2] = {0.9, 1700.0};         // no equilibrium again
   return out;
 }
 
@@ -119,7 +119,7 @@ TEST_CASE("8 threads with one Solver each give bitwise the results of the same s
       check_identical(parallel[t], serial, ("thread " + std::to_string(t)).c_str());
       for (const Result& r : serial) {
         converged += r.converged();
-        no_equilibrium += r.status == Status::NoEquilibrium;
+        no_equilibrium += r.status == Status::NoEquilibrium || r.status == Status::SinksPastRadius;
         invalid += r.status == Status::InvalidInput;
       }
     }
@@ -142,7 +142,7 @@ TEST_CASE("solve_batch gives identical results on 1 and 2 threads") {
   const Problem pb{presets::muro1993_wheel(), presets::muro1993_terrain()};
   std::vector<double> slips, loads;
   for (int k = 0; k < 100; ++k) {  // several blocks of 16, a partial last block, failures inside blocks
-    slips.push_back(k % 37 == 20 ? 0.35 : 0.0025 * (k % 97));
+    slips.push_back(k % 37 == 20 ? 0.7 : 0.0025 * (k % 97));
     loads.push_back(1520.0 + 200.0 * std::sin(0.7 * k));
   }
   const std::vector<Result> one = solve_batch(pb, slips, loads, 1);
@@ -153,12 +153,12 @@ TEST_CASE("solve_batch gives identical results on 1 and 2 threads") {
   for (const Result& r : one) (r.converged() ? converged : failed)++;
   CHECK(converged == 97);
   CHECK(failed == 3);
-  CHECK(one[20].status == Status::NoEquilibrium);
+  CHECK((one[20].status == Status::NoEquilibrium || one[20].status == Status::SinksPastRadius));
   // the serial batch is the sweep's block rule: every block of 16 starts from the rest state
   Solver solver(pb.wheel, pb.terrain);
   std::vector<Result> blocks;
   for (std::size_t k = 0; k < slips.size(); ++k) {
-    if (k % detail::sweep_block == 0) solver.reset();
+    if (k % sweep_block == 0) solver.reset();
     blocks.push_back(solver.try_solve(slips[k], loads[k]));
   }
   check_identical(one, blocks, "solve_batch vs blocks solved by hand");

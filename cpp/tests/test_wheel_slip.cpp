@@ -162,7 +162,7 @@ TEST_CASE("any finite input gives a slip in [0, max_slip_ratio], never NaN") {
 
 TEST_CASE("the largest slip is a valid solver input") {
   terrawheel::Solver solver(terrawheel::presets::muro1993_wheel(), terrawheel::presets::muro1993_terrain());
-  // past the end of the branch (~31 %) there is no equilibrium, but the input itself is accepted
+  // far past the end of the branch there is no equilibrium, but the input itself is accepted
   const terrawheel::Result r = solver.try_solve(slip_ratio(0.0, 3.0));
   CHECK(r.status != terrawheel::Status::InvalidInput);
   CHECK(solver.try_solve(slip_ratio(0.0, 0.0)).converged());

@@ -206,9 +206,10 @@ void describe_branch(const terrawheel::Wheel& wheel, const terrawheel::Terrain& 
   terrawheel::Solver solver(wheel, terrain);
   const Result rest = solver.try_solve(0.0, load);
   Result peak = rest, zero, last = rest;
+  const double top = std::isfinite(end) ? end : terrawheel::max_slip_ratio;
   const int n = 200;
   for (int k = 1; k <= n && rest.converged(); ++k) {
-    const Result r = solver.try_solve(end * k / n, load);
+    const Result r = solver.try_solve(top * k / n, load);
     if (!r.converged()) break;
     if (r.td > peak.td) peak = r;
     if (!zero.converged() && last.td > 0.0 && r.td <= 0.0) zero = r;
@@ -219,7 +220,8 @@ void describe_branch(const terrawheel::Wheel& wheel, const terrawheel::Terrain& 
   if (zero.converged())
     std::printf("Td = 0 at i = %.3f (Qd %.1f N m: more torque than this cannot accelerate the vehicle); ", zero.slip,
                 zero.qd);
-  std::printf("the branch ends at i = %.3f (Td %.0f N, Qd %.1f N m)\n", last.slip, last.td, last.qd);
+  std::printf("the branch %s at i = %.3f (Td %.0f N, Qd %.1f N m)\n", std::isfinite(end) ? "ends" : "goes on",
+              last.slip, last.td, last.qd);
 }
 
 double parse_number(const char* flag, const char* text) {

@@ -100,7 +100,7 @@ int thread_count(std::optional<int> threads) {
 /// progress(done, total) between chunks and letting Ctrl-C through.
 std::vector<Result> solve_points(const Problem& pb, const std::vector<double>& slips, const std::vector<double>* loads,
                                  int threads, const py::object& progress) {
-  const std::size_t n = slips.size(), chunk = detail::sweep_block * 4 * static_cast<std::size_t>(threads);
+  const std::size_t n = slips.size(), chunk = sweep_block * 4 * static_cast<std::size_t>(threads);
   std::vector<Result> out;
   out.reserve(n);
   for (std::size_t begin = 0; begin < n; begin += chunk) {
@@ -112,7 +112,7 @@ std::vector<Result> solve_points(const Problem& pb, const std::vector<double>& s
     {
       // Safe: the workers read only the C++ copies above and build their own Solvers; no Python object is touched.
       py::gil_scoped_release release;
-      part = detail::solve_blocks(pb, s, loads ? &l : nullptr, threads);
+      part = loads ? terrawheel::solve_batch(pb, s, l, threads) : terrawheel::solve_points(pb, s, threads);
     }
     out.insert(out.end(), part.begin(), part.end());
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
@@ -197,9 +197,9 @@ py::dict sweep(const BoundSolver& s, const py::object& slips, std::optional<int>
   const std::vector<Result> points = solve_points(s.problem, x, nullptr, thread_count(threads), progress);
   Optimum optimum, td_max;
   {
-    py::gil_scoped_release release;  // safe: refine reads C++ copies only and builds its own Solver
-    optimum = detail::refine(s.problem, x, points, [](const Result& r) { return r.e4; });
-    td_max = detail::refine(s.problem, x, points, [](const Result& r) { return r.td; });
+    py::gil_scoped_release release;  // safe: find_maximum reads C++ copies only and builds its own Solver
+    optimum = find_maximum(s.problem, points, [](const Result& r) { return r.e4; });
+    td_max = find_maximum(s.problem, points, [](const Result& r) { return r.td; });
   }
   py::dict out = result_arrays(points);
   out["optimum"] = optimum_tuple(optimum);

@@ -29,7 +29,8 @@ class Solver {
  public:
   Solver(const Wheel& wheel, const Terrain& terrain, const ModelOptions& options = {},
          const NumericalOptions& numerics = {})
-      : wheel_(checked(wheel)), terrain_(checked(terrain)), options_(checked(options)), numerics_(checked(numerics)),
+      : wheel_(checked(wheel)), current_(wheel), terrain_(checked(terrain)), options_(checked(options)),
+        numerics_(checked(numerics)),
         rule_(&smoothed_gauss_legendre(numerics.quadrature_nodes)), kinsol_(3, &Solver::residual_callback, this) {
     kinsol_.set_jacobian(&Solver::jacobian_callback);
     void* mem = kinsol_.mem();
@@ -42,6 +43,7 @@ class Solver {
   Solver(const Solver&) = delete;
   Solver& operator=(const Solver&) = delete;
 
+  /// The wheel as constructed (its load is the default of solve(slip); solve(slip, load) does not change it).
   const Wheel& wheel() const noexcept { return wheel_; }
   const Terrain& terrain() const noexcept { return terrain_; }
   const ModelOptions& options() const noexcept { return options_; }
@@ -69,8 +71,8 @@ class Solver {
       out.status = Status::InvalidInput;
       return out;
     }
-    if (load != wheel_.load) {
-      wheel_.load = load;
+    if (load != current_.load) {
+      current_.load = load;
       has_rest_ = false;
       branch_end_ = INFINITY;
     }
@@ -142,20 +144,16 @@ class Solver {
   const char* last_message() const noexcept { return kinsol_.message(); }
 
   /// Forces and residuals at any trial state (theta_f, theta_r, Td) for slip i_d; for tests and diagnostics.
+  /// Uses the wheel's load as constructed.
   ContactForces evaluate(double slip, double theta_f, double theta_r, double td) const {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    return forces(slip, theta_f, theta_r, td);
+    return evaluate_forces(wheel_, terrain_, options_, *rule_, slip, theta_f, theta_r, td);
   }
 
   /// Stresses of a converged Result on `points` angles evenly spaced from -theta_r to theta_f.
   Distribution distribution(const Result& r, int points = 101) const {
     if (!r.converged()) throw std::invalid_argument("distribution: the result did not converge");
     detail::require(points >= 2 && points <= 1000000, "points", points, "an integer in [2, 1000000]");
-    Wheel w;
-    {
-      const std::lock_guard<std::mutex> lock(mutex_);
-      w = wheel_;
-    }
+    Wheel w = wheel_;
     w.load = r.load;
     const ContactStress c(w, terrain_, options_, r.slip, r.theta_f, r.theta_r, r.td);
     Distribution out;
@@ -178,7 +176,7 @@ class Solver {
   }
 
   ContactForces forces(double slip, double theta_f, double theta_r, double td) const {
-    return evaluate_forces(wheel_, terrain_, options_, *rule_, slip, theta_f, theta_r, td);
+    return evaluate_forces(current_, terrain_, options_, *rule_, slip, theta_f, theta_r, td);
   }
 
   using Dual3 = detail::Dual<3>;
@@ -188,8 +186,8 @@ class Solver {
   bool evaluate_with_jacobian(const double* x, double* f) noexcept {
     ++evaluations_;
     const BasicContactForces<Dual3> r = detail::evaluate_forces<Dual3>(
-        wheel_, terrain_, options_, *rule_, slip_, Dual3::variable(x[0], 0), Dual3::variable(x[1], 1),
-        Dual3::variable(x[2], 2) * wheel_.load);
+        current_, terrain_, options_, *rule_, slip_, Dual3::variable(x[0], 0), Dual3::variable(x[1], 1),
+        Dual3::variable(x[2], 2) * current_.load);
     last_domain_ = r.domain;
     if (r.domain != Domain::Inside) return false;
     for (int i = 0; i < 3; ++i) {
@@ -228,8 +226,8 @@ class Solver {
     iterations_ += static_cast<int>(nni);
     if (flag_ < 0) return false;
     std::copy(u, u + 3, x.begin());
-    const ContactForces r = forces(slip, x[0], x[1], x[2] * wheel_.load);
-    if (r.domain != Domain::Inside || !(std::abs(r.ed) < wheel_.radius)) return false;
+    const ContactForces r = forces(slip, x[0], x[1], x[2] * current_.load);
+    if (r.domain != Domain::Inside || !(std::abs(r.ed) < current_.radius)) return false;
     double worst = 0.0;
     for (double v : r.residual) worst = std::max(worst, std::abs(v));
     return worst <= 10.0 * numerics_.tolerance;  // KIN_STEP_LT_STPTOL can stop short of the tolerance
@@ -243,9 +241,9 @@ class Solver {
     const double half_pi = 0.5 * M_PI, tiny = 1e-9;
     auto theta_r_for = [&](double theta_f) -> double {
       auto exit = [&](double tr) {
-        return ContactStress(wheel_, terrain_, options_, 0.0, theta_f, tr, 0.0).exit_residual();
+        return ContactStress(current_, terrain_, options_, 0.0, theta_f, tr, 0.0).exit_residual();
       };
-      const double lo = std::max(-ContactStress(wheel_, terrain_, options_, 0.0, theta_f, 0.0, 0.0).theta_switch(),
+      const double lo = std::max(-ContactStress(current_, terrain_, options_, 0.0, theta_f, 0.0, 0.0).theta_switch(),
                                  -theta_f) + tiny;
       const double hi = half_pi - tiny;
       const double flo = exit(lo), fhi = exit(hi);
@@ -296,9 +294,9 @@ class Solver {
 
   /// Every output of Result from a converged state.
   void fill(Result& out, const std::array<double, 3>& x) const {
-    const double R = wheel_.radius, slip = out.slip, td = x[2] * wheel_.load;
+    const double R = current_.radius, slip = out.slip, td = x[2] * current_.load;
     const ContactForces f = forces(slip, x[0], x[1], td);
-    const ContactStress c(wheel_, terrain_, options_, slip, x[0], x[1], td);
+    const ContactStress c(current_, terrain_, options_, slip, x[0], x[1], td);
     out.theta_f = x[0];
     out.theta_r = x[1];
     out.theta_switch = c.theta_switch();
@@ -317,8 +315,8 @@ class Solver {
     out.theta_ed = f.theta_ed;
     out.contact_length = c.contact_length();
     out.residual = f.residual;
-    const double omega = wheel_.peripheral_speed / R;
-    out.speed = wheel_.peripheral_speed * (1.0 - slip);  // eq. 2
+    const double omega = current_.peripheral_speed / R;
+    out.speed = current_.peripheral_speed * (1.0 - slip);  // eq. 2
     out.e1 = f.torque * omega;                           // eq. 39
     out.e2 = f.compaction * out.speed;                   // eq. 40
     out.e3 = f.torque * omega * slip;                    // eq. 41
@@ -340,7 +338,8 @@ class Solver {
   }
 
   mutable std::mutex mutex_;  // serialises calls on one Solver
-  Wheel wheel_;
+  Wheel wheel_;               // as constructed
+  Wheel current_;             // with the load of the current solve
   Terrain terrain_;
   ModelOptions options_;
   NumericalOptions numerics_;

@@ -8,6 +8,8 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <mutex>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -38,11 +40,13 @@ struct Problem {
   NumericalOptions numerics{};
 };
 
-namespace detail {
-
-/// Points are solved in fixed blocks; each block starts from the rest state and continues from point to point.
-/// Because a block's result does not depend on which thread runs it, any thread count gives the serial result.
+/// Points are solved in fixed blocks of this many; each block starts from the rest state (Solver::reset()) and
+/// continues from point to point. Because a block's result does not depend on which thread runs it, any thread
+/// count gives the serial result. Callers that split a long sweep into chunks keep this property by cutting at
+/// multiples of sweep_block.
 constexpr std::size_t sweep_block = 16;
+
+namespace detail {
 
 inline std::vector<Result> solve_blocks(const Problem& pb, const std::vector<double>& slips,
                                         const std::vector<double>* loads, int threads) {
@@ -53,64 +57,88 @@ inline std::vector<Result> solve_blocks(const Problem& pb, const std::vector<dou
   const std::size_t n = slips.size(), blocks = (n + sweep_block - 1) / sweep_block;
   std::vector<Result> out(n);
   std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    Solver solver(pb.wheel, pb.terrain, pb.options, pb.numerics);
-    for (std::size_t b; (b = next.fetch_add(1)) < blocks;) {
-      solver.reset();
-      for (std::size_t k = b * sweep_block; k < std::min(n, (b + 1) * sweep_block); ++k)
-        out[k] = solver.try_solve(slips[k], loads ? (*loads)[k] : pb.wheel.load);
+  std::mutex error_mutex;
+  std::exception_ptr error;
+  auto work = [&]() noexcept {
+    try {
+      Solver solver(pb.wheel, pb.terrain, pb.options, pb.numerics);
+      for (std::size_t b; (b = next.fetch_add(1)) < blocks;) {
+        solver.reset();
+        for (std::size_t k = b * sweep_block; k < std::min(n, (b + 1) * sweep_block); ++k)
+          out[k] = solver.try_solve(slips[k], loads ? (*loads)[k] : pb.wheel.load);
+      }
+    } catch (...) {  // e.g. std::bad_alloc building a Solver: stop all workers, report the first error
+      next = blocks;
+      const std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error) error = std::current_exception();
     }
   };
-  const int workers = static_cast<int>(std::min<std::size_t>(std::max(threads, 1), std::max<std::size_t>(blocks, 1)));
+  const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)),
+                                                     std::max<std::size_t>(blocks, 1));
   std::vector<std::thread> pool;
-  std::exception_ptr error;
-  for (int t = 1; t < workers; ++t) pool.emplace_back([&] {
-    try { work(); } catch (...) { error = std::current_exception(); }
-  });
+  pool.reserve(workers - 1);
+  try {
+    for (std::size_t t = 1; t < workers; ++t) pool.emplace_back(work);
+  } catch (...) {  // could not start a thread: the threads already running and this one do the work
+  }
   work();
   for (auto& th : pool) th.join();
   if (error) std::rethrow_exception(error);
   return out;
 }
 
-/// Golden-section refinement of the maximum of `value` over slip near grid index k.
+}  // namespace detail
+
+/// Solves every slip at the wheel's load, in sweep blocks on `threads` workers (1 = serial). Failed points keep
+/// their status and NaN values.
+inline std::vector<Result> solve_points(const Problem& pb, const std::vector<double>& slips, int threads = 1) {
+  return detail::solve_blocks(pb, slips, nullptr, threads);
+}
+
+/// Solves independent (slip, load) pairs, e.g. all wheels of a fleet; same blocking as solve_points().
+inline std::vector<Result> solve_batch(const Problem& pb, const std::vector<double>& slips,
+                                       const std::vector<double>& loads, int threads = 1) {
+  if (slips.size() != loads.size()) throw std::invalid_argument("solve_batch: slips and loads differ in length");
+  return detail::solve_blocks(pb, slips, &loads, threads);
+}
+
+/// Maximum of value(Result) over the converged points of a sweep (in any order): the best point, refined by
+/// golden-section search over slip between its neighbours in slip when both converged.
 template <class Value>
-Optimum refine(const Problem& pb, const std::vector<double>& slips, const std::vector<Result>& pts, Value value) {
+Optimum find_maximum(const Problem& pb, const std::vector<Result>& points, Value value) {
   Optimum best;
-  std::size_t k = pts.size();
-  for (std::size_t i = 0; i < pts.size(); ++i)
-    if (pts[i].converged() && (k == pts.size() || value(pts[i]) > value(pts[k]))) k = i;
-  if (k == pts.size()) return best;
-  best = {true, pts[k].slip, pts[k].td, pts[k].e4};
-  const bool left = k > 0 && pts[k - 1].converged(), right = k + 1 < pts.size() && pts[k + 1].converged();
-  if (!left || !right) return best;  // a maximum at the end of the solved range stays a grid value
+  const std::size_t none = points.size();
+  std::size_t k = none;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (points[i].converged() && (k == none || value(points[i]) > value(points[k]))) k = i;
+  if (k == none) return best;
+  best = {true, points[k].slip, points[k].td, points[k].e4};
+  std::size_t left = none, right = none;  // nearest slips below and above, whatever their status
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double s = points[i].slip;
+    if (s < points[k].slip && (left == none || s > points[left].slip)) left = i;
+    if (s > points[k].slip && (right == none || s < points[right].slip)) right = i;
+  }
+  if (left == none || right == none || !points[left].converged() || !points[right].converged())
+    return best;  // a maximum at the end of the solved range stays a grid value
   Solver solver(pb.wheel, pb.terrain, pb.options, pb.numerics);
   auto f = [&](double s) {
     const Result r = solver.try_solve(s);
     return r.converged() ? value(r) : -INFINITY;
   };
-  const double s = golden_max(f, slips[k - 1], slips[k + 1], 60);
+  const double s = detail::golden_max(f, points[left].slip, points[right].slip, 60);
   const Result r = solver.try_solve(s);
-  if (r.converged() && value(r) >= value(pts[k])) best = {true, s, r.td, r.e4};
+  if (r.converged() && value(r) >= value(points[k])) best = {true, s, r.td, r.e4};
   return best;
 }
 
-}  // namespace detail
-
-/// Solves every slip; failed points keep their status and NaN values. `threads` workers (1 = serial).
+/// Solves every slip and finds the optimum slip (argmax E4) and Td_max.
 inline SweepResult sweep(const Problem& pb, const std::vector<double>& slips, int threads = 1) {
   SweepResult out;
-  out.points = detail::solve_blocks(pb, slips, nullptr, threads);
-  out.optimum = detail::refine(pb, slips, out.points, [](const Result& r) { return r.e4; });
-  out.td_max = detail::refine(pb, slips, out.points, [](const Result& r) { return r.td; });
+  out.points = solve_points(pb, slips, threads);
+  out.optimum = find_maximum(pb, out.points, [](const Result& r) { return r.e4; });
+  out.td_max = find_maximum(pb, out.points, [](const Result& r) { return r.td; });
   return out;
-}
-
-/// Solves independent (slip, load) pairs, e.g. all wheels of a fleet; same blocking as sweep().
-inline std::vector<Result> solve_batch(const Problem& pb, const std::vector<double>& slips,
-                                       const std::vector<double>& loads, int threads = 1) {
-  if (slips.size() != loads.size()) throw std::invalid_argument("solve_batch: slips and loads differ in length");
-  return detail::solve_blocks(pb, slips, &loads, threads);
 }
 
 }  // namespace terrawheel

@@ -16,3 +16,4 @@
 #include "terrawheel/sweep.hpp"
 #include "terrawheel/units.hpp"
 #include "terrawheel/version.hpp"
+#include "terrawheel/wheel_slip.hpp"
