@@ -142,7 +142,17 @@ def machine_info(build_dir):
     flags = " ".join(x for x in (cache.get("CMAKE_CXX_FLAGS", ""),
                                  cache.get("CMAKE_CXX_FLAGS_" + build_type.upper(), "")) if x)
     info["build_type"] = build_type
-    info["cxx_flags"] = (flags + " -std=c++17 -Wall -Wextra -Wpedantic").strip()
+    info["cxx_flags"] = (flags + " -Wall -Wextra -Wpedantic").strip()
+    ninja = Path(build_dir) / "build.ninja"  # the flags the benchmark was really compiled with
+    if ninja.exists():
+        m = re.search(r"^build bench/CMakeFiles/bench_solver\.dir/cpp/bench_solver\.cpp\.o:.*?^\s+FLAGS = (.*?)$",
+                      ninja.read_text(), re.M | re.S)
+        if m:
+            info["cxx_flags"] = m.group(1).strip()
+    if "-std=" not in info["cxx_flags"]:
+        info["cxx_flags"] += " (no -std: the compiler's default, gnu++17 for GCC 11+)"
+    if "-march" not in info["cxx_flags"]:
+        info["cxx_flags"] += " (no -march: baseline x86-64 code)"
     info["generator"] = cache.get("CMAKE_GENERATOR")
     try:
         info["git_commit"] = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
@@ -297,11 +307,12 @@ def scipy_runs(repeats, cold_repeats, epsrel=None, rtol=None):
             per_point.append((t2 - t1) / (len(BASELINE_SLIPS) - 1))
             per_point_cpu.append((c2 - c1) / (len(BASELINE_SLIPS) - 1))
             whole.append((t2 - t0) / len(BASELINE_SLIPS))
-        cold, cold_row = [], None
+        cold, cold_cpu, cold_row = [], [], None
         for _ in range(cold_repeats):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             cold_row = sb.solve(wheel, terrain, COLD_SLIP, **kw)
             cold.append(time.perf_counter() - t0)
+            cold_cpu.append(time.process_time() - c0)
     finally:
         sb.EPSREL = saved
     nfev = [r.get("nfev") for r in rows[1:] if r.get("nfev") is not None]
@@ -316,6 +327,7 @@ def scipy_runs(repeats, cold_repeats, epsrel=None, rtol=None):
         "first_point_s": summary(first),
         "sweep_per_point_s": summary(whole),
         "cold_solve_s": summary(cold),
+        "cold_solve_cpu_s": summary(cold_cpu),
         "nfev_per_warm_solve": statistics.mean(nfev) if nfev else None,
         "repeats": repeats,
         "cold_repeats": cold_repeats,
@@ -422,10 +434,10 @@ def profile(build_dir, jobs, outdir, cases=(("warm", 100), ("cold", 50), ("sweep
              bindir / "profile_driver", case, str(count)], capture_output=True)
         text = {}
         for mode in ("no", "yes"):
-            text[mode] = run(["callgrind_annotate", "--inclusive=%s" % mode, "--threshold=99", cg],
+            text[mode] = run(["callgrind_annotate", "--auto=no", "--inclusive=%s" % mode, "--threshold=99", cg],
                              capture_output=True).stdout
         total, rows = parse_callgrind(text["no"])
-        _, incl = parse_callgrind(text["yes"])
+        _, incl = parse_callgrind(text["yes"], inclusive=True)
         (outdir / ("profile_%s.txt" % case)).write_text(
             "# callgrind, %s x %d (profile_driver), exclusive then inclusive\n\n%s\n\n%s"
             % (case, count, text["no"], text["yes"]))
@@ -435,24 +447,52 @@ def profile(build_dir, jobs, outdir, cases=(("warm", 100), ("cold", 50), ("sweep
     return result
 
 
-def parse_callgrind(text):
-    total, rows = None, []
+def simplify_symbol(name):
+    """A short function name: no file, object, namespace or argument list."""
+    name = re.sub(r"\s+\[[^\]]*\]$", "", name.strip())  # object file
+    if ":" in name and re.match(r"^[^ (<]*\.(?:c|h|cc|cpp|hpp|S|inc)?:", name) or name.startswith("???:"):
+        name = name.split(":", 1)[1]
+    for prefix in ("terrawheel::detail::", "terrawheel::", "detail::"):
+        name = name.replace(prefix, "")
+    out, depth = [], 0  # drop argument lists, keep template arguments
+    for ch in name:
+        if ch == "(":
+            depth += 1
+            if depth == 1:
+                out.append("()")
+            continue
+        if ch == ")":
+            depth -= 1
+            continue
+        if depth == 0:
+            out.append(ch)
+    name = "".join(out)
+    name = re.sub(r"\{lambda\(\)#(\d+)\}", r"lambda#\1", name)
+    name = name.replace("() const", "()").replace("()::", "::")
+    return re.sub(r"@@GLIBC[_0-9.]*", "", name)[:120]
+
+
+def parse_callgrind(text, inclusive=False):
+    """Total Ir and per-function Ir. Inlined code appears once per source file: exclusive costs of those parts add
+    up, inclusive costs overlap (the largest part is kept)."""
+    total, acc = None, {}
     for line in text.splitlines():
-        m = re.match(r"^\s*([\d,]+)\s+\(\s*([\d.]+)%\)\s+(.*)$", line)
-        if m is None:
-            m2 = re.match(r"^\s*([\d,]+)\s+\(100\.0%\)\s+PROGRAM TOTALS", line)
-            m3 = re.match(r"^\s*([\d,]+)\s+PROGRAM TOTALS", line)
-            if m2 or m3:
-                total = int((m2 or m3).group(1).replace(",", ""))
+        m = re.match(r"^\s*([\d,]+)\s+(?:\(\s*[\d.]+%\)\s+)?(.*)$", line)
+        if not m or not m.group(2):
             continue
-        if "PROGRAM TOTALS" in line:
-            total = int(m.group(1).replace(",", ""))
+        ir = int(m.group(1).replace(",", ""))
+        if "PROGRAM TOTALS" in m.group(2):
+            total = ir
             continue
-        name = m.group(3).strip()
-        name = re.sub(r"\s+\[[^\]]*\]$", "", name)  # object file
-        name = re.sub(r"^[^:]*:", "", name, count=1) if re.match(r"^[^ :]+\.(?:c|h|cpp|hpp|cc|S):", name) or \
-            name.startswith("???:") else name
-        rows.append({"ir": int(m.group(1).replace(",", "")), "percent": float(m.group(2)), "function": name[:160]})
+        rest = m.group(2)
+        if rest.startswith("=>") or rest.startswith("*") or not re.search(r"[A-Za-z_]", rest):
+            continue
+        name = simplify_symbol(rest)
+        if name in ("main", "0x") or name.startswith("0x") or name.startswith("_start") or "libc_start" in name:
+            continue
+        acc[name] = max(acc.get(name, 0), ir) if inclusive else acc.get(name, 0) + ir
+    rows = sorted(({"ir": v, "percent": 100.0 * v / total if total else None, "function": k} for k, v in acc.items()),
+                  key=lambda r: -r["ir"])
     return total, rows
 
 
@@ -532,11 +572,17 @@ def evaluate_targets(bench, acc, scipy_variants, alloc, agreement):
                          if eq and eq.get("warm_solve_cpu_s_median") else None})
         matched = [r for r in rows if r["ratio"]]
         tight = scipy_variants[0]
-        cxx_cold = med(bench, "BM_ColdSolve_Construct")
+        cxx_cold, cxx_cold_cpu = med(bench, "BM_ColdSolve_Construct"), med(bench, "BM_ColdSolve_Construct", "cpu_time_s")
         cold_ratio = tight["cold_solve_s"]["median"] / cxx_cold if cxx_cold and tight.get("cold_solve_s") else None
+        cold_ratio_cpu = (tight["cold_solve_cpu_s"]["median"] / cxx_cold_cpu
+                          if cxx_cold_cpu and tight.get("cold_solve_cpu_s") else None)
         warm_ratio = min(r["ratio"] for r in matched) if matched else None
+        warm_ratio_cpu = min(r["ratio_cpu"] for r in matched if r["ratio_cpu"]) if matched else None
         t["scipy"] = {"target": ">= 500x faster than SciPy at equal accuracy (warm sweep and cold solve)",
                       "warm": rows, "warm_ratio": warm_ratio, "cold_ratio": cold_ratio,
+                      "warm_ratio_cpu": warm_ratio_cpu, "cold_ratio_cpu": cold_ratio_cpu,
+                      "passed_cpu": bool(warm_ratio_cpu and cold_ratio_cpu
+                                         and min(warm_ratio_cpu, cold_ratio_cpu) >= TARGET_SCIPY_RATIO),
                       "cold_ratio_reset": tight["cold_solve_s"]["median"] / cold if cold else None,
                       "passed": bool(warm_ratio and cold_ratio and min(warm_ratio, cold_ratio) >= TARGET_SCIPY_RATIO)}
     # threads
@@ -544,8 +590,13 @@ def evaluate_targets(bench, acc, scipy_variants, alloc, agreement):
     two = counter(bench, "BM_Batch10k/threads:2/real_time", "items_per_second")
     identical = counter(bench, "BM_Batch10k/threads:2/real_time", "identical_1_vs_2_threads")
     if one and two:
+        # work efficiency: CPU time of all threads per point, 1 thread over 2 threads (1 = no parallel overhead);
+        # 2 x efficiency is the speed-up that two otherwise idle cores would give
+        c1 = counter(bench, "BM_Batch10k/threads:1/real_time", "process_cpu_s_per_point")
+        c2 = counter(bench, "BM_Batch10k/threads:2/real_time", "process_cpu_s_per_point")
         t["threads"] = {"target": "2-thread batch >= 1.8x 1-thread throughput, identical results",
                         "ratio": two / one, "items_per_s_1": one, "items_per_s_2": two,
+                        "work_efficiency": c1 / c2 if c1 and c2 else None,
                         "identical": identical == 1.0,
                         "passed": two / one >= TARGET_THREAD_SCALING and identical == 1.0}
     t["allocations"] = {"target": "zero allocations per solve", "passed": alloc["passed"]}
@@ -693,8 +744,15 @@ def report(data):
         L += ["## Profile (callgrind, %s)" % prof["flags"], ""]
         for case, p in prof["cases"].items():
             L += ["### %s x %d: %.3g instructions per call" % (case, p["count"], p["ir_per_call"] or 0), "",
-                  "| exclusive Ir % | function |", "|---|---|"]
-            L += ["| %.1f | `%s` |" % (r["percent"], r["function"]) for r in p["exclusive"][:12]]
+                  "| inclusive Ir % | function | | exclusive Ir % | function |", "|---|---|---|---|---|"]
+            incl = [r for r in p["inclusive"] if r["percent"] is not None and r["percent"] < 99.5][:12]
+            excl = p["exclusive"][:12]
+            for k in range(max(len(incl), len(excl))):
+                a = incl[k] if k < len(incl) else None
+                b = excl[k] if k < len(excl) else None
+                L.append("| %s | %s | | %s | %s |" % ("%.1f" % a["percent"] if a else "", "`%s`" % a["function"] if a
+                                                     else "", "%.1f" % b["percent"] if b else "",
+                                                     "`%s`" % b["function"] if b else ""))
             L.append("")
     return "\n".join(L) + "\n"
 
@@ -720,13 +778,19 @@ def target_lines(targets):
         for r in s["warm"]:
             parts.append("%s: %s vs C++ %s" % (r["scipy"], "%.0fx" % r["ratio"] if r["ratio"] else "no C++ setting as "
                                                "accurate", r["cxx_setting"] or "-"))
-        out.append("%s  >= 500x SciPy at equal accuracy: warm sweep %s; cold solve %s (new Solver; %s with reset)"
+        out.append("%s  >= 500x SciPy at equal accuracy: warm sweep %s; cold solve %s (new Solver; %s with reset) "
+                   "[CPU: %s; warm %s, cold %s]"
                    % (pm(s["passed"]), "; ".join(parts), "%.0fx" % s["cold_ratio"] if s["cold_ratio"] else "-",
-                      "%.0fx" % s["cold_ratio_reset"] if s["cold_ratio_reset"] else "-"))
+                      "%.0fx" % s["cold_ratio_reset"] if s["cold_ratio_reset"] else "-", pm(s.get("passed_cpu")),
+                      "%.0fx" % s["warm_ratio_cpu"] if s.get("warm_ratio_cpu") else "-",
+                      "%.0fx" % s["cold_ratio_cpu"] if s.get("cold_ratio_cpu") else "-"))
     t = targets.get("threads")
     if t:
-        out.append("%s  2-thread batch >= 1.8x 1-thread: %.2fx (%.0f vs %.0f points/s), results identical: %s"
-                   % (pm(t["passed"]), t["ratio"], t["items_per_s_2"], t["items_per_s_1"], t["identical"]))
+        out.append("%s  2-thread batch >= 1.8x 1-thread: %.2fx (%.0f vs %.0f points/s), results identical: %s; "
+                   "CPU time of all threads per point, 1 thread / 2 threads: %s (2 idle cores would give %s)"
+                   % (pm(t["passed"]), t["ratio"], t["items_per_s_2"], t["items_per_s_1"], t["identical"],
+                      "%.2f" % t["work_efficiency"] if t.get("work_efficiency") else "-",
+                      "%.2fx" % (2 * t["work_efficiency"]) if t.get("work_efficiency") else "-"))
     a = targets["allocations"]
     out.append("%s  zero allocations per solve (operator new and malloc; warm, load change, cold, failure)"
                % pm(a["passed"]))

@@ -19,27 +19,28 @@ import terrawheel as tw
 from terrawheel import cli, validation
 
 #: Reproduced by the default options: within 5 % of the paper's value (a slip: within 2 percentage points).
-REPRODUCED = ("slip_opt", "ecc_min_slip", "theta_f_min", "theta_r_0", "sigma_max_10", "ratio_10")
+REPRODUCED = ("slip_opt", "ecc_min_slip", "theta_r_0", "sigma_max_10", "ratio_10")
 
 #: Not reproduced: the model's value documented in docs/validation.md (paper units).
 DOCUMENTED = {
-    "td_max": 0.117,
-    "td_max_slip": 9.0,
-    "td_zero_slip": 21.3,
-    "td_opt": 0.116,
-    "s_rapid_slip": 23.3,
-    "ecc_min": 3.43,
-    "theta_f_min_slip": 16.2,
-    "theta_r_max": 0.188,
-    "e2_0": 2.152,
-    "e4_max": 0.755,
-    "eff_0": 14.6,
-    "eff_max_slip": 6.2,
-    "eff_zero_slip": 21.3,
-    "theta_n_10": 0.264,
-    "eq5_a": 0.454,
-    "eq5_b": -1.82e-3,
-    "branch_end": 31.2,
+    "td_max": 0.184,
+    "td_max_slip": 11.3,
+    "td_zero_slip": 27.1,
+    "td_opt": 0.182,
+    "s_rapid_slip": 24.6,
+    "ecc_min": 3.47,
+    "theta_f_min": 0.596,  # 5.3 % below the paper's: just outside the tolerance
+    "theta_f_min_slip": 20.4,
+    "theta_r_max": 0.198,
+    "e2_0": 1.809,
+    "e4_max": 1.168,
+    "eff_0": 28.2,
+    "eff_max_slip": 6.0,
+    "eff_zero_slip": 27.1,
+    "theta_n_10": 0.265,
+    "eq5_a": 0.452,
+    "eq5_b": -1.44e-3,
+    "branch_end": 35.2,
 }
 #: Reported by the paper, absent from the model (documented why).
 ABSENT = {"qd_rapid_slip": "no rapid rise before the branch ends"}
@@ -118,7 +119,7 @@ def test_td_and_ed_roots_agree(report):
 
 def test_eq5_fit_range_is_the_converged_part_of_0_to_50_percent(report):
     first, last = report.baseline.fit_range
-    assert first == 0.0 and last == pytest.approx(0.31)
+    assert first == 0.0 and last == pytest.approx(0.35)
 
 
 # --- the paper's own numbers
@@ -163,32 +164,66 @@ def test_energy_consistent_speed_pulls_at_no_slip(report):
     case = report.reading("speed=energy-consistent")
     assert case.value("td_max") < 0.0 and case.value("e4_max") < 0.0
     assert case.value("td_zero_slip") is None and "< 0 at every slip" in case.row("td_zero_slip").note
-    assert within_band("sigma_max_10", case.value("sigma_max_10"), 258.0)  # the loading velocity factor: +65 %
+    assert within_band("sigma_max_10", case.value("sigma_max_10"), 258.5)  # the loading velocity factor: +66 %
+    assert within_band("branch_end", case.value("branch_end"), 20.6)
+    assert within_band("td_max_slip", case.value("td_max_slip"), 4.3)
 
 
 @pytest.mark.parametrize("name, key, documented", [
-    ("compaction_speed=NONE", "td_max", 0.295),
-    ("compaction_speed=NONE", "td_zero_slip", 39.1),
-    ("compaction_speed=NONE", "eff_0", 46.2),
-    ("compaction_speed=NONE", "branch_end", 48.0),
-    ("rut_plate=WHEEL_ADVANCE", "td_zero_slip", 27.1),
-    ("switch_point=MAX_STRESS", "theta_r_0", 0.284),
-    ("switch_point=MAX_STRESS", "theta_n_10", -0.245),
-    ("switch_point=MAX_STRESS", "e4_max", 2.175),
-    ("compaction_speed=NONE, rut_plate=WHEEL_ADVANCE", "td_max", 0.341),
-    ("compaction_speed=NONE, rut_plate=WHEEL_ADVANCE", "td_max_slip", 20.1),
-    ("compaction_speed=NONE, rut_plate=WHEEL_ADVANCE", "td_zero_slip", 43.5),
-    ("compaction_speed=NONE, rut_plate=WHEEL_ADVANCE", "branch_end", 53.6),
-    ("compaction_speed=NONE, speed=energy-consistent", "e4_max", 6.50),
+    ("compaction_speed=NONE", "td_max", 0.341),
+    ("compaction_speed=NONE", "td_max_slip", 20.1),
+    ("compaction_speed=NONE", "td_zero_slip", 43.5),
+    ("compaction_speed=NONE", "theta_r_max", 0.241),
+    ("compaction_speed=NONE", "eff_0", 54.7),
+    ("compaction_speed=NONE", "branch_end", 53.6),
+    ("rut_plate=CONTACT_LENGTH", "td_max", 0.117),
+    ("rut_plate=CONTACT_LENGTH", "td_zero_slip", 21.3),
+    ("rut_plate=CONTACT_LENGTH", "theta_f_min", 0.602),
+    ("rut_plate=CONTACT_LENGTH", "e2_0", 2.152),
+    ("rut_plate=CONTACT_LENGTH", "branch_end", 31.2),
+    ("switch_point=MAX_STRESS", "theta_r_0", 0.283),
+    ("switch_point=MAX_STRESS", "theta_n_10", -0.246),
+    ("switch_point=MAX_STRESS", "e2_0", 0.950),
+    ("switch_point=MAX_STRESS", "e4_max", 2.367),
+    ("compaction_speed=NONE, rut_plate=CONTACT_LENGTH", "td_max", 0.295),
+    ("compaction_speed=NONE, rut_plate=CONTACT_LENGTH", "td_zero_slip", 39.1),
+    ("compaction_speed=NONE, rut_plate=CONTACT_LENGTH", "branch_end", 48.0),
+    ("compaction_speed=NONE, speed=energy-consistent", "td_max", 0.322),
+    ("compaction_speed=NONE, speed=energy-consistent", "e4_max", 7.19),
+    ("compaction_speed=NONE, speed=energy-consistent", "eff_0", 66.6),
+    ("compaction_speed=NONE, speed=energy-consistent", "sigma_max_10", 256.5),
 ])
 def test_documented_reading(report, name, key, documented):
     case = report.reading(name)
     assert within_band(key, case.value(key), documented, case.value("eq5_a")), (name, key, case.value(key))
 
 
+def test_reproduced_by_the_documented_readings(report):
+    assert len(report.baseline.agreeing) == 5
+    assert set(report.reading("compaction_speed=NONE").agreeing) == {
+        "td_max_slip", "td_zero_slip", "eff_zero_slip", "branch_end", "theta_r_max", "ecc_min_slip", "theta_r_0",
+        "sigma_max_10", "ratio_10"}
+    contact = report.reading("rut_plate=CONTACT_LENGTH")
+    assert set(contact.agreeing) == set(report.baseline.agreeing) | {"theta_f_min"}
+    assert max(len(c.agreeing) for c in report.readings + report.combinations
+               if c.peripheral_speed > 0.2) == 5  # none at 27.02 cm/s reproduces more
+
+
+def test_combinations(report):
+    assert [c.name for c in report.combinations] == [name for name, _, _ in validation.COMBINATIONS]
+    assert all(c.options.rut_plate == tw.RutPlate.CONTACT_LENGTH for c in report.combinations[1:])
+    # an override that is already the baseline's leaves its combination out (it would repeat a single reading)
+    contact = tw.ModelOptions(rut_plate=tw.RutPlate.CONTACT_LENGTH)
+    assert [n for n, _, _ in validation.combined_readings(contact)] == [validation.COMBINATIONS[0][0]]
+    assert validation.combined_readings(peripheral_speed="energy-consistent")[0][0] == validation.COMBINATIONS[1][0]
+
+
 def test_noticeable_changes(report):
     assert report.noticeable["eccentricity_moment=LITERAL"] == ["ecc_min"]
     assert report.noticeable["corrected_entry=LITERAL"] == ["ecc_min"]
+    assert report.noticeable["rut_plate=CONTACT_LENGTH"] == [
+        "td_max", "td_max_slip", "td_zero_slip", "td_opt", "slip_opt", "s_rapid_slip", "theta_f_min_slip", "e2_0",
+        "e4_max", "eff_0", "eff_zero_slip", "branch_end"]
     for name, moved in report.noticeable.items():
         for key in moved:
             change = report.changes[name][key]

@@ -9,7 +9,8 @@
 //   BM_Sweep_0_60/_0_30     one Solver, 1 % steps, each point from the previous (the branch ends between 0.30
 //                           and 0.60, where the equilibrium ceases to exist: the counter `converged` says where)
 //   BM_SweepAPI_0_60/_0_30  terrawheel::sweep (16-point blocks from rest, plus the optimum refinements)
-//   BM_Batch10k/threads     terrawheel::solve_batch on 10,000 random (slip, load) pairs, 1 and 2 threads
+//   BM_Batch10k/threads     terrawheel::solve_batch on 10,000 random (slip, load) pairs, 1 and 2 threads (and the
+//                           CPU time of all threads per point: equal for 1 and 2 threads = no parallel overhead)
 //   BM_Residual             one evaluate_forces at a converged state: the cost floor of any solve
 //
 // Counters: evals = residual evaluations per solve (Result::evaluations), iters = Newton iterations per solve,
@@ -19,6 +20,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cstring>
+#include <ctime>
 #include <random>
 #include <vector>
 
@@ -262,14 +264,18 @@ void BM_Batch10k(benchmark::State& st) {
   const int threads = static_cast<int>(st.range(0));
   const bool identical = batch_identical();
   long converged = 0, evals = 0;
+  double process_cpu = 0.0;  // CPU time of all threads (std::clock), to tell work efficiency from available cores
   for (auto _ : st) {
+    const std::clock_t c0 = std::clock();
     const std::vector<tw::Result> r = tw::solve_batch(pb, b.slips, b.loads, threads);
+    process_cpu += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     benchmark::DoNotOptimize(r.data());
     for (const auto& p : r) converged += p.converged(), evals += p.evaluations;
   }
   const double n = static_cast<double>(b.slips.size());
   st.SetItemsProcessed(static_cast<int64_t>(st.iterations() * b.slips.size()));
   st.counters["points"] = n;
+  st.counters["process_cpu_s_per_point"] = benchmark::Counter(process_cpu / n, benchmark::Counter::kAvgIterations);
   st.counters["identical_1_vs_2_threads"] = identical ? 1.0 : 0.0;
   st.counters["evals_per_point"] =
       benchmark::Counter(static_cast<double>(evals) / n, benchmark::Counter::kAvgIterations);

@@ -219,6 +219,16 @@ py::dict solve_batch(const BoundSolver& s, const py::object& slips, const py::ob
 }  // namespace
 
 void register_solver(py::module_& m) {
+  m.attr("default_slip_speed") = default_slip_speed;
+  m.def("slip_ratio", &slip_ratio, py::arg("vehicle_speed"), py::arg("peripheral_speed"),
+        py::arg("v_eps") = default_slip_speed,
+        "Slip ratio i_d = 1 - V/(R omega) (eq. 2), defined for a simulator everywhere.\n\n"
+        "Parameters\n----------\nvehicle_speed : float\n    V [m/s].\nperipheral_speed : float\n"
+        "    R omega [m/s].\nv_eps : float, default default_slip_speed\n"
+        "    Regularisation speed [m/s]: i_d = (R omega - V) / max(R omega, v_eps), so the slip is continuous "
+        "and finite at rest.\n\nReturns\n-------\nfloat\n    i_d in [0, 1): 0 when R omega <= V (braking or "
+        "free rolling, outside the driven-wheel model), capped just below 1.\n\n"
+        "Raises\n------\nValueError\n    For a non-finite speed or a v_eps that is not finite and > 0.\n");
   py::native_enum<Status>(m, "Status", "enum.IntEnum", "Outcome of a solve.")
       .value("CONVERGED", Status::Converged, "an equilibrium was found")
       .value("NO_EQUILIBRIUM", Status::NoEquilibrium, "past the end (fold) of the equilibrium branch")

@@ -30,7 +30,9 @@ from ._core import (
     Terrain,
     VelocityEffect,
     Wheel,
+    default_slip_speed,
     result_fields,
+    slip_ratio,
     status_text,
 )
 from .params import ParameterFileError, load_parameters, load_terrain, load_wheel, save_parameters
@@ -69,6 +71,8 @@ __all__ = [
     "presets",
     "result_fields",
     "save_parameters",
+    "slip_ratio",
+    "default_slip_speed",
     "status_text",
     "units",
 ]

@@ -170,6 +170,10 @@ class Domain(enum.Enum):
 
 def status_text(status: Status) -> str: ...
 
+default_slip_speed: float
+
+def slip_ratio(vehicle_speed: float, peripheral_speed: float, v_eps: float = ...) -> float: ...
+
 result_fields: Tuple[Tuple[str, str], ...]
 
 class Result:

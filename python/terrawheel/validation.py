@@ -867,18 +867,23 @@ def alternative_readings(options=None, peripheral_speed=PaperSpeed.PRINTED):
     return out
 
 
-#: Readings combined, against the baseline: (name, option overrides, peripheral speed or None for the baseline's).
+#: Readings combined, against the default options: (name, option overrides, peripheral speed or None for the
+#: baseline's). Without the velocity factor of eq. 31 (A5), at the energy-consistent speed (A3), and with the
+#: contact-length plate of eq. 17 in eq. 31 (the other rut plate of A5).
 COMBINATIONS = (
     ("compaction_speed=NONE, speed=energy-consistent", {"compaction_speed": "NONE"}, PaperSpeed.ENERGY_CONSISTENT),
-    ("compaction_speed=NONE, rut_plate=WHEEL_ADVANCE", {"compaction_speed": "NONE", "rut_plate": "WHEEL_ADVANCE"},
+    ("compaction_speed=NONE, rut_plate=CONTACT_LENGTH", {"compaction_speed": "NONE", "rut_plate": "CONTACT_LENGTH"},
      None),
-    ("compaction_speed=NONE, rut_plate=WHEEL_ADVANCE, speed=energy-consistent",
-     {"compaction_speed": "NONE", "rut_plate": "WHEEL_ADVANCE"}, PaperSpeed.ENERGY_CONSISTENT),
+    ("compaction_speed=NONE, rut_plate=CONTACT_LENGTH, speed=energy-consistent",
+     {"compaction_speed": "NONE", "rut_plate": "CONTACT_LENGTH"}, PaperSpeed.ENERGY_CONSISTENT),
 )
 
 
 def combined_readings(options=None, peripheral_speed=PaperSpeed.PRINTED):
     """The readings of `COMBINATIONS` against a baseline.
+
+    A combination is left out where one of its overrides (or its speed) is already the baseline's: it would repeat
+    a single reading or a smaller combination under a name that does not describe it.
 
     Returns
     -------
@@ -890,9 +895,15 @@ def combined_readings(options=None, peripheral_speed=PaperSpeed.PRINTED):
     out = []
     for name, overrides, combo_speed in COMBINATIONS:
         o = options
+        redundant = False
         for field_name, value in overrides.items():
-            o = _options_with(o, field_name, type(getattr(options, field_name))[value])
-        out.append((name, o, speed if combo_speed is None else _speed(combo_speed)))
+            value = type(getattr(options, field_name))[value]
+            redundant = redundant or value == getattr(options, field_name)
+            o = _options_with(o, field_name, value)
+        v = speed if combo_speed is None else _speed(combo_speed)
+        redundant = redundant or (combo_speed is not None and math.isclose(v, speed, rel_tol=1e-12))
+        if not redundant:
+            out.append((name, o, v))
     return out
 
 

@@ -36,12 +36,30 @@ using ContactForces = BasicContactForces<double>;
 
 namespace detail {
 
-/// Sorted breakpoints of [-theta_r, theta_f] where an integrand is not smooth: the switch, theta_dmax (a kink of
-/// Vp's clamp) and, for MaxStress, the end of the plateau. Returns the number of points written (2 to 5).
+/// With adhesion the vertical traction p_v = sigma cos theta + tau sin theta turns negative near the exit, where
+/// eq. 29 clamps p_v^c1 at 0: the angle behind the switch where p_v crosses 0 (-theta_r if it does not).
 template <class T>
-int breakpoints(const BasicContactStress<T>& c, std::array<T, 5>& out) {
+T vertical_traction_zero(const BasicContactStress<T>& c) {
+  auto pv = [&](double th) {
+    const BasicStressPoint<T> s = c.stresses(T(th));
+    return value(s.sigma * s.cos_t + s.tau * s.sin_t);
+  };
+  double a = -value(c.theta_r()), b = std::min(value(c.theta_switch()), value(c.theta_dmax()));
+  if (!(b > a) || !(pv(a) < 0.0) || !(pv(b) > 0.0)) return -c.theta_r();
+  for (int k = 0; k < 60 && b - a > 1e-15; ++k) {
+    const double m = 0.5 * (a + b);
+    (pv(m) < 0.0 ? a : b) = m;
+  }
+  return T(0.5 * (a + b));  // the clamped integrand is continuous here: the point needs no gradient
+}
+
+/// Sorted breakpoints of [-theta_r, theta_f] where an integrand is not smooth: the switch, theta_dmax (a kink of
+/// Vp's clamp), for MaxStress the end of the plateau, and with adhesion the zero of p_v. Returns the number of
+/// points written (2 to 6).
+template <class T>
+int breakpoints(const BasicContactStress<T>& c, std::array<T, 6>& out) {
   const T lo = -c.theta_r(), hi = c.theta_f();
-  std::array<T, 3> inner{{c.theta_back(), c.theta_switch(), c.theta_dmax()}};
+  std::array<T, 4> inner{{c.theta_back(), c.theta_switch(), c.theta_dmax(), vertical_traction_zero(c)}};
   std::sort(inner.begin(), inner.end());
   int n = 0;
   out[n++] = lo;
@@ -54,7 +72,7 @@ int breakpoints(const BasicContactStress<T>& c, std::array<T, 5>& out) {
 /// Integral of f(StressPoint) over the contact, piece by piece.
 template <class T, class F>
 void integrate_contact(const BasicContactStress<T>& c, const QuadratureRule& rule, F&& f) {
-  std::array<T, 5> pts;
+  std::array<T, 6> pts;
   const int n = breakpoints(c, pts);
   for (int k = 0; k + 1 < n; ++k) {
     const T a = pts[k], h = pts[k + 1] - pts[k];

@@ -244,9 +244,9 @@ class BasicContactStress {
                                                                       : T(1.0);
   }
 
-  const Wheel& w_;
-  const Terrain& t_;
-  const ModelOptions& o_;
+  Wheel w_;  // copies: a trial state may outlive the arguments it was built from
+  Terrain t_;
+  ModelOptions o_;
   T theta_f_, theta_r_;
   BasicKinematics<T> kin_;
   double inv_static_;  ///< 1 / (1 + lambda V0^kappa)
