@@ -1,9 +1,13 @@
 # SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.18)
-project(terrawheel VERSION ${SKBUILD_PROJECT_VERSION} LANGUAGES CXX)
-if(NOT PROJECT_VERSION)
-  project(terrawheel VERSION 0.1.0 LANGUAGES CXX)
+# one version source: pyproject.toml (scikit-build-core passes it as SKBUILD_PROJECT_VERSION)
+if(DEFINED SKBUILD_PROJECT_VERSION)
+  set(terrawheel_version ${SKBUILD_PROJECT_VERSION})
+else()
+  file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/pyproject.toml version_line REGEX "^version = ")
+  string(REGEX REPLACE "^version = \"([^\"]+)\".*" "\\1" terrawheel_version "${version_line}")
 endif()
+project(terrawheel VERSION ${terrawheel_version} LANGUAGES CXX)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
