@@ -220,6 +220,10 @@ def google_benchmarks(bindir, outdir, repetitions, min_time, bench_filter):
     log("run: %s" % " ".join([rel(cmd[0])] + [str(c) for c in cmd[1:] if "benchmark_out=" not in str(c)]))
     run(cmd, stdout=subprocess.DEVNULL)
     raw = json.loads(out.read_text())
+    ctx = raw.get("context", {})
+    ctx.pop("host_name", None)
+    if "executable" in ctx:
+        ctx["executable"] = rel(ctx["executable"])
     out.write_text(json.dumps(raw, indent=1))
     runs = {}
     for b in raw["benchmarks"]:
@@ -434,8 +438,8 @@ def profile(build_dir, jobs, outdir, cases=(("warm", 100), ("cold", 50), ("sweep
              bindir / "profile_driver", case, str(count)], capture_output=True)
         text = {}
         for mode in ("no", "yes"):
-            text[mode] = run(["callgrind_annotate", "--auto=no", "--inclusive=%s" % mode, "--threshold=99", cg],
-                             capture_output=True).stdout
+            text[mode] = strip_paths(run(["callgrind_annotate", "--auto=no", "--inclusive=%s" % mode,
+                                          "--threshold=99", cg], capture_output=True).stdout)
         total, rows = parse_callgrind(text["no"])
         _, incl = parse_callgrind(text["yes"], inclusive=True)
         (outdir / ("profile_%s.txt" % case)).write_text(
@@ -445,6 +449,12 @@ def profile(build_dir, jobs, outdir, cases=(("warm", 100), ("cold", 50), ("sweep
         result["cases"][case] = {"count": count, "total_ir": total, "ir_per_call": total / count if total else None,
                                  "exclusive": rows[:15], "inclusive": incl[:25]}
     return result
+
+
+def strip_paths(text):
+    """callgrind_annotate output without this machine's directories."""
+    text = text.replace(str(ROOT) + "/", "")
+    return re.sub(r"(?m)^(Profiled target:\s+)\S*/", r"\1", text)
 
 
 def simplify_symbol(name):

@@ -361,12 +361,20 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   terrain.c2 = decode(in, {t0.c2, 0.3, 0.0, 5.0, false});
 
   const bool valid = expected_valid(wheel, terrain, options, numerics);
+  // enum values past their ranges (b == 255 above) are not validated by the engine today; rejecting them (with an
+  // "options." message) is as acceptable as reading them as one of the readings
+  const bool enums_in_range =
+      static_cast<int>(options.switch_point) < 3 && static_cast<int>(options.velocity_effect) < 2 &&
+      static_cast<int>(options.slip_sinkage) < 2 && static_cast<int>(options.compaction_speed) < 3 &&
+      static_cast<int>(options.rut_plate) < 2 && static_cast<int>(options.eccentricity_moment) < 2 &&
+      static_cast<int>(options.resultant_angle) < 3 && static_cast<int>(options.corrected_entry) < 2;
   std::unique_ptr<Solver> solver;
   try {
     solver = std::make_unique<Solver>(wheel, terrain, options, numerics);
   } catch (const std::invalid_argument& e) {
     if (verbose()) std::fprintf(stderr, "  Solver: %s\n", e.what());
-    FUZZ_CHECK(!valid, "valid input rejected: %s", e.what());
+    FUZZ_CHECK(!valid || (!enums_in_range && std::strncmp(e.what(), "options.", 8) == 0),
+               "valid input rejected: %s", e.what());
     FUZZ_CHECK(std::strstr(e.what(), " is invalid: must be ") != nullptr &&
                    (std::strncmp(e.what(), "wheel.", 6) == 0 || std::strncmp(e.what(), "terrain.", 8) == 0 ||
                     std::strncmp(e.what(), "options.", 8) == 0 || std::strncmp(e.what(), "numerics.", 9) == 0),
