@@ -167,7 +167,7 @@ bool expected_valid(const Wheel& w, const Terrain& t, const ModelOptions& o, con
          non_negative(t.kc2) && non_negative(t.kphi2) && t.kc2 + t.kphi2 > 0.0 && in_range(t.n2, 0.0, 2.0) &&
          non_negative(t.lam) && in_range(t.kappa, 0.0, 3.0) && positive(t.v0) && non_negative(t.ca) &&
          in_range(t.tan_phi, 0.0, 5.0) && positive(t.a) && non_negative(t.c0) && in_range(t.c1, 0.0, 5.0) &&
-         in_range(t.c2, 0.0, 5.0) && o.slip_sinkage_steps >= 1 && o.slip_sinkage_steps <= 100000 &&
+         in_range(t.c2, 0.0, 5.0) && o.slip_sinkage_steps >= 1 && o.slip_sinkage_steps <= 1000 &&
          n.quadrature_nodes >= 2 && n.quadrature_nodes <= 256 && n.tolerance >= 1e-15 && n.tolerance <= 1e-3 &&
          n.max_iterations >= 1 && n.max_iterations <= 10000;
 }

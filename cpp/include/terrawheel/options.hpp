@@ -79,8 +79,24 @@ struct NumericalOptions {
 };
 
 inline void validate(const ModelOptions& o) {
-  detail::require(o.slip_sinkage_steps >= 1 && o.slip_sinkage_steps <= 100000, "options.slip_sinkage_steps",
-                  o.slip_sinkage_steps, "an integer in [1, 100000]");
+  const auto in = [](auto e, int count) { return static_cast<int>(e) >= 0 && static_cast<int>(e) < count; };
+  using detail::require;
+  require(in(o.switch_point, 3), "options.switch_point", static_cast<int>(o.switch_point), "a SwitchPoint (0 to 2)");
+  require(in(o.velocity_effect, 2), "options.velocity_effect", static_cast<int>(o.velocity_effect),
+          "a VelocityEffect (0 or 1)");
+  require(in(o.slip_sinkage, 2), "options.slip_sinkage", static_cast<int>(o.slip_sinkage), "a SlipSinkage (0 or 1)");
+  require(in(o.compaction_speed, 3), "options.compaction_speed", static_cast<int>(o.compaction_speed),
+          "a CompactionSpeed (0 to 2)");
+  require(in(o.rut_plate, 2), "options.rut_plate", static_cast<int>(o.rut_plate), "a RutPlate (0 or 1)");
+  require(in(o.eccentricity_moment, 2), "options.eccentricity_moment", static_cast<int>(o.eccentricity_moment),
+          "an EccentricityMoment (0 or 1)");
+  require(in(o.resultant_angle, 3), "options.resultant_angle", static_cast<int>(o.resultant_angle),
+          "a ResultantAngle (0 to 2)");
+  require(in(o.corrected_entry, 2), "options.corrected_entry", static_cast<int>(o.corrected_entry),
+          "a CorrectedEntry (0 or 1)");
+  // the literal sum costs one stress evaluation per term in every residual evaluation
+  require(o.slip_sinkage_steps >= 1 && o.slip_sinkage_steps <= 1000, "options.slip_sinkage_steps",
+          o.slip_sinkage_steps, "an integer in [1, 1000]");
 }
 
 inline void validate(const NumericalOptions& o) {

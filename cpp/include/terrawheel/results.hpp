@@ -57,7 +57,7 @@ struct Result {
   double e3 = NAN;               ///< slip energy per second (eq. 41) [W]
   double e4 = NAN;               ///< effective drawbar pull energy per second (eq. 42) [W]
   double energy_residual = NAN;  ///< E1 - E2 - E3 - E4 = V (Qd/R)(1 - cos theta_ed) [W]
-  double efficiency = NAN;       ///< tractive power efficiency Ed (eq. 43) [-]
+  double efficiency = NAN;       ///< tractive power efficiency Ed (eq. 43) [-]; +-inf if Qd = 0 (no input power)
   double speed = NAN;            ///< wheel speed V (eq. 2) [m/s]
   double contact_length = NAN;   ///< b = R(sin theta_f + sin theta_r) [m]
   std::array<double, 3> residual{{NAN, NAN, NAN}};  ///< vertical force /W, exit condition /R, Td consistency /W

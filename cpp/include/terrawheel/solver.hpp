@@ -80,15 +80,15 @@ class Solver {
     evaluations_ = 0;
     std::array<double, 3> x{};
     Status status = Status::SolverFailure;
-    if (slip > branch_end_) {  // found before by continuation from the rest state at this load
-      status = branch_end_status_;
-      out.last_solved_slip = branch_end_;
-    } else if (has_state_ && newton(slip, state_, x)) {
+    if (has_state_ && newton(slip, state_, x)) {
       status = Status::Converged;
     } else if (!rest_state()) {
       status = rest_status_;
     } else if (newton(slip, rest_, x)) {
       status = Status::Converged;
+    } else if (slip > branch_end_) {  // found before by continuation from the rest state at this load
+      status = branch_end_status_;
+      out.last_solved_slip = branch_end_;
     } else {
       status = continuation(slip, x, out.last_solved_slip);
       if (status == Status::NoEquilibrium || status == Status::SinksPastRadius) {
@@ -134,9 +134,14 @@ class Solver {
         std::snprintf(buf, sizeof buf, "no equilibrium at slip %.6g: the wheel sinks past its radius "
                       "(load %.6g N is more than the soil can carry above the axle)", r.slip, r.load);
         throw NoEquilibriumError(NoEquilibriumReason::SinksPastRadius, r.slip, r.last_solved_slip, buf);
-      case Status::SolverFailure:
-        throw SolverError(r.kinsol_flag, std::string("solver did not converge at slip ") + std::to_string(r.slip) +
-                                             ": " + (*last_message() ? last_message() : "no KINSOL message"));
+      case Status::SolverFailure: {
+        std::string message;  // copied under the lock: another thread's solve may be writing it
+        {
+          const std::lock_guard<std::mutex> lock(mutex_);
+          message = *kinsol_.message() ? kinsol_.message() : "no KINSOL message";
+        }
+        throw SolverError(r.kinsol_flag, "solver did not converge at slip " + std::to_string(r.slip) + ": " + message);
+      }
     }
   }
 
@@ -238,7 +243,7 @@ class Solver {
   bool rest_state() noexcept {
     if (has_rest_) return rest_status_ == Status::Converged;
     has_rest_ = true;
-    const double half_pi = 0.5 * M_PI, tiny = 1e-9;
+    constexpr double half_pi = 0.5 * M_PI, tiny = 1e-9;
     auto theta_r_for = [&](double theta_f) -> double {
       auto exit = [&](double tr) {
         return ContactStress(current_, terrain_, options_, 0.0, theta_f, tr, 0.0).exit_residual();
@@ -277,7 +282,12 @@ class Solver {
     std::array<double, 3> at = rest_;
     double done = -1.0, step = 0.05;
     constexpr double min_step = 1e-4;
-    while (done < slip) {
+    constexpr int max_attempts = 100;  // bounds the work: at most 100 Newton solves of max_iterations each
+    for (int attempt = 0; done < slip; ++attempt) {
+      if (attempt == max_attempts) {  // still on the branch, but too slowly to follow it
+        last_solved = done < 0.0 ? NAN : done;
+        return Status::SolverFailure;
+      }
       const double target = done < 0.0 ? 0.0 : std::min(slip, done + step);
       if (newton(target, at, x)) {
         at = x;
