@@ -169,6 +169,19 @@ BasicContactForces<T> evaluate_forces(const Wheel& w, const Terrain& t, const Mo
   return f;
 }
 
+/// The values of a dual-number evaluation: the same numbers as the double evaluation at the same point.
+template <class D>
+ContactForces values_of(const BasicContactForces<D>& d) noexcept {
+  ContactForces f;
+  f.domain = d.domain;
+  f.load = value(d.load), f.torque = value(d.torque), f.ground_slip = value(d.ground_slip);
+  f.slip_sinkage = value(d.slip_sinkage), f.s0 = value(d.s0), f.u0 = value(d.u0), f.sinkage = value(d.sinkage);
+  f.compaction = value(d.compaction), f.ed0 = value(d.ed0), f.ed = value(d.ed), f.ld = value(d.ld);
+  f.theta_ed = value(d.theta_ed), f.td_model = value(d.td_model);
+  for (int i = 0; i < 3; ++i) f.residual[i] = value(d.residual[i]);
+  return f;
+}
+
 }  // namespace detail
 
 /// Evaluates eqs. 21-35 at the trial state (theta_f, theta_r, Td) for slip i_d.

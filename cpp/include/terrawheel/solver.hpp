@@ -53,6 +53,7 @@ class Solver {
   /// would do on a new Solver.
   void reset() noexcept {
     has_state_ = false;
+    has_previous_ = false;
     has_rest_ = false;
     branch_end_ = INFINITY;
   }
@@ -73,6 +74,7 @@ class Solver {
     }
     if (load != current_.load) {
       current_.load = load;
+      has_previous_ = false;  // the predictor extrapolates along slip at one load
       has_rest_ = false;
       branch_end_ = INFINITY;
     }
@@ -80,7 +82,9 @@ class Solver {
     evaluations_ = 0;
     std::array<double, 3> x{};
     Status status = Status::SolverFailure;
-    if (has_state_ && newton(slip, state_, x)) {
+    if (has_previous_ && predict(slip, x) && newton(slip, x, x)) {
+      status = Status::Converged;  // from the secant through the last two solutions
+    } else if (has_state_ && newton(slip, state_, x)) {
       status = Status::Converged;
     } else if (!rest_state()) {
       status = rest_status_;
@@ -101,7 +105,10 @@ class Solver {
     out.evaluations = evaluations_;
     out.status = status;
     if (status != Status::Converged) return out;
+    has_previous_ = has_state_ && state_slip_ != slip;
+    if (has_previous_) previous_ = state_, previous_slip_ = state_slip_;
     state_ = x;
+    state_slip_ = slip;
     has_state_ = true;
     fill(out, x);
     return out;
@@ -186,6 +193,13 @@ class Solver {
 
   using Dual3 = detail::Dual<3>;
 
+  /// Forces at the state x = (theta_f, theta_r, Td/W): those of KINSOL's last evaluation when it was at this
+  /// very point (it is, at a converged iterate), else computed.
+  ContactForces forces_at(double slip, const std::array<double, 3>& x) const {
+    if (has_last_forces_ && slip == slip_ && x == last_forces_at_) return last_forces_;
+    return forces(slip, x[0], x[1], x[2] * current_.load);
+  }
+
   /// Residuals and their exact Jacobian in one dual-number pass; the Jacobian is kept for jacobian_callback,
   /// which KINSOL calls at the point it has just evaluated. Returns false outside the physical domain.
   bool evaluate_with_jacobian(const double* x, double* f) noexcept {
@@ -195,6 +209,9 @@ class Solver {
         Dual3::variable(x[2], 2) * current_.load);
     last_domain_ = r.domain;
     if (r.domain != Domain::Inside) return false;
+    last_forces_ = detail::values_of(r);
+    last_forces_at_ = {x[0], x[1], x[2]};
+    has_last_forces_ = true;
     for (int i = 0; i < 3; ++i) {
       if (f) f[i] = r.residual[i].v;
       jacobian_[i] = r.residual[i].g;
@@ -219,10 +236,20 @@ class Solver {
     return 0;
   }
 
+  /// Secant predictor along slip from the last two solutions; false unless slip is within two of their steps.
+  bool predict(double slip, std::array<double, 3>& x) const noexcept {
+    const double step = state_slip_ - previous_slip_;
+    if (!(std::abs(slip - state_slip_) <= 2.0 * std::abs(step))) return false;
+    const double r = (slip - state_slip_) / step;
+    for (int i = 0; i < 3; ++i) x[i] = state_[i] + r * (state_[i] - previous_[i]);
+    return true;
+  }
+
   /// One KINSOL solve at `slip` from x0 = (theta_f, theta_r, Td/W); true if it converged inside the domain.
   bool newton(double slip, const std::array<double, 3>& x0, std::array<double, 3>& x) noexcept {
     slip_ = slip;
     jacobian_valid_ = false;
+    has_last_forces_ = false;
     double* u = kinsol_.u();
     std::copy(x0.begin(), x0.end(), u);
     flag_ = kinsol_.solve();
@@ -231,7 +258,7 @@ class Solver {
     iterations_ += static_cast<int>(nni);
     if (flag_ < 0) return false;
     std::copy(u, u + 3, x.begin());
-    const ContactForces r = forces(slip, x[0], x[1], x[2] * current_.load);
+    const ContactForces r = forces_at(slip, x);
     if (r.domain != Domain::Inside || !(std::abs(r.ed) < current_.radius)) return false;
     double worst = 0.0;
     for (double v : r.residual) worst = std::max(worst, std::abs(v));
@@ -260,12 +287,33 @@ class Solver {
       evaluations_++;
       return f.domain == Domain::Inside ? f.residual[0] : NAN;
     };
-    // bracket the vertical balance by growing theta_f from a shallow contact towards pi/2
-    constexpr std::array<double, 9> grid{{1e-4, 0.05, 0.1, 0.2, 0.35, 0.6, 0.9, 1.25, half_pi - 1e-6}};
-    double lo = grid[0], flo = vertical(lo), hi = lo, fhi = flo;
-    for (std::size_t k = 1; k < grid.size() && !(fhi > 0.0) && !std::isnan(fhi); ++k) {
-      lo = hi, flo = fhi;
-      hi = grid[k], fhi = vertical(hi);
+    // bracket the vertical balance from Bekker's rigid-wheel sinkage z0 = (3W / ((3 - n) B k sqrt(2R)))^(2/(2n+1))
+    // (front contact only, so somewhat deeper than this model's), stepping by 0.8x or 1.25x: 2-3 evaluations
+    // instead of 7. A function of the inputs only, so results do not depend on the call history. The grid of
+    // shallow-to-deep contacts stays as the fallback.
+    double lo = NAN, flo = NAN, hi = NAN, fhi = NAN;
+    {
+      const double R = current_.radius, B = current_.width, n = terrain_.n1, k = terrain_.kc1 / B + terrain_.kphi1;
+      const double z0 = std::pow(3.0 * current_.load / ((3.0 - n) * B * k * std::sqrt(2.0 * R)), 2.0 / (2.0 * n + 1.0));
+      double a = z0 < R ? 0.85 * std::acos(1.0 - z0 / R) : 1.0, fa = vertical(a);
+      for (int it = 0; it < 8 && std::isfinite(fa); ++it) {
+        const double b = fa > 0.0 ? 0.8 * a : std::min(1.25 * a, half_pi - 1e-6), fb = vertical(b);
+        if (!std::isfinite(fb)) break;
+        if ((fa > 0.0) != (fb > 0.0)) {
+          if (fa < 0.0) lo = a, flo = fa, hi = b, fhi = fb;
+          else lo = b, flo = fb, hi = a, fhi = fa;
+          break;
+        }
+        a = b, fa = fb;
+      }
+    }
+    if (!(flo < 0.0) || !(fhi > 0.0)) {
+      constexpr std::array<double, 9> grid{{1e-4, 0.05, 0.1, 0.2, 0.35, 0.6, 0.9, 1.25, half_pi - 1e-6}};
+      lo = grid[0], flo = vertical(lo), hi = lo, fhi = flo;
+      for (std::size_t k = 1; k < grid.size() && !(fhi > 0.0) && !std::isnan(fhi); ++k) {
+        lo = hi, flo = fhi;
+        hi = grid[k], fhi = vertical(hi);
+      }
     }
     if (!(flo < 0.0) || !(fhi > 0.0)) {  // at theta_f -> pi/2 the soil still cannot carry the load, or no state
       rest_status_ = fhi <= 0.0 ? Status::SinksPastRadius : Status::SolverFailure;
@@ -305,7 +353,7 @@ class Solver {
   /// Every output of Result from a converged state.
   void fill(Result& out, const std::array<double, 3>& x) const {
     const double R = current_.radius, slip = out.slip, td = x[2] * current_.load;
-    const ContactForces f = forces(slip, x[0], x[1], td);
+    const ContactForces f = forces_at(slip, x);
     const ContactStress c(current_, terrain_, options_, slip, x[0], x[1], td);
     out.theta_f = x[0];
     out.theta_r = x[1];
@@ -334,7 +382,7 @@ class Solver {
     out.energy_residual = out.e1 - out.e2 - out.e3 - out.e4;
     out.efficiency = td * R * (1.0 - slip) / f.torque;   // eq. 43
     // largest normal stress: the best of a uniform scan, refined by golden section between its neighbours
-    constexpr int scan = 64;
+    constexpr int scan = 32;
     const double lo = -x[1], h = (x[0] + x[1]) / scan;
     int best = 0;
     double best_sigma = -1.0;
@@ -343,7 +391,7 @@ class Solver {
       if (sigma > best_sigma) best_sigma = sigma, best = k;
     }
     const double a = lo + h * std::max(best - 1, 0), b = lo + h * std::min(best + 1, scan);
-    out.theta_n = detail::golden_max([&](double th) { return c.stresses(th).sigma; }, a, b);
+    out.theta_n = detail::golden_max([&](double th) { return c.stresses(th).sigma; }, a, b, 80, 1e-9);
     out.sigma_max = c.stresses(out.theta_n).sigma;
   }
 
@@ -356,8 +404,13 @@ class Solver {
   const QuadratureRule* rule_;
   detail::Kinsol kinsol_;
   double slip_ = 0.0;
-  std::array<double, 3> state_{}, rest_{};
+  std::array<double, 3> state_{}, rest_{}, previous_{};
+  double state_slip_ = 0.0, previous_slip_ = 0.0;
+  bool has_previous_ = false;
   bool has_state_ = false, has_rest_ = false;
+  bool has_last_forces_ = false;  // last_forces_: values of the last in-domain evaluation, at last_forces_at_
+  std::array<double, 3> last_forces_at_{};
+  ContactForces last_forces_;
   bool jacobian_valid_ = false;     // jacobian_ belongs to jacobian_at_
   std::array<double, 3> jacobian_at_{};
   std::array<std::array<double, 3>, 3> jacobian_{};

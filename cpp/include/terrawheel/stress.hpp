@@ -70,11 +70,11 @@ double illinois(F&& f, double a, double b, double fa, double fb, double xtol, in
 
 /// Maximum of a unimodal f on [lo, hi] by golden-section search; returns its abscissa.
 template <class F>
-double golden_max(F&& f, double lo, double hi, int iterations = 80) {
+double golden_max(F&& f, double lo, double hi, int iterations = 80, double rel_tol = 1e-14) {
   const double g = 0.5 * (std::sqrt(5.0) - 1.0);
   double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
   double f1 = f(x1), f2 = f(x2);
-  for (int k = 0; k < iterations && hi - lo > 1e-14 * (1.0 + std::abs(lo)); ++k) {
+  for (int k = 0; k < iterations && hi - lo > rel_tol * (1.0 + std::abs(lo)); ++k) {
     if (f1 < f2) {
       lo = x1; x1 = x2; f1 = f2; x2 = lo + g * (hi - lo); f2 = f(x2);
     } else {

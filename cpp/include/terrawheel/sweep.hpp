@@ -48,6 +48,53 @@ constexpr std::size_t sweep_block = 16;
 
 namespace detail {
 
+/// Maximum of f on [a, b] by Brent's method (parabolic steps, golden section where they do not help); returns its
+/// abscissa to about tol |x|. A smooth maximum takes 6-10 evaluations where golden section takes 60.
+template <class F>
+double brent_max(F&& f, double a, double b, double tol, int max_iterations = 60) {
+  constexpr double cgold = 0.3819660112501051;
+  double x = a + cgold * (b - a), w = x, v = x;
+  double fx = -f(x), fw = fx, fv = fx;  // minimises -f
+  double d = 0.0, e = 0.0;
+  for (int it = 0; it < max_iterations; ++it) {
+    const double xm = 0.5 * (a + b), tol1 = tol * std::abs(x) + 1e-15, tol2 = 2.0 * tol1;
+    if (std::abs(x - xm) <= tol2 - 0.5 * (b - a)) break;
+    bool golden = true;
+    if (std::abs(e) > tol1 && std::isfinite(fx) && std::isfinite(fw) && std::isfinite(fv)) {
+      const double r = (x - w) * (fx - fv);
+      double q = (x - v) * (fx - fw), p = (x - v) * q - (x - w) * r;
+      q = 2.0 * (q - r);
+      if (q > 0.0) p = -p;
+      q = std::abs(q);
+      if (std::abs(p) < std::abs(0.5 * q * e) && p > q * (a - x) && p < q * (b - x)) {
+        e = d;
+        d = p / q;
+        if (x + d - a < tol2 || b - (x + d) < tol2) d = std::copysign(tol1, xm - x);
+        golden = false;
+      }
+    }
+    if (golden) {
+      e = x >= xm ? a - x : b - x;
+      d = cgold * e;
+    }
+    const double u = std::abs(d) >= tol1 ? x + d : x + std::copysign(tol1, d);
+    const double fu = -f(u);
+    if (fu <= fx) {
+      (u >= x ? a : b) = x;
+      v = w, fv = fw, w = x, fw = fx, x = u, fx = fu;
+    } else {
+      (u < x ? a : b) = u;
+      if (fu <= fw || w == x) {
+        v = w, fv = fw, w = u, fw = fu;
+      } else if (fu <= fv || v == x || v == w) {
+        v = u, fv = fu;
+      }
+    }
+  }
+  return x;
+}
+
+
 inline std::vector<Result> solve_blocks(const Problem& pb, const std::vector<double>& slips,
                                         const std::vector<double>* loads, int threads) {
   validate(pb.wheel);  // fail here, not inside a worker
@@ -126,7 +173,7 @@ Optimum find_maximum(const Problem& pb, const std::vector<Result>& points, Value
     const Result r = solver.try_solve(s);
     return r.converged() ? value(r) : -INFINITY;
   };
-  const double s = detail::golden_max(f, points[left].slip, points[right].slip, 60);
+  const double s = detail::brent_max(f, points[left].slip, points[right].slip, 1e-9);
   const Result r = solver.try_solve(s);
   if (r.converged() && value(r) >= value(points[k])) best = {true, s, r.td, r.e4};
   return best;

@@ -38,7 +38,7 @@ struct Dual {
   }
   Dual& operator/=(const Dual& b) {
     const double inv = 1.0 / b.v;
-    v *= inv;
+    v /= b.v;  // divide as the double evaluation does: both evaluations give the same numbers
     for (int i = 0; i < N; ++i) g[i] = (g[i] - v * b.g[i]) * inv;
     return *this;
   }
@@ -54,7 +54,7 @@ template <int N> Dual<N> operator-(Dual<N> a, double b) { a.v -= b; return a; }
 template <int N> Dual<N> operator-(double a, const Dual<N>& b) { return Dual<N>(a) -= b; }
 template <int N> Dual<N> operator*(Dual<N> a, double b) { a.v *= b; for (double& x : a.g) x *= b; return a; }
 template <int N> Dual<N> operator*(double a, Dual<N> b) { return b * a; }
-template <int N> Dual<N> operator/(Dual<N> a, double b) { return a * (1.0 / b); }
+template <int N> Dual<N> operator/(Dual<N> a, double b) { a.v /= b; for (double& x : a.g) x /= b; return a; }
 template <int N> Dual<N> operator/(double a, const Dual<N>& b) { return Dual<N>(a) /= b; }
 template <int N> Dual<N> operator-(Dual<N> a) { a.v = -a.v; for (double& x : a.g) x = -x; return a; }
 
