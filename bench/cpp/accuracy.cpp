@@ -185,7 +185,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "cannot write %s\n", json_path);
       return 1;
     }
-    std::fprintf(f, "{\"case\": \"paper case, warm sweep of slips 0.02..0.30 in 2 %% steps\",\n");
+    std::fprintf(f, "{\"SPDX-License-Identifier\": \"MIT\",\n");  // JSON has no comments: the licence is a key
+    std::fprintf(f, " \"case\": \"paper case, warm sweep of slips 0.02..0.30 in 2 %% steps\",\n");
     std::fprintf(f, " \"slips\": [");
     for (std::size_t k = 0; k < slips.size(); ++k) std::fprintf(f, "%s%.2f", k ? ", " : "", slips[k]);
     std::fprintf(f, "],\n \"reference\": {\"quadrature_nodes\": 128, \"tolerance\": 1e-14, "
