@@ -73,6 +73,10 @@ std::string result_repr(const Result& r) {
 /// A 1-D array of finite doubles, or TypeError / ValueError saying what is wrong with `name`.
 std::vector<double> finite_vector(const py::handle& values, const char* name) {
   using array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+  const py::array raw = py::array::ensure(values);  // the values' own dtype, before the cast to double
+  if (raw && std::string("cUSMmV").find(raw.dtype().kind()) != std::string::npos)
+    throw py::type_error(std::string(name) + " must be an array of numbers, not of dtype " +
+                         std::string(py::str(raw.dtype())));
   const array a = array::ensure(values);
   if (!a)
     throw py::type_error(std::string(name) + " must be an array of numbers, not " +

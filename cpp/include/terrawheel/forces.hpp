@@ -54,10 +54,10 @@ T vertical_traction_zero(const BasicContactStress<T>& c) {
 }
 
 /// Sorted breakpoints of [-theta_r, theta_f] where an integrand is not smooth: the switch, theta_dmax (a kink of
-/// Vp's clamp), for MaxStress the end of the plateau, and with adhesion the zero of p_v. Returns the number of
-/// points written (2 to 6).
+/// Vp's clamp), for MaxStress the end of the plateau, and with adhesion the zero of p_v and the angles where sigma
+/// is clamped at 0. Returns the number of points written (2 to 10).
 template <class T>
-int breakpoints(const BasicContactStress<T>& c, std::array<T, 6>& out) {
+int breakpoints(const BasicContactStress<T>& c, std::array<T, 10>& out) {
   const T lo = -c.theta_r(), hi = c.theta_f();
   std::array<T, 4> inner{{c.theta_back(), c.theta_switch(), c.theta_dmax(), vertical_traction_zero(c)}};
   std::sort(inner.begin(), inner.end());
@@ -66,13 +66,37 @@ int breakpoints(const BasicContactStress<T>& c, std::array<T, 6>& out) {
   for (const T& x : inner)
     if (x > out[n - 1] + 1e-13 && x < hi - 1e-13) out[n++] = x;
   out[n++] = hi;
+  if (!(c.adhesion() > 0.0)) return n;
+  // sigma = max(q - ca g sin(alpha + theta), 0) / den: where the numerator changes sign sigma has a kink. Sample it on
+  // each smooth piece (just inside its ends: at the entry and the exit the numerator is 0 or tends to it), refine
+  // each sign change; sigma, tau and p_v are continuous there, so the integrals need no gradient of these points
+  // (as for theta_back).
+  constexpr int samples = 8;
+  constexpr double inside = 1e-9;
+  auto numerator = [&](double th) { return c.sigma_numerator(th); };
+  std::array<double, 4> roots{};
+  int found = 0;
+  for (int k = 0; k + 1 < n && found < 4; ++k) {
+    const double a = value(out[k]), b = value(out[k + 1]), h = (b - a) / samples;
+    double x0 = a + inside * (b - a), f0 = numerator(x0);
+    for (int i = 1; i <= samples && found < 4; ++i) {
+      const double x1 = i == samples ? b - inside * (b - a) : a + h * i, f1 = numerator(x1);
+      if (std::isfinite(f0) && std::isfinite(f1) && (f0 < 0.0) != (f1 < 0.0)) {
+        const double r = illinois(numerator, x0, x1, f0, f1, 1e-15 * (1.0 + std::abs(x0)));
+        if (r > a + 1e-13 && r < b - 1e-13) roots[found++] = r;
+      }
+      x0 = x1, f0 = f1;
+    }
+  }
+  for (int i = 0; i < found; ++i) out[n++] = T(roots[i]);
+  std::sort(out.begin(), out.begin() + n, [](const T& x, const T& y) { return value(x) < value(y); });
   return n;
 }
 
 /// Integral of f(StressPoint) over the contact, piece by piece.
 template <class T, class F>
 void integrate_contact(const BasicContactStress<T>& c, const QuadratureRule& rule, F&& f) {
-  std::array<T, 6> pts;
+  std::array<T, 10> pts;
   const int n = breakpoints(c, pts);
   for (int k = 0; k + 1 < n; ++k) {
     const T a = pts[k], h = pts[k + 1] - pts[k];

@@ -80,16 +80,20 @@ class Solver {
     }
     iterations_ = 0;
     evaluations_ = 0;
+    flag_ = 0;  // the flag of this call's KINSOL solves only
+    failure_ = "";
     std::array<double, 3> x{};
     Status status = Status::SolverFailure;
-    if (has_previous_ && predict(slip, x) && newton(slip, x, x)) {
+    const bool near = has_state_ && std::abs(slip - state_slip_) <= max_slip_step;  // one continuation step away
+    if (near && has_previous_ && predict(slip, x) && newton(slip, x, x)) {
       status = Status::Converged;  // from the secant through the last two solutions
-    } else if (has_state_ && newton(slip, state_, x)) {
+    } else if (near && newton(slip, state_, x)) {
       status = Status::Converged;
     } else if (!rest_state()) {
       status = rest_status_;
-    } else if (newton(slip, rest_, x)) {
-      status = Status::Converged;
+      failure_ = rest_failure_;
+    } else if (slip <= max_slip_step && newton(slip, rest_, x, /*guarded=*/false)) {
+      status = Status::Converged;  // the rest state is only a start: no solved state to stay near
     } else if (slip > branch_end_) {  // found before by continuation from the rest state at this load
       status = branch_end_status_;
       out.last_solved_slip = branch_end_;
@@ -145,7 +149,7 @@ class Solver {
         std::string message;  // copied under the lock: another thread's solve may be writing it
         {
           const std::lock_guard<std::mutex> lock(mutex_);
-          message = *kinsol_.message() ? kinsol_.message() : "no KINSOL message";
+          message = *failure_ ? failure_ : *kinsol_.message() ? kinsol_.message() : "no KINSOL message";
         }
         throw SolverError(r.kinsol_flag, "solver did not converge at slip " + std::to_string(r.slip) + ": " + message);
       }
@@ -246,12 +250,13 @@ class Solver {
   }
 
   /// One KINSOL solve at `slip` from x0 = (theta_f, theta_r, Td/W); true if it converged inside the domain.
-  bool newton(double slip, const std::array<double, 3>& x0, std::array<double, 3>& x) noexcept {
+  bool newton(double slip, const std::array<double, 3>& x0, std::array<double, 3>& x, bool guarded = true) noexcept {
+    const std::array<double, 3> start = x0;  // x0 may be x
     slip_ = slip;
     jacobian_valid_ = false;
     has_last_forces_ = false;
     double* u = kinsol_.u();
-    std::copy(x0.begin(), x0.end(), u);
+    std::copy(start.begin(), start.end(), u);
     flag_ = kinsol_.solve();
     long int nni = 0;
     KINGetNumNonlinSolvIters(kinsol_.mem(), &nni);
@@ -260,6 +265,8 @@ class Solver {
     std::copy(u, u + 3, x.begin());
     const ContactForces r = forces_at(slip, x);
     if (r.domain != Domain::Inside || !(std::abs(r.ed) < current_.radius)) return false;
+    for (int i = 0; guarded && i < 3; ++i)  // a larger change means Newton left the start's branch for another root
+      if (!(std::abs(x[i] - start[i]) <= max_change[i])) return false;
     double worst = 0.0;
     for (double v : r.residual) worst = std::max(worst, std::abs(v));
     return worst <= 10.0 * numerics_.tolerance;  // KIN_STEP_LT_STPTOL can stop short of the tolerance
@@ -282,8 +289,11 @@ class Solver {
       if (!(flo > 0.0) || !(fhi < 0.0)) return NAN;
       return detail::illinois(exit, lo, hi, flo, fhi, 1e-13);
     };
+    bool no_exit = false;  // at the last theta_f tried, no exit angle below pi/2 closes the unloading curve
     auto vertical = [&](double theta_f) -> double {
-      const ContactForces f = forces(0.0, theta_f, theta_r_for(theta_f), 0.0);
+      const double theta_r = theta_r_for(theta_f);
+      no_exit = std::isnan(theta_r);
+      const ContactForces f = forces(0.0, theta_f, theta_r, 0.0);
       evaluations_++;
       return f.domain == Domain::Inside ? f.residual[0] : NAN;
     };
@@ -317,11 +327,13 @@ class Solver {
     }
     if (!(flo < 0.0) || !(fhi > 0.0)) {  // at theta_f -> pi/2 the soil still cannot carry the load, or no state
       rest_status_ = fhi <= 0.0 ? Status::SinksPastRadius : Status::SolverFailure;
+      rest_failure_ = no_exit ? no_exit_message : "no rest state (slip 0, alpha 0): the vertical balance has no root";
       return false;
     }
     const double tf = detail::illinois(vertical, lo, hi, flo, fhi, 1e-10);
     rest_ = {tf, theta_r_for(tf), 0.0};
     rest_status_ = std::isfinite(rest_[1]) ? Status::Converged : Status::SolverFailure;
+    if (rest_status_ != Status::Converged) rest_failure_ = no_exit_message;
     return rest_status_ == Status::Converged;
   }
 
@@ -337,10 +349,10 @@ class Solver {
         return Status::SolverFailure;
       }
       const double target = done < 0.0 ? 0.0 : std::min(slip, done + step);
-      if (newton(target, at, x)) {
+      if (newton(target, at, x, /*guarded=*/done >= 0.0)) {  // the rest state is only a start
         at = x;
         done = target;
-        step = std::min(1.5 * step, 0.1);
+        step = std::min(1.5 * step, max_slip_step);
       } else if (done < 0.0 || (step *= 0.5) < min_step) {
         last_solved = done < 0.0 ? NAN : done;
         if (last_domain_ == Domain::SinksPastRadius) return Status::SinksPastRadius;
@@ -404,6 +416,11 @@ class Solver {
   const QuadratureRule* rule_;
   detail::Kinsol kinsol_;
   double slip_ = 0.0;
+  /// Largest change of theta_f, theta_r [rad] and Td/W that one Newton solve may make from a solved state, and the
+  /// largest slip step from one: the continuation's. Farther, Newton can land on another root of the same equations
+  /// (e.g. a deep contact where the branch's entry angle tends to 0); the solve continues in slip instead.
+  static constexpr std::array<double, 3> max_change{{0.05, 0.05, 0.1}};
+  static constexpr double max_slip_step = 0.05;
   std::array<double, 3> state_{}, rest_{}, previous_{};
   double state_slip_ = 0.0, previous_slip_ = 0.0;
   bool has_previous_ = false;
@@ -415,6 +432,11 @@ class Solver {
   std::array<double, 3> jacobian_at_{};
   std::array<std::array<double, 3>, 3> jacobian_{};
   Status rest_status_ = Status::SolverFailure;
+  static constexpr const char* no_exit_message =
+      "no rest state (slip 0, alpha 0): the unloading curve (kc2, kphi2, n2) does not bring the stress back to 0 "
+      "before the exit angle reaches pi/2";
+  const char* rest_failure_ = "";  // why the rest state does not exist
+  const char* failure_ = "";       // why the last solve failed when KINSOL did not say
   double branch_end_ = INFINITY;  // largest slip the continuation from rest reached before the branch ended
   Status branch_end_status_ = Status::NoEquilibrium;
   Domain last_domain_ = Domain::Inside;

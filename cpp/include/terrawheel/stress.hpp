@@ -149,6 +149,16 @@ class BasicContactStress {
   const T& theta_dmax() const noexcept { return theta_dmax_; }
   /// Angle where d has fallen back to d_s behind theta_dmax (MaxStress only; else theta_switch).
   const T& theta_back() const noexcept { return theta_back_; }
+  /// Adhesion ca of the terrain: with ca > 0, sigma can be clamped at 0 (see sigma_numerator).
+  double adhesion() const noexcept { return t_.ca; }
+
+  /// Numerator of sigma, q - ca g sin(alpha + theta), on values: sigma is clamped at 0 where it is negative, so
+  /// its sign changes are kinks of every integrand (breakpoints of the quadrature).
+  double sigma_numerator(double theta) const noexcept {
+    const BasicStressPoint<T> s = stresses(T(theta));
+    const double g = 1.0 - std::exp(-t_.a * detail::value(s.jd));
+    return detail::value(s.q) - t_.ca * g * std::sin(theta + detail::value(kin_.alpha()));
+  }
 
   /// Velocity factor (1 + lambda V^kappa) / (1 + lambda V0^kappa) (eq. 17).
   T velocity_factor(const T& speed) const noexcept {
