@@ -9,7 +9,7 @@ The random cases (`make_case`, shared with tests/robustness_census.py) span:
 
 - wheel: W 10 N - 50 kN, R 0.05 - 1 m, B 0.02 - 1 m, R omega 0.001 - 5 m/s (log-uniform);
 - terrain: each constant a log-uniform factor 0.1 - 10 around the paper's preset (Table 1 in SI); adhesion ca is
-  0 (the preset) or 10 Pa - 10 kPa; the exponents uniform in n1, n2 in [0.1, 2], kappa in [0.1, 3], c1, c2 in
+  0 (the preset) or 10 Pa - 10 kPa; the exponents uniform in n1, n2 in [0.3, 2] (plate tests give 0.5-1.3; below 0.3 the unloading curve is a step), kappa in [0.1, 3], c1, c2 in
   [0.1, 5] (their valid ranges from 0.1 up). A law whose exponent changes keeps its coefficient's physical meaning:
   the coefficient is rescaled so that the law gives the preset's value (times the random factor) at a reference
   state, e.g. kc1 = kc1_preset f (z_ref)^(n1_preset - n1), so that k1 z^n1 at z_ref = 3 cm is f times the preset's;
@@ -52,10 +52,10 @@ SPACE = (
     ("peripheral_speed", 1e-3, 5.0, True),
     ("f_kc1", 0.1, 10.0, True),
     ("f_kphi1", 0.1, 10.0, True),
-    ("n1", 0.1, 2.0, False),
+    ("n1", 0.3, 2.0, False),
     ("f_kc2", 0.1, 10.0, True),
     ("f_kphi2", 0.1, 10.0, True),
-    ("n2", 0.1, 2.0, False),
+    ("n2", 0.3, 2.0, False),
     ("f_lam", 0.1, 10.0, True),
     ("kappa", 0.1, 3.0, False),
     ("f_v0", 0.1, 10.0, True),
