@@ -240,10 +240,12 @@ TEST_CASE("CompactionSpeed::None: Lcd = B k1 s^(n1+1)/(n1+1) (eq. 31 without vel
 
 TEST_CASE("eq. 31 with its velocity factor equals an independent quadrature (A5 readings)") {
   for (auto speed : {CompactionSpeed::DepthFromSurface, CompactionSpeed::Literal})
-  for (auto rut : {RutPlate::ContactLength, RutPlate::WheelAdvance}) {
+  for (auto rut : {RutPlate::ContactLength, RutPlate::WheelAdvance})
+  for (auto factor : {CompactionFactor::Direct, CompactionFactor::Inverted}) {
     ModelOptions o;
     o.compaction_speed = speed;
     o.rut_plate = rut;
+    o.compaction_factor = factor;
     Solver solver(paper_wheel, paper_terrain, o);
     const Result r = solver.solve(0.1);
     const double R = paper_wheel.radius, B = paper_wheel.width, RW = paper_wheel.peripheral_speed;
@@ -255,7 +257,8 @@ TEST_CASE("eq. 31 with its velocity factor equals an independent quadrature (A5 
     const double lcd = B * k1 * integrate(gauss_legendre(80), 0.0, 1.0, [&](double u) {
       const double z = s * std::pow(u, 8), dz = 8 * s * std::pow(u, 7);
       const double cz = speed == CompactionSpeed::Literal ? 1 - z / R : 1 - (bottom - z) / R;
-      return F(RW * std::sqrt(1 - cz * cz)) * std::pow(z, t.n1) * dz;
+      const double f = F(RW * std::sqrt(1 - cz * cz));
+      return (factor == CompactionFactor::Inverted ? 1 / f : f) * std::pow(z, t.n1) * dz;
     });
     CHECK(r.lcd == doctest::Approx(lcd).epsilon(1e-9));
   }

@@ -14,6 +14,7 @@ struct Record<ModelOptions> {
       field("slip_sinkage", &ModelOptions::slip_sinkage, "A4: reading of the slip-sinkage sum of eq. 29."),
       field("slip_sinkage_steps", &ModelOptions::slip_sinkage_steps, "N of eq. 29 for SlipSinkage.LITERAL_SUM."),
       field("compaction_speed", &ModelOptions::compaction_speed, "A5: vertical speed in eq. 31."),
+      field("compaction_factor", &ModelOptions::compaction_factor, "A5: how the velocity factor enters eq. 31."),
       field("rut_plate", &ModelOptions::rut_plate, "A5: plate length of k1 in eq. 31."),
       field("eccentricity_moment", &ModelOptions::eccentricity_moment, "A6: integrand of eq. 32."),
       field("resultant_angle", &ModelOptions::resultant_angle, "A7: angle theta_ed of eq. 35."),
@@ -51,6 +52,10 @@ void register_options(py::module_& m) {
       .value("DEPTH_FROM_SURFACE", CompactionSpeed::DepthFromSurface, "rim speed at depth z below the surface")
       .value("LITERAL", CompactionSpeed::Literal, "R omega sin(acos(1 - z/R)) as printed")
       .value("NONE", CompactionSpeed::None, "no velocity factor")
+      .finalize();
+  py::native_enum<CompactionFactor>(m, "CompactionFactor", "enum.Enum", "A5: how the velocity factor enters eq. 31.")
+      .value("DIRECT", CompactionFactor::Direct, "(1 + lambda Vz^kappa) / (1 + lambda V0^kappa), as in eq. 17")
+      .value("INVERTED", CompactionFactor::Inverted, "(1 + lambda V0^kappa) / (1 + lambda Vz^kappa), as the OCR shows")
       .finalize();
   py::native_enum<RutPlate>(m, "RutPlate", "enum.Enum", "A5: plate length of k1 in eq. 31.")
       .value("CONTACT_LENGTH", RutPlate::ContactLength, "b = R(sin theta_f + sin theta_r), as in eq. 17")

@@ -12,6 +12,7 @@ Every quantity is SI (N, m, s, Pa, rad); `terrawheel.units` converts the paper's
 
 from . import _core, presets, units
 from ._core import (
+    CompactionFactor,
     CompactionSpeed,
     CorrectedEntry,
     Domain,
@@ -42,6 +43,7 @@ from .sweep import Optimum, SweepResult
 __version__ = _core.__version__
 
 __all__ = [
+    "CompactionFactor",
     "CompactionSpeed",
     "CorrectedEntry",
     "Domain",

@@ -95,6 +95,10 @@ class CompactionSpeed(enum.Enum):
     LITERAL = 1
     NONE = 2
 
+class CompactionFactor(enum.Enum):
+    DIRECT = 0
+    INVERTED = 1
+
 class RutPlate(enum.Enum):
     CONTACT_LENGTH = 0
     WHEEL_ADVANCE = 1
@@ -119,6 +123,7 @@ class ModelOptions:
     slip_sinkage: SlipSinkage
     slip_sinkage_steps: int
     compaction_speed: CompactionSpeed
+    compaction_factor: CompactionFactor
     rut_plate: RutPlate
     eccentricity_moment: EccentricityMoment
     resultant_angle: ResultantAngle
@@ -131,6 +136,7 @@ class ModelOptions:
         slip_sinkage: SlipSinkage = ...,
         slip_sinkage_steps: int = 100,
         compaction_speed: CompactionSpeed = ...,
+        compaction_factor: CompactionFactor = ...,
         rut_plate: RutPlate = ...,
         eccentricity_moment: EccentricityMoment = ...,
         resultant_angle: ResultantAngle = ...,

@@ -164,10 +164,12 @@ BasicContactForces<T> evaluate_forces(const Wheel& w, const Terrain& t, const Mo
     f.compaction = B * k1p * cpow(s, t.n1 + 1.0) / (t.n1 + 1.0);
   } else {
     const bool from_surface = o.compaction_speed == CompactionSpeed::DepthFromSurface;
+    const bool inverted = o.compaction_factor == CompactionFactor::Inverted;
     const T bottom = f.s0 + f.slip_sinkage;  // depth of the rim's lowest point below the surface
     f.compaction = B * k1p * integrate(rule, T(0.0), s, [&](const T& z) {
       const T cz = 1.0 - (from_surface ? bottom - z : z) / R;  // cos of the rim angle at depth z
-      return c.velocity_factor(w.peripheral_speed * sqrt(std::max(1.0 - cz * cz, T(0.0)))) * cpow(z, t.n1);
+      const T factor = c.velocity_factor(w.peripheral_speed * sqrt(std::max(1.0 - cz * cz, T(0.0))));
+      return (inverted ? 1.0 / factor : factor) * cpow(z, t.n1);
     });
   }
 

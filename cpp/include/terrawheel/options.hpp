@@ -33,6 +33,12 @@ enum class CompactionSpeed {
   None,              ///< no velocity factor
 };
 
+/// A5: how the velocity factor enters eq. 31.
+enum class CompactionFactor {
+  Direct,    ///< (1 + lambda Vz^kappa) / (1 + lambda V0^kappa), as in eq. 17; default
+  Inverted,  ///< (1 + lambda V0^kappa) / (1 + lambda Vz^kappa), the order the OCR shows
+};
+
 /// A5: plate length in the size effect of k1 in eq. 31.
 enum class RutPlate {
   ContactLength,  ///< b = R(sin theta_f + sin theta_r), as in eq. 17
@@ -65,6 +71,7 @@ struct ModelOptions {
   SlipSinkage slip_sinkage = SlipSinkage::Integral;
   int slip_sinkage_steps = 100;  ///< N of eq. 29 for SlipSinkage::LiteralSum
   CompactionSpeed compaction_speed = CompactionSpeed::DepthFromSurface;
+  CompactionFactor compaction_factor = CompactionFactor::Direct;
   RutPlate rut_plate = RutPlate::WheelAdvance;
   EccentricityMoment eccentricity_moment = EccentricityMoment::VerticalTraction;
   ResultantAngle resultant_angle = ResultantAngle::FromEccentricity;
@@ -87,6 +94,8 @@ inline void validate(const ModelOptions& o) {
   require(in(o.slip_sinkage, 2), "options.slip_sinkage", static_cast<int>(o.slip_sinkage), "a SlipSinkage (0 or 1)");
   require(in(o.compaction_speed, 3), "options.compaction_speed", static_cast<int>(o.compaction_speed),
           "a CompactionSpeed (0 to 2)");
+  require(in(o.compaction_factor, 2), "options.compaction_factor", static_cast<int>(o.compaction_factor),
+          "a CompactionFactor (0 or 1)");
   require(in(o.rut_plate, 2), "options.rut_plate", static_cast<int>(o.rut_plate), "a RutPlate (0 or 1)");
   require(in(o.eccentricity_moment, 2), "options.eccentricity_moment", static_cast<int>(o.eccentricity_moment),
           "an EccentricityMoment (0 or 1)");
