@@ -11,10 +11,13 @@
 
 namespace terrawheel {
 
-/// Why no equilibrium exists at the requested slip.
+/// Why no equilibrium exists at the requested operating point (the end of the equilibrium branch before it).
 enum class NoEquilibriumReason {
-  Fold,             ///< the equilibrium branch ends: Td falls to -W (the wheel cannot move without being pushed)
-  SinksPastRadius,  ///< the wheel would sink to its axle (entry angle reaching pi/2)
+  Fold,             ///< a turning point: the branch folds back in slip
+  TractionLimit,    ///< Td reaches -W or +W (the model's bound |Td| < W: the wheel cannot move without being pushed)
+  ContactVanishes,  ///< the entry angle falls to zero: the wheel lifts off the soil
+  SinksPastRadius,  ///< the wheel sinks to its axle
+  NoRestState,      ///< no rest state exists, so there is no branch at all
 };
 
 /// A solve found that no equilibrium exists.
@@ -24,7 +27,7 @@ class NoEquilibriumError : public std::runtime_error {
       : std::runtime_error(what), reason_(reason), slip_(slip), last_solved_slip_(last_solved_slip) {}
   NoEquilibriumReason reason() const noexcept { return reason_; }
   double slip() const noexcept { return slip_; }
-  /// Largest slip on the continuation path that still solved (NaN if none did).
+  /// Slip where the equilibrium branch ends (NaN if there is no branch).
   double last_solved_slip() const noexcept { return last_solved_slip_; }
 
  private:

@@ -38,8 +38,8 @@ namespace detail {
 
 /// With adhesion the vertical traction p_v = sigma cos theta + tau sin theta turns negative near the exit, where
 /// eq. 29 clamps p_v^c1 at 0: the angle behind the switch where p_v crosses 0 (-theta_r if it does not).
-template <class T>
-T vertical_traction_zero(const BasicContactStress<T>& c) {
+template <class T, class P>
+T vertical_traction_zero(const BasicContactStress<T, P>& c) {
   auto pv = [&](double th) {
     const BasicStressPoint<T> s = c.stresses(T(th));
     return value(s.sigma * s.cos_t + s.tau * s.sin_t);
@@ -56,8 +56,8 @@ T vertical_traction_zero(const BasicContactStress<T>& c) {
 /// Sorted breakpoints of [-theta_r, theta_f] where an integrand is not smooth: the switch, theta_dmax (a kink of
 /// Vp's clamp), for MaxStress the end of the plateau, and with adhesion the zero of p_v and the angles where sigma
 /// is clamped at 0. Returns the number of points written (2 to 10).
-template <class T>
-int breakpoints(const BasicContactStress<T>& c, std::array<T, 10>& out) {
+template <class T, class P>
+int breakpoints(const BasicContactStress<T, P>& c, std::array<T, 10>& out) {
   const T lo = -c.theta_r(), hi = c.theta_f();
   std::array<T, 4> inner{{c.theta_back(), c.theta_switch(), c.theta_dmax(), vertical_traction_zero(c)}};
   std::sort(inner.begin(), inner.end());
@@ -94,8 +94,8 @@ int breakpoints(const BasicContactStress<T>& c, std::array<T, 10>& out) {
 }
 
 /// Integral of f(StressPoint) over the contact, piece by piece.
-template <class T, class F>
-void integrate_contact(const BasicContactStress<T>& c, const QuadratureRule& rule, F&& f) {
+template <class T, class P, class F>
+void integrate_contact(const BasicContactStress<T, P>& c, const QuadratureRule& rule, F&& f) {
   std::array<T, 10> pts;
   const int n = breakpoints(c, pts);
   for (int k = 0; k + 1 < n; ++k) {
@@ -104,11 +104,12 @@ void integrate_contact(const BasicContactStress<T>& c, const QuadratureRule& rul
   }
 }
 
-/// Evaluates eqs. 21-35 at the trial state (theta_f, theta_r, Td) for slip i_d.
-template <class T>
-BasicContactForces<T> evaluate_forces(const Wheel& w, const Terrain& t, const ModelOptions& o,
-                                      const QuadratureRule& rule, double slip, const T& theta_f, const T& theta_r,
-                                      const T& td) {
+/// Evaluates eqs. 21-35 at the trial state (theta_f, theta_r, Td) of a wheel of radius R and width B (`geometry`)
+/// at the operating point `op`. P (operating point and terrain) is double, or T for derivatives with respect to them.
+template <class T, class P>
+BasicContactForces<T> evaluate_forces(const Wheel& geometry, const BasicOperatingPoint<P>& op,
+                                      const BasicTerrain<P>& t, const ModelOptions& o, const QuadratureRule& rule,
+                                      const T& theta_f, const T& theta_r, const T& td) {
   using std::acos;
   using std::asin;
   using std::atan2;
@@ -117,11 +118,12 @@ BasicContactForces<T> evaluate_forces(const Wheel& w, const Terrain& t, const Mo
   using std::sin;
   using std::sqrt;
   BasicContactForces<T> f;
-  const BasicContactStress<T> c(w, t, o, slip, theta_f, theta_r, td);
+  const BasicContactStress<T, P> c(geometry, op, t, o, theta_f, theta_r, td);
   f.domain = c.domain();
   if (f.domain != Domain::Inside) return f;
 
-  const double R = w.radius, B = w.width;
+  const double R = geometry.radius, B = geometry.width;
+  const P& slip = op.slip;
   const T span = theta_f + theta_r;
   const bool cos_moment = o.eccentricity_moment == EccentricityMoment::Literal;
   T vertical(0.0), shear(0.0), sink(0.0), moment(0.0);
@@ -168,31 +170,40 @@ BasicContactForces<T> evaluate_forces(const Wheel& w, const Terrain& t, const Mo
     const T bottom = f.s0 + f.slip_sinkage;  // depth of the rim's lowest point below the surface
     f.compaction = B * k1p * integrate(rule, T(0.0), s, [&](const T& z) {
       const T cz = 1.0 - (from_surface ? bottom - z : z) / R;  // cos of the rim angle at depth z
-      const T factor = c.velocity_factor(w.peripheral_speed * sqrt(std::max(1.0 - cz * cz, T(0.0))));
+      const T factor = c.velocity_factor(op.speed * sqrt(std::max(1.0 - cz * cz, T(0.0))));
       return (inverted ? 1.0 / factor : factor) * cpow(z, t.n1);
     });
   }
 
-  f.ed0 = B * R * R * moment / w.load;  // eq. 32
+  f.ed0 = B * R * R * moment / op.load;  // eq. 32
   const T depth = o.corrected_entry == CorrectedEntry::WheelDepth ? f.s0 + f.slip_sinkage : f.sinkage;  // A8
   const T theta_fc = acos(std::clamp(1.0 - depth / R, T(-1.0), T(1.0)));
   const T sin_r = sin(theta_r);
   f.ed = (sin(theta_fc) + sin_r) * (R * sin_r + f.ed0) / (sin(theta_f) + sin_r) - R * sin_r;  // eq. 33
-  f.ld = w.load * f.ed / f.compaction;  // eq. 37 with N = W (eq. 34)
+  f.ld = f.compaction > 0.0 ? op.load * f.ed / f.compaction : T(0.0);  // eq. 37 with N = W (eq. 34); 0: undefined
   switch (o.resultant_angle) {           // A7
     case ResultantAngle::FromEccentricity:  // |ed| < R holds at an equilibrium; the clamp keeps trial states defined
       f.theta_ed = asin(std::clamp(f.ed / R, T(-1.0), T(1.0)));
       break;
-    case ResultantAngle::MomentBalance: f.theta_ed = atan2(f.compaction, T(w.load)); break;  // atan(ed / ld)
+    case ResultantAngle::MomentBalance: f.theta_ed = atan2(f.compaction, T(op.load)); break;  // atan(ed / ld)
     case ResultantAngle::Zero: f.theta_ed = T(0.0); break;
   }
   f.td_model = f.torque / R * cos(f.theta_ed) - f.compaction;  // eq. 35
 
-  f.residual = {f.load / w.load - 1.0, c.exit_residual(), (td - f.td_model) / w.load};
+  f.residual = {f.load / op.load - 1.0, c.exit_residual(), (td - f.td_model) / op.load};
   using std::isfinite;
   for (const T& r : f.residual)
     if (!isfinite(r)) f.domain = Domain::Outside;
   return f;
+}
+
+/// As above, at the wheel's own load and peripheral speed and slip i_d.
+template <class T>
+BasicContactForces<T> evaluate_forces(const Wheel& w, const Terrain& t, const ModelOptions& o,
+                                      const QuadratureRule& rule, double slip, const T& theta_f, const T& theta_r,
+                                      const T& td) {
+  return evaluate_forces<T, double>(w, OperatingPoint{slip, w.load, w.peripheral_speed}, t, o, rule, theta_f,
+                                    theta_r, td);
 }
 
 /// The values of a dual-number evaluation: the same numbers as the double evaluation at the same point.

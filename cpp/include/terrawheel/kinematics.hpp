@@ -2,7 +2,8 @@
 #pragma once
 /// \file kinematics.hpp
 /// Rim kinematics of a driven wheel: amount of slip (eq. 4), rolling locus along the resultant force (eq. 15)
-/// and loading speed (eq. 16), in closed form. T is double, or a dual number for the Jacobian.
+/// and loading speed (eq. 16), in closed form. T is double, or a dual number for the Jacobian; P, the type of the
+/// operating point (slip, peripheral speed), is double, or T itself when derivatives with respect to it are wanted.
 
 #include <cmath>
 
@@ -20,10 +21,10 @@ using RimPoint = BasicRimPoint<double>;
 
 /// Kinematics of one contact: wheel radius R, peripheral speed R*omega, slip i_d, entry angle theta_f and
 /// direction alpha of the resultant force.
-template <class T>
+template <class T, class P = double>
 class BasicKinematics {
  public:
-  BasicKinematics(double radius, double peripheral_speed, double slip, const T& theta_f, const T& alpha) noexcept
+  BasicKinematics(double radius, const P& peripheral_speed, const P& slip, const T& theta_f, const T& alpha) noexcept
       : r_(radius), r_omega_(peripheral_speed), slip_(slip), theta_f_(theta_f), alpha_(alpha) {
     using std::cos;
     using std::sin;
@@ -44,7 +45,7 @@ class BasicKinematics {
     p.sin_t = sin(theta);
     p.cos_t = cos(theta);
     const T ds = sin_f_ - p.sin_t, dt = theta_f_ - theta;
-    const double keep = 1.0 - slip_;
+    const P keep = 1.0 - slip_;
     p.jd = r_ * (dt - keep * ds);
     p.d = r_ * (cos_a_ * (p.cos_t - cos_f_) + sin_a_ * (ds - keep * dt));
     p.vp = r_omega_ * (p.sin_t * cos_a_ + p.cos_t * sin_a_ - keep * sin_a_);
@@ -65,14 +66,16 @@ class BasicKinematics {
   }
 
   double radius() const noexcept { return r_; }
-  double slip() const noexcept { return slip_; }
+  const P& peripheral_speed() const noexcept { return r_omega_; }
+  const P& slip() const noexcept { return slip_; }
   const T& theta_f() const noexcept { return theta_f_; }
   const T& alpha() const noexcept { return alpha_; }
   const T& cos_alpha() const noexcept { return cos_a_; }
   const T& sin_alpha() const noexcept { return sin_a_; }
 
  private:
-  double r_, r_omega_, slip_;
+  double r_;
+  P r_omega_, slip_;
   T theta_f_, alpha_;
   T sin_f_, cos_f_, cos_a_, sin_a_;
 };

@@ -83,6 +83,7 @@ struct NumericalOptions {
   int quadrature_nodes = 24;   ///< Gauss-Legendre nodes per smooth piece of every integral
   double tolerance = 1e-11;    ///< max-norm of the scaled residuals (each relative to W or R)
   int max_iterations = 30;     ///< Newton iterations per KINSOL call (continuation in slip takes over beyond)
+  int max_evaluations = 2000;  ///< residual evaluations per solve: the bound on the work of one call
 };
 
 inline void validate(const ModelOptions& o) {
@@ -115,6 +116,8 @@ inline void validate(const NumericalOptions& o) {
                   "in [1e-15, 1e-3]");
   detail::require(o.max_iterations >= 1 && o.max_iterations <= 10000, "numerics.max_iterations", o.max_iterations,
                   "an integer in [1, 10000]");
+  detail::require(o.max_evaluations >= 10 && o.max_evaluations <= 1000000, "numerics.max_evaluations",
+                  o.max_evaluations, "an integer in [10, 1000000]");
 }
 
 }  // namespace terrawheel

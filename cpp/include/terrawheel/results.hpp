@@ -7,33 +7,85 @@
 #include <cmath>
 #include <vector>
 
+#include "terrawheel/parameters.hpp"
+
 namespace terrawheel {
 
-/// Outcome of a solve.
+/// Outcome of a solve. Past the end of the equilibrium branch (docs/model.md, "The equilibrium branch") the status
+/// names how the branch ends; Result::last_solved_slip and Result::end_state give where.
 enum class Status {
-  Converged,        ///< an equilibrium was found
-  NoEquilibrium,    ///< past the end (fold) of the equilibrium branch
-  SinksPastRadius,  ///< the wheel would sink to its axle
-  SolverFailure,    ///< KINSOL failed (see Result::kinsol_flag and Solver::last_message)
-  InvalidInput,     ///< slip outside [0, 1) or load not finite and > 0
+  Converged,        ///< the equilibrium on the branch
+  Fold,             ///< past a turning point: the branch folds back in slip
+  TractionLimit,    ///< past where Td reaches -W or +W, the bound |Td| < W of the model
+  ContactVanishes,  ///< past where the entry angle falls to min_entry_angle: the contact vanishes
+  SinksPastRadius,  ///< the wheel sinks to its axle (at rest, or past where s0 + s_s reaches R along the branch)
+  NoRestState,      ///< no rest state (slip 0, alpha 0) exists, so there is no branch
+  WorkLimit,        ///< the solve reached NumericalOptions::max_evaluations
+  SolverFailure,    ///< KINSOL failed for another reason (see Result::kinsol_flag and Result::reason)
+  InvalidInput,     ///< slip, load or peripheral speed out of range (see Result::reason)
 };
+
+/// Number of Status values.
+constexpr int status_count = 9;
+
+/// Entry angles below this [rad] count as a vanished contact (the end Status::ContactVanishes): the contact
+/// length is then below 0.1 % of the radius, where the plate's size effect kc/b dominates every stress.
+constexpr double min_entry_angle = 1e-3;
 
 inline const char* to_string(Status s) noexcept {
   switch (s) {
     case Status::Converged: return "converged";
-    case Status::NoEquilibrium: return "no equilibrium";
+    case Status::Fold: return "fold";
+    case Status::TractionLimit: return "traction limit";
+    case Status::ContactVanishes: return "contact vanishes";
     case Status::SinksPastRadius: return "sinks past radius";
+    case Status::NoRestState: return "no rest state";
+    case Status::WorkLimit: return "work limit";
     case Status::SolverFailure: return "solver failure";
     case Status::InvalidInput: return "invalid input";
   }
   return "unknown";
 }
 
-/// The driven wheel at one slip ratio. SI units; NaN where the solve failed.
+/// True for the statuses that say no equilibrium exists at the requested operating point.
+constexpr bool no_equilibrium(Status s) noexcept {
+  return s == Status::Fold || s == Status::TractionLimit || s == Status::ContactVanishes ||
+         s == Status::SinksPastRadius || s == Status::NoRestState;
+}
+
+/// Warnings of a converged Result (bits of Result::warnings).
+enum Warning : unsigned {
+  RateLawExtrapolated = 1u,  ///< the largest loading speed Vp(theta_f) exceeds Terrain::rate_speed_max
+  NoInputPower = 2u,         ///< Qd <= 0: no input power, efficiency reported as 0
+  NoCompaction = 4u,         ///< Lcd = 0 (no rut): l_d of eq. 37 is undefined, reported as 0
+};
+
+/// Outputs with sensitivities (rows of Result::sensitivity), and the parameters they are taken with respect to
+/// (columns): the operating point, then the 15 terrain constants in the order of terrain_constants.
+enum class Output { Td, Qd, DrivingForce, Lcd, ThetaF, ThetaR, S, Ss, E4, Efficiency };
+constexpr int output_count = 10;
+inline constexpr const char* output_names[output_count] = {"td", "qd",  "driving_force", "lcd", "theta_f",
+                                                           "theta_r", "s", "ss", "e4", "efficiency"};
+constexpr int operating_parameter_count = 3;  ///< slip, load, peripheral speed
+constexpr int parameter_count = operating_parameter_count + terrain_constant_count;
+inline constexpr const char* operating_parameter_names[operating_parameter_count] = {"slip", "load",
+                                                                                     "peripheral_speed"};
+
+/// What a solve computes besides the equilibrium.
+enum class Sensitivities {
+  None,            ///< nothing
+  OperatingPoint,  ///< derivatives with respect to slip, load and peripheral speed
+  All,             ///< and with respect to the 15 terrain constants
+};
+
+/// The driven wheel at one operating point. SI units; NaN where the solve failed.
 struct Result {
   Status status = Status::SolverFailure;
+  const char* reason = "";       ///< why the solve did not converge ("" when it did); a static string
+  unsigned warnings = 0;         ///< bits of Warning
   double slip = NAN;             ///< i_d [-]
   double load = NAN;             ///< W [N]
+  double peripheral_speed = NAN; ///< R omega [m/s]
   double theta_f = NAN;          ///< entry angle [rad]
   double theta_r = NAN;          ///< exit angle [rad]
   double theta_switch = NAN;     ///< loading/unloading switch angle of eq. 17 [rad]
@@ -57,16 +109,25 @@ struct Result {
   double e3 = NAN;               ///< slip energy per second (eq. 41) [W]
   double e4 = NAN;               ///< effective drawbar pull energy per second (eq. 42) [W]
   double energy_residual = NAN;  ///< E1 - E2 - E3 - E4 = V (Qd/R)(1 - cos theta_ed) [W]
-  double efficiency = NAN;       ///< tractive power efficiency Ed (eq. 43) [-]; +-inf if Qd = 0 (no input power)
+  double efficiency = NAN;       ///< tractive power efficiency Ed (eq. 43) [-]; 0 if Qd <= 0 (Warning::NoInputPower)
   double speed = NAN;            ///< wheel speed V (eq. 2) [m/s]
   double contact_length = NAN;   ///< b = R(sin theta_f + sin theta_r) [m]
   std::array<double, 3> residual{{NAN, NAN, NAN}};  ///< vertical force /W, exit condition /R, Td consistency /W
   int iterations = 0;            ///< Newton iterations, summed over all attempts
   int evaluations = 0;           ///< residual evaluations, Jacobian differences included
+  double max_loading_speed = NAN; ///< Vp at the entry, the largest loading speed of the contact (eq. 16) [m/s]
   int kinsol_flag = 0;           ///< KINSOL's return flag of the last attempt
-  double last_solved_slip = NAN; ///< for NoEquilibrium: largest slip of the continuation that solved
+  double last_solved_slip = NAN; ///< past the end of the branch: the slip where it ends (NaN if no branch)
+  std::array<double, 3> end_state{{NAN, NAN, NAN}};  ///< theta_f [rad], theta_r [rad], Td [N] at that end
+  /// d(output)/d(parameter) at this equilibrium (NaN unless requested): rows Output, columns slip, load, peripheral
+  /// speed, then the terrain constants (terrain_constants order).
+  std::array<std::array<double, parameter_count>, output_count> sensitivity;
 
+  Result() noexcept {
+    for (auto& row : sensitivity) row.fill(NAN);
+  }
   bool converged() const noexcept { return status == Status::Converged; }
+  double derivative(Output y, int parameter) const noexcept { return sensitivity[static_cast<int>(y)][parameter]; }
 };
 
 /// One scalar output of Result, for generic tables (bindings, command line, sweeps).
@@ -77,9 +138,10 @@ struct ResultField {
 };
 
 /// Every scalar output, in display order.
-inline constexpr std::array<ResultField, 28> result_fields{{
+inline constexpr std::array<ResultField, 30> result_fields{{
     {"slip", &Result::slip, "-"},
     {"load", &Result::load, "N"},
+    {"peripheral_speed", &Result::peripheral_speed, "m/s"},
     {"theta_f", &Result::theta_f, "rad"},
     {"theta_r", &Result::theta_r, "rad"},
     {"theta_switch", &Result::theta_switch, "rad"},
@@ -106,6 +168,7 @@ inline constexpr std::array<ResultField, 28> result_fields{{
     {"efficiency", &Result::efficiency, "-"},
     {"speed", &Result::speed, "m/s"},
     {"contact_length", &Result::contact_length, "m"},
+    {"max_loading_speed", &Result::max_loading_speed, "m/s"},
 }};
 
 /// Stress distributions on a grid of angles from -theta_r to theta_f (see StressPoint for the meanings).

@@ -1,177 +1,192 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// \file solver.hpp
-/// The coupled equilibrium of theta_f, theta_r and Td (eqs. 21, 17, 35), solved by KINSOL.
+/// The equilibrium branch of eqs. 21, 17 and 35 in theta_f, theta_r and Td, followed in slip from the rest state by
+/// predictor-corrector continuation (KINSOL correctors, exact dual-number Jacobians), with its ends located, and
+/// the sensitivities of a solution by the implicit function theorem (docs/model.md, "The equilibrium branch").
 ///
 /// Thread safety: distinct Solvers share nothing mutable (the quadrature cache is read-only once built, and locked
-/// while it is built) and run concurrently on distinct threads. A Solver keeps mutable state (its KINSOL memory and
-/// the last solution): calls on one Solver from several threads are serialised by its mutex, so they are safe, but
-/// each starts from whichever solve ran before it. Use one Solver per thread (per wheel) for reproducible results.
+/// while it is built) and run concurrently on distinct threads. Calls on one Solver from several threads are
+/// serialised by its mutex. Every call returns the state of the branch at its operating point, whatever was
+/// solved before (to the solver tolerance), so the order of calls does not change the answers.
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "terrawheel/detail/dual.hpp"
 #include "terrawheel/detail/kinsol.hpp"
+#include "terrawheel/detail/search.hpp"
 #include "terrawheel/errors.hpp"
 #include "terrawheel/forces.hpp"
 #include "terrawheel/results.hpp"
 
 namespace terrawheel {
 
+/// Everything that defines one wheel on one terrain: the wheel (its load and peripheral speed are the defaults of
+/// every call), the terrain, the readings of the paper and the numerical settings.
+struct Problem {
+  Wheel wheel;
+  Terrain terrain;
+  ModelOptions options{};
+  NumericalOptions numerics{};
+};
 
-/// Solves the driven-wheel equilibrium for one wheel on one terrain. Construct once (per wheel, per thread),
-/// then call solve() for each slip (and load): each solve starts from the previous solution of this Solver.
+/// Throws std::invalid_argument naming the first invalid field.
+inline void validate(const Problem& p) {
+  validate(p.wheel);
+  validate(p.terrain);
+  validate(p.options);
+  validate(p.numerics);
+}
+
+namespace detail {
+
+using Vec3 = std::array<double, 3>;
+
+/// One state of the branch: slip, x = (theta_f, theta_r, Td/W), its tangent dx/d(slip), and the depth s0 + s_s of
+/// the rim's lowest point with its derivative along the branch (for the end where the wheel sinks to its axle).
+struct BranchPoint {
+  double slip = NAN;
+  Vec3 x{}, dx{};
+  double depth = NAN, ddepth = NAN;
+};
+
+/// The equilibrium branch at one (load, peripheral speed), as far as it has been followed: fixed storage, no
+/// allocation. Points are in increasing slip; the end, once located, answers every larger slip at once.
+struct Branch {
+  static constexpr int capacity = 96;
+  double load = NAN, speed = NAN;
+  Status start = Status::SolverFailure;  ///< Converged when the branch exists (a state at slip 0 was found)
+  const char* start_reason = "";
+  double sign = 0.0;                     ///< sign of det(dF/dx) along the branch
+  int count = 0;
+  std::array<BranchPoint, capacity> points{};
+  double step = 0.02;                    ///< the next continuation step in slip
+  Status end = Status::Converged;        ///< how the branch ends; Converged while not located
+  double end_slip = INFINITY;
+  Vec3 end_state{{NAN, NAN, NAN}};
+  bool at(double l, double v) const noexcept { return load == l && speed == v; }
+};
+
+/// The previous solution of a Solver with its tangent dx/dp, p = (slip, load, speed): the warm start of the next.
+struct WarmStart {
+  bool valid = false;
+  OperatingPoint op{};
+  Vec3 x{};
+  std::array<Vec3, 3> dxdp{};  ///< dxdp[j][k] = d x_k / d p_j
+  double sign = 0.0;
+};
+
+/// The linear model of the equilibrium at a state: residuals F, dF/dx, dF/dp, and the forces in dual numbers with
+/// gradient components (x, p): N = 6 for the operating point, 21 with the terrain constants.
+template <int N>
+struct Linearisation {
+  static constexpr int parameters = N - 3;
+  Eigen::Matrix3d fx;
+  Eigen::Matrix<double, 3, parameters> fp;
+  Eigen::Matrix<double, 3, parameters> dxdp;  ///< -fx^-1 fp
+  BasicContactForces<Dual<N>> forces;
+  Dual<N> td;
+  bool ok = false;
+};
+
+}  // namespace detail
+
+/// Solves the driven-wheel equilibrium of one wheel on one terrain. Construct once (per wheel, per thread), then
+/// call try_solve() or solve() at each operating point (slip, load, peripheral speed).
 class Solver {
  public:
+  explicit Solver(const Problem& problem)
+      : pb_(checked(problem)), rule_(&smoothed_gauss_legendre(problem.numerics.quadrature_nodes)),
+        newton_(3, &Solver::residual3, &Solver::jacobian3, this, problem.numerics.tolerance, max_newton_step),
+        arclength_(4, &Solver::residual4, &Solver::jacobian4, this, problem.numerics.tolerance, max_newton_step) {}
   Solver(const Wheel& wheel, const Terrain& terrain, const ModelOptions& options = {},
          const NumericalOptions& numerics = {})
-      : wheel_(checked(wheel)), current_(wheel), terrain_(checked(terrain)), options_(checked(options)),
-        numerics_(checked(numerics)),
-        rule_(&smoothed_gauss_legendre(numerics.quadrature_nodes)), kinsol_(3, &Solver::residual_callback, this) {
-    kinsol_.set_jacobian(&Solver::jacobian_callback);
-    void* mem = kinsol_.mem();
-    KINSetFuncNormTol(mem, numerics_.tolerance);
-    KINSetScaledStepTol(mem, 1e-15);
-    KINSetNumMaxIters(mem, numerics_.max_iterations);
-    KINSetMaxSetupCalls(mem, 1);     // exact Newton: the Jacobian comes with every residual evaluation
-    KINSetMaxNewtonStep(mem, 0.25);  // small steps keep the iterates on the physical branch
-  }
+      : Solver(Problem{wheel, terrain, options, numerics}) {}
   Solver(const Solver&) = delete;
   Solver& operator=(const Solver&) = delete;
 
-  /// The wheel as constructed (its load is the default of solve(slip); solve(slip, load) does not change it).
-  const Wheel& wheel() const noexcept { return wheel_; }
-  const Terrain& terrain() const noexcept { return terrain_; }
-  const ModelOptions& options() const noexcept { return options_; }
-  const NumericalOptions& numerics() const noexcept { return numerics_; }
+  const Problem& problem() const noexcept { return pb_; }
+  /// The wheel as constructed: its load and peripheral speed are the defaults of try_solve(slip).
+  const Wheel& wheel() const noexcept { return pb_.wheel; }
+  const Terrain& terrain() const noexcept { return pb_.terrain; }
+  const ModelOptions& options() const noexcept { return pb_.options; }
+  const NumericalOptions& numerics() const noexcept { return pb_.numerics; }
 
-  /// Forget the previous solution, the rest state and the end of the branch: the next solve does exactly what it
-  /// would do on a new Solver.
+  /// Forgets the previous solution and the branch: the next call does exactly what it would do on a new Solver.
   void reset() noexcept {
-    has_state_ = false;
-    has_previous_ = false;
-    has_rest_ = false;
-    branch_end_ = INFINITY;
+    warm_.valid = false;
+    branch_ = detail::Branch{};
   }
 
-  /// Equilibrium at slip i_d in [0, 1) for the wheel's load. Never throws and does not allocate: failures are
-  /// reported in Result::status.
-  Result try_solve(double slip) noexcept { return try_solve(slip, wheel_.load); }
-
-  /// Equilibrium at slip i_d and axle load W [N] (a vehicle's load changes every step; as cheap as a slip change).
-  Result try_solve(double slip, double load) noexcept {
+  /// The equilibrium at slip i_d in [0, 1) for the wheel's load and peripheral speed. Never throws, never
+  /// allocates: failures are reported in Result::status and Result::reason.
+  Result try_solve(double slip, Sensitivities want = Sensitivities::None) noexcept {
+    return try_solve(OperatingPoint{slip, pb_.wheel.load, pb_.wheel.peripheral_speed}, want);
+  }
+  /// At slip i_d and axle load W [N].
+  Result try_solve(double slip, double load, Sensitivities want = Sensitivities::None) noexcept {
+    return try_solve(OperatingPoint{slip, load, pb_.wheel.peripheral_speed}, want);
+  }
+  /// At slip i_d, axle load W [N] and peripheral speed R omega [m/s]: a simulator's call at every step.
+  Result try_solve(double slip, double load, double peripheral_speed,
+                   Sensitivities want = Sensitivities::None) noexcept {
+    return try_solve(OperatingPoint{slip, load, peripheral_speed}, want);
+  }
+  Result try_solve(const OperatingPoint& op, Sensitivities want = Sensitivities::None) noexcept {
     const std::lock_guard<std::mutex> lock(mutex_);
-    Result out;
-    out.slip = slip;
-    out.load = load;
-    if (!(slip >= 0.0 && slip < 1.0) || !(std::isfinite(load) && load > 0.0)) {
-      out.status = Status::InvalidInput;
-      return out;
-    }
-    if (load != current_.load) {
-      current_.load = load;
-      has_previous_ = false;  // the predictor extrapolates along slip at one load
-      has_rest_ = false;
-      branch_end_ = INFINITY;
-    }
-    iterations_ = 0;
-    evaluations_ = 0;
-    flag_ = 0;  // the flag of this call's KINSOL solves only
-    failure_ = "";
-    std::array<double, 3> x{};
-    Status status = Status::SolverFailure;
-    const bool near = has_state_ && std::abs(slip - state_slip_) <= max_slip_step;  // one continuation step away
-    if (near && has_previous_ && predict(slip, x) && newton(slip, x, x)) {
-      status = Status::Converged;  // from the secant through the last two solutions
-    } else if (near && newton(slip, state_, x)) {
-      status = Status::Converged;
-    } else if (!rest_state()) {
-      status = rest_status_;
-      failure_ = rest_failure_;
-    } else if (slip <= max_slip_step && newton(slip, rest_, x, /*guarded=*/false)) {
-      status = Status::Converged;  // the rest state is only a start: no solved state to stay near
-    } else if (slip > branch_end_) {  // found before by continuation from the rest state at this load
-      status = branch_end_status_;
-      out.last_solved_slip = branch_end_;
-    } else {
-      status = continuation(slip, x, out.last_solved_slip);
-      if (status == Status::NoEquilibrium || status == Status::SinksPastRadius) {
-        branch_end_ = out.last_solved_slip;
-        branch_end_status_ = status;
-      }
-    }
-    out.kinsol_flag = flag_;
-    out.iterations = iterations_;
-    out.evaluations = evaluations_;
-    out.status = status;
-    if (status != Status::Converged) return out;
-    has_previous_ = has_state_ && state_slip_ != slip;
-    if (has_previous_) previous_ = state_, previous_slip_ = state_slip_;
-    state_ = x;
-    state_slip_ = slip;
-    has_state_ = true;
-    fill(out, x);
-    return out;
+    return solve_locked(op, want, /*use_warm=*/true);
   }
 
-  /// As try_solve(), but throws: std::invalid_argument for bad input, NoEquilibriumError, SolverError.
-  Result solve(double slip) { return solve(slip, wheel_.load); }
-  Result solve(double slip, double load) {
-    detail::require(slip >= 0.0 && slip < 1.0, "slip", slip, "in [0, 1)");
-    detail::require_positive("load", load);
-    Result r = try_solve(slip, load);
-    raise_if_failed(r);
-    return r;
+  /// As try_solve(), but throws (see throw_if_failed).
+  Result solve(double slip, Sensitivities want = Sensitivities::None) {
+    return solve(OperatingPoint{slip, pb_.wheel.load, pb_.wheel.peripheral_speed}, want);
+  }
+  Result solve(double slip, double load, Sensitivities want = Sensitivities::None) {
+    return solve(OperatingPoint{slip, load, pb_.wheel.peripheral_speed}, want);
+  }
+  Result solve(double slip, double load, double peripheral_speed, Sensitivities want = Sensitivities::None) {
+    return solve(OperatingPoint{slip, load, peripheral_speed}, want);
+  }
+  Result solve(const OperatingPoint& op, Sensitivities want = Sensitivities::None);
+
+  /// The branch this Solver followed last (for seeding other Solvers with seed()).
+  const detail::Branch& branch() const noexcept { return branch_; }
+  /// Adopts a branch followed by another Solver of the same problem, and forgets the previous solution.
+  void seed(const detail::Branch& b) noexcept {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    branch_ = b;
+    warm_.valid = false;
   }
 
-  /// Throws the error that matches a failed Result (nothing for a converged one).
-  void raise_if_failed(const Result& r) const {
-    char buf[160];
-    switch (r.status) {
-      case Status::Converged: return;
-      case Status::InvalidInput:
-        detail::require(r.slip >= 0.0 && r.slip < 1.0, "slip", r.slip, "in [0, 1)");
-        detail::require_positive("load", r.load);
-        return;
-      case Status::NoEquilibrium:
-        std::snprintf(buf, sizeof buf, "no equilibrium at slip %.6g: the equilibrium branch ends at slip %.6g "
-                      "(the wheel cannot move without being pushed)", r.slip, r.last_solved_slip);
-        throw NoEquilibriumError(NoEquilibriumReason::Fold, r.slip, r.last_solved_slip, buf);
-      case Status::SinksPastRadius:
-        std::snprintf(buf, sizeof buf, "no equilibrium at slip %.6g: the wheel sinks past its radius "
-                      "(load %.6g N is more than the soil can carry above the axle)", r.slip, r.load);
-        throw NoEquilibriumError(NoEquilibriumReason::SinksPastRadius, r.slip, r.last_solved_slip, buf);
-      case Status::SolverFailure: {
-        std::string message;  // copied under the lock: another thread's solve may be writing it
-        {
-          const std::lock_guard<std::mutex> lock(mutex_);
-          message = *failure_ ? failure_ : *kinsol_.message() ? kinsol_.message() : "no KINSOL message";
-        }
-        throw SolverError(r.kinsol_flag, "solver did not converge at slip " + std::to_string(r.slip) + ": " + message);
-      }
-    }
-  }
-
-  /// KINSOL's message for the last error or warning of this Solver ("" if none).
-  const char* last_message() const noexcept { return kinsol_.message(); }
-
-  /// Forces and residuals at any trial state (theta_f, theta_r, Td) for slip i_d; for tests and diagnostics.
-  /// Uses the wheel's load as constructed.
+  /// Forces and residuals at any trial state (theta_f, theta_r, Td), for tests and diagnostics.
   ContactForces evaluate(double slip, double theta_f, double theta_r, double td) const {
-    return evaluate_forces(wheel_, terrain_, options_, *rule_, slip, theta_f, theta_r, td);
+    return evaluate(OperatingPoint{slip, pb_.wheel.load, pb_.wheel.peripheral_speed}, theta_f, theta_r, td);
+  }
+  ContactForces evaluate(const OperatingPoint& op, double theta_f, double theta_r, double td) const {
+    return detail::evaluate_forces<double, double>(pb_.wheel, op, pb_.terrain, pb_.options, *rule_, theta_f,
+                                                   theta_r, td);
   }
 
-  /// Stresses of a converged Result on `points` angles evenly spaced from -theta_r to theta_f.
+  /// Stresses of a converged Result of this problem on `points` angles evenly spaced from -theta_r to theta_f.
+  /// Throws std::invalid_argument if the Result did not converge or is not an equilibrium of this problem.
   Distribution distribution(const Result& r, int points = 101) const {
     if (!r.converged()) throw std::invalid_argument("distribution: the result did not converge");
     detail::require(points >= 2 && points <= 1000000, "points", points, "an integer in [2, 1000000]");
-    Wheel w = wheel_;
-    w.load = r.load;
-    const ContactStress c(w, terrain_, options_, r.slip, r.theta_f, r.theta_r, r.td);
+    const OperatingPoint op{r.slip, r.load, r.peripheral_speed};
+    const ContactForces f = evaluate(op, r.theta_f, r.theta_r, r.td);
+    double worst = f.domain == Domain::Inside ? 0.0 : INFINITY;
+    for (double v : f.residual) worst = std::max(worst, std::abs(v));
+    if (!(worst <= 1e-6))
+      throw std::invalid_argument("distribution: the result is not an equilibrium of this solver's problem "
+                                  "(another wheel, terrain or reading?)");
+    const ContactStress c(pb_.wheel, op, pb_.terrain, pb_.options, r.theta_f, r.theta_r, r.td);
     Distribution out;
     for (auto* v : {&out.theta, &out.sigma, &out.tau, &out.p, &out.q, &out.delta, &out.d, &out.jd, &out.vp})
       v->resize(points);
@@ -185,106 +200,147 @@ class Solver {
   }
 
  private:
+  friend std::vector<Result> detail_solve_on_branch(Solver&, const std::vector<OperatingPoint>&, std::size_t,
+                                                    std::size_t, Sensitivities);
+  using Vec3 = detail::Vec3;
+  using Dual3 = detail::Dual<3>;
+
+  /// Largest scaled Newton step (KINSOL), largest and smallest continuation steps in slip, and the warm-start
+  /// reach: beyond it a call goes through the branch instead of starting from the previous solution.
+  static constexpr double max_newton_step = 0.25, max_step = 0.05, min_step = 1e-9;
+  static constexpr double warm_slip_reach = 0.05, warm_relative_reach = 0.25;
+  static constexpr int corrector_iterations = 8;
+  /// The ends are located where Td/W = -1 + margin, depth = R (1 - margin), theta_f = min_entry_angle.
+  static constexpr double end_margin = 1e-12;
+
   template <class T>
   static const T& checked(const T& value) {
     validate(value);
     return value;
   }
 
-  ContactForces forces(double slip, double theta_f, double theta_r, double td) const {
-    return evaluate_forces(current_, terrain_, options_, *rule_, slip, theta_f, theta_r, td);
+  static const char* invalid(const OperatingPoint& op) noexcept {
+    if (!(op.slip >= 0.0 && op.slip < 1.0)) return "slip must be in [0, 1)";
+    if (!(std::isfinite(op.load) && op.load > 0.0)) return "load must be finite and > 0";
+    if (!(std::isfinite(op.speed) && op.speed > 0.0)) return "peripheral_speed must be finite and > 0";
+    return nullptr;
   }
 
-  using Dual3 = detail::Dual<3>;
+  // ---- evaluations ---------------------------------------------------------------------------------------------
 
-  /// Forces at the state x = (theta_f, theta_r, Td/W): those of KINSOL's last evaluation when it was at this
-  /// very point (it is, at a converged iterate), else computed.
-  ContactForces forces_at(double slip, const std::array<double, 3>& x) const {
-    if (has_last_forces_ && slip == slip_ && x == last_forces_at_) return last_forces_;
-    return forces(slip, x[0], x[1], x[2] * current_.load);
-  }
+  bool out_of_work() const noexcept { return work_.evaluations >= pb_.numerics.max_evaluations; }
 
-  /// Residuals and their exact Jacobian in one dual-number pass; the Jacobian is kept for jacobian_callback,
-  /// which KINSOL calls at the point it has just evaluated. Returns false outside the physical domain.
-  bool evaluate_with_jacobian(const double* x, double* f) noexcept {
-    ++evaluations_;
-    const BasicContactForces<Dual3> r = detail::evaluate_forces<Dual3>(
-        current_, terrain_, options_, *rule_, slip_, Dual3::variable(x[0], 0), Dual3::variable(x[1], 1),
-        Dual3::variable(x[2], 2) * current_.load);
-    last_domain_ = r.domain;
+  /// Residuals at x = (theta_f, theta_r, Td/W) and their Jacobian in one Dual<3> pass (kept for jacobian3, which
+  /// KINSOL calls at the point it has just evaluated). False outside the physical domain.
+  bool evaluate3(const double* x, double* f) noexcept {
+    ++work_.evaluations;
+    const BasicContactForces<Dual3> r = detail::evaluate_forces<Dual3, double>(
+        pb_.wheel, ws_.op, pb_.terrain, pb_.options, *rule_, Dual3::variable(x[0], 0), Dual3::variable(x[1], 1),
+        Dual3::variable(x[2], 2) * ws_.op.load);
+    ws_.domain = r.domain;
     if (r.domain != Domain::Inside) return false;
-    last_forces_ = detail::values_of(r);
-    last_forces_at_ = {x[0], x[1], x[2]};
-    has_last_forces_ = true;
     for (int i = 0; i < 3; ++i) {
       if (f) f[i] = r.residual[i].v;
-      jacobian_[i] = r.residual[i].g;
-      jacobian_at_[i] = x[i];
+      for (int j = 0; j < 3; ++j) ws_.jacobian(i, j) = r.residual[i].g[j];
+      ws_.jacobian_at[i] = x[i];
     }
-    jacobian_valid_ = true;
+    ws_.ed = r.ed.v;
+    ws_.has_jacobian = true;
     return true;
   }
 
-  static int residual_callback(N_Vector u, N_Vector fu, void* self) {
-    // recoverable (1) outside the domain: KINSOL shortens the step
-    return static_cast<Solver*>(self)->evaluate_with_jacobian(N_VGetArrayPointer(u), N_VGetArrayPointer(fu)) ? 0 : 1;
+  static int residual3(N_Vector u, N_Vector fu, void* self_ptr) {
+    auto* self = static_cast<Solver*>(self_ptr);
+    if (self->out_of_work()) return -1;  // unrecoverable: the work bound of this call is reached
+    return self->evaluate3(N_VGetArrayPointer(u), N_VGetArrayPointer(fu)) ? 0 : 1;  // 1: KINSOL shortens the step
   }
 
-  static int jacobian_callback(N_Vector u, N_Vector, SUNMatrix jac, void* self_ptr, N_Vector, N_Vector) {
+  static int jacobian3(N_Vector u, N_Vector, SUNMatrix jac, void* self_ptr, N_Vector, N_Vector) {
     auto* self = static_cast<Solver*>(self_ptr);
     const double* x = N_VGetArrayPointer(u);
-    const bool cached = self->jacobian_valid_ && std::equal(x, x + 3, self->jacobian_at_.begin());
-    if (!cached && !self->evaluate_with_jacobian(x, nullptr)) return 1;
+    const bool cached = self->ws_.has_jacobian && std::equal(x, x + 3, self->ws_.jacobian_at.begin());
+    if (!cached && !self->evaluate3(x, nullptr)) return 1;
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) SM_ELEMENT_D(jac, i, j) = self->jacobian_[i][j];
+      for (int j = 0; j < 3; ++j) SM_ELEMENT_D(jac, i, j) = self->ws_.jacobian(i, j);
     return 0;
   }
 
-  /// Secant predictor along slip from the last two solutions; false unless slip is within two of their steps.
-  bool predict(double slip, std::array<double, 3>& x) const noexcept {
-    const double step = state_slip_ - previous_slip_;
-    if (!(std::abs(slip - state_slip_) <= 2.0 * std::abs(step))) return false;
-    const double r = (slip - state_slip_) / step;
-    for (int i = 0; i < 3; ++i) x[i] = state_[i] + r * (state_[i] - previous_[i]);
-    return true;
+  /// The forces in Dual<N> at x and the operating point, gradients with respect to (x, slip, load, speed[, the 15
+  /// terrain constants]), and dx/dp by the implicit function theorem.
+  template <int N>
+  detail::Linearisation<N> linearise(const OperatingPoint& op, const Vec3& x) noexcept {
+    using D = detail::Dual<N>;
+    ++work_.evaluations;
+    detail::Linearisation<N> lin;
+    const BasicOperatingPoint<D> dop{D::variable(op.slip, 3), D::variable(op.load, 4), D::variable(op.speed, 5)};
+    BasicTerrain<D> t;
+    for (int k = 0; k < terrain_constant_count; ++k) {
+      const double v = pb_.terrain.*terrain_constants<double>[k];
+      t.*terrain_constants<D>[k] = 6 + k < N ? D::variable(v, 6 + k) : D(v);
+    }
+    t.rate_speed_min = pb_.terrain.rate_speed_min;
+    t.rate_speed_max = pb_.terrain.rate_speed_max;
+    lin.td = D::variable(x[2], 2) * dop.load;
+    lin.forces = detail::evaluate_forces<D, D>(pb_.wheel, dop, t, pb_.options, *rule_, D::variable(x[0], 0),
+                                               D::variable(x[1], 1), lin.td);
+    if (lin.forces.domain != Domain::Inside) return lin;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) lin.fx(i, j) = lin.forces.residual[i].g[j];
+      for (int j = 0; j < N - 3; ++j) lin.fp(i, j) = lin.forces.residual[i].g[3 + j];
+    }
+    const Eigen::PartialPivLU<Eigen::Matrix3d> lu(lin.fx);
+    lin.dxdp = -lu.solve(lin.fp);
+    lin.ok = lin.dxdp.allFinite();
+    return lin;
   }
 
-  /// One KINSOL solve at `slip` from x0 = (theta_f, theta_r, Td/W); true if it converged inside the domain.
-  bool newton(double slip, const std::array<double, 3>& x0, std::array<double, 3>& x, bool guarded = true) noexcept {
-    const std::array<double, 3> start = x0;  // x0 may be x
-    slip_ = slip;
-    jacobian_valid_ = false;
-    has_last_forces_ = false;
-    double* u = kinsol_.u();
-    std::copy(start.begin(), start.end(), u);
-    flag_ = kinsol_.solve();
-    long int nni = 0;
-    KINGetNumNonlinSolvIters(kinsol_.mem(), &nni);
-    iterations_ += static_cast<int>(nni);
-    if (flag_ < 0) return false;
+  /// Depth s0 + s_s of the rim's lowest point and its total derivative along the branch.
+  template <int N>
+  static void depth_along(const detail::Linearisation<N>& lin, detail::BranchPoint& p) noexcept {
+    const auto depth = lin.forces.s0 + lin.forces.slip_sinkage;
+    p.depth = depth.v;
+    p.ddepth = depth.g[3];
+    for (int k = 0; k < 3; ++k) p.ddepth += depth.g[k] * lin.dxdp(k, 0);
+  }
+
+  // ---- correctors ----------------------------------------------------------------------------------------------
+
+  /// KINSOL from the predictor xp at op. Accepts the solution only on the branch it was predicted from: inside the
+  /// domain with theta_f above min_entry_angle, no farther from xp than half the predicted step (or 1e-3), and with
+  /// det(dF/dx) of the branch's sign (it changes sign at a fold: beyond it lies the other half of the fold).
+  bool correct(const OperatingPoint& op, const Vec3& xp, const Vec3& from, double sign, Vec3& x,
+               int iterations = corrector_iterations) noexcept {
+    ws_.op = op;
+    ws_.has_jacobian = false;
+    double* u = newton_.u();
+    std::copy(xp.begin(), xp.end(), u);
+    work_.flag = newton_.solve(iterations, work_.iterations);
+    if (work_.flag < 0) return false;
     std::copy(u, u + 3, x.begin());
-    const ContactForces r = forces_at(slip, x);
-    if (r.domain != Domain::Inside || !(std::abs(r.ed) < current_.radius)) return false;
-    for (int i = 0; guarded && i < 3; ++i)  // a larger change means Newton left the start's branch for another root
-      if (!(std::abs(x[i] - start[i]) <= max_change[i])) return false;
-    double worst = 0.0;
-    for (double v : r.residual) worst = std::max(worst, std::abs(v));
-    return worst <= 10.0 * numerics_.tolerance;  // KIN_STEP_LT_STPTOL can stop short of the tolerance
+    if (!(ws_.has_jacobian && x == ws_.jacobian_at) && !evaluate3(x.data(), nullptr)) return false;
+    if (!(x[0] >= min_entry_angle) || !(std::abs(ws_.ed) < pb_.wheel.radius)) return false;
+    double step = 0.0, change = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      step = std::max(step, std::abs(xp[k] - from[k]));
+      change = std::max(change, std::abs(x[k] - xp[k]));
+    }
+    if (!(change <= std::max(1e-3, 0.5 * step))) return false;
+    return sign == 0.0 || ws_.jacobian.determinant() * sign > 0.0;
   }
 
-  /// The rest state of the flow chart (i_d = 0, alpha = 0): theta_r from the exit condition for each theta_f,
-  /// theta_f from the vertical balance, both by bracketed root finding. Cached until the load changes.
-  bool rest_state() noexcept {
-    if (has_rest_) return rest_status_ == Status::Converged;
-    has_rest_ = true;
+  // ---- the branch ----------------------------------------------------------------------------------------------
+
+  /// The rest state of the flow chart (i_d = 0, alpha = 0) at the branch's load and speed: theta_r from the exit
+  /// condition for each theta_f, theta_f from the vertical balance, both by bracketed root finding.
+  bool rest_state(Vec3& rest) noexcept {
+    const OperatingPoint op{0.0, branch_.load, branch_.speed};
     constexpr double half_pi = 0.5 * M_PI, tiny = 1e-9;
     auto theta_r_for = [&](double theta_f) -> double {
       auto exit = [&](double tr) {
-        return ContactStress(current_, terrain_, options_, 0.0, theta_f, tr, 0.0).exit_residual();
+        return ContactStress(pb_.wheel, op, pb_.terrain, pb_.options, theta_f, tr, 0.0).exit_residual();
       };
-      const double lo = std::max(-ContactStress(current_, terrain_, options_, 0.0, theta_f, 0.0, 0.0).theta_switch(),
-                                 -theta_f) + tiny;
-      const double hi = half_pi - tiny;
+      const double sw = ContactStress(pb_.wheel, op, pb_.terrain, pb_.options, theta_f, 0.0, 0.0).theta_switch();
+      const double lo = std::max(-sw, -theta_f) + tiny, hi = half_pi - tiny;
       const double flo = exit(lo), fhi = exit(hi);
       if (!(flo > 0.0) || !(fhi < 0.0)) return NAN;
       return detail::illinois(exit, lo, hi, flo, fhi, 1e-13);
@@ -293,18 +349,18 @@ class Solver {
     auto vertical = [&](double theta_f) -> double {
       const double theta_r = theta_r_for(theta_f);
       no_exit = std::isnan(theta_r);
-      const ContactForces f = forces(0.0, theta_f, theta_r, 0.0);
-      evaluations_++;
+      ++work_.evaluations;
+      const ContactForces f = evaluate(op, theta_f, theta_r, 0.0);
       return f.domain == Domain::Inside ? f.residual[0] : NAN;
     };
     // bracket the vertical balance from Bekker's rigid-wheel sinkage z0 = (3W / ((3 - n) B k sqrt(2R)))^(2/(2n+1))
-    // (front contact only, so somewhat deeper than this model's), stepping by 0.8x or 1.25x: 2-3 evaluations
-    // instead of 7. A function of the inputs only, so results do not depend on the call history. The grid of
-    // shallow-to-deep contacts stays as the fallback.
+    // (front contact only, so somewhat deeper than this model's), stepping by 0.8x or 1.25x; a grid of shallow to
+    // deep contacts is the fallback.
     double lo = NAN, flo = NAN, hi = NAN, fhi = NAN;
     {
-      const double R = current_.radius, B = current_.width, n = terrain_.n1, k = terrain_.kc1 / B + terrain_.kphi1;
-      const double z0 = std::pow(3.0 * current_.load / ((3.0 - n) * B * k * std::sqrt(2.0 * R)), 2.0 / (2.0 * n + 1.0));
+      const double R = pb_.wheel.radius, B = pb_.wheel.width, n = pb_.terrain.n1;
+      const double k = pb_.terrain.kc1 / B + pb_.terrain.kphi1;
+      const double z0 = std::pow(3.0 * op.load / ((3.0 - n) * B * k * std::sqrt(2.0 * R)), 2.0 / (2.0 * n + 1.0));
       double a = z0 < R ? 0.85 * std::acos(1.0 - z0 / R) : 1.0, fa = vertical(a);
       for (int it = 0; it < 8 && std::isfinite(fa); ++it) {
         const double b = fa > 0.0 ? 0.8 * a : std::min(1.25 * a, half_pi - 1e-6), fb = vertical(b);
@@ -326,73 +382,494 @@ class Solver {
       }
     }
     if (!(flo < 0.0) || !(fhi > 0.0)) {  // at theta_f -> pi/2 the soil still cannot carry the load, or no state
-      rest_status_ = fhi <= 0.0 ? Status::SinksPastRadius : Status::SolverFailure;
-      rest_failure_ = no_exit ? no_exit_message : "no rest state (slip 0, alpha 0): the vertical balance has no root";
+      if (fhi <= 0.0) {
+        branch_.start = Status::SinksPastRadius;
+        branch_.start_reason = "the wheel sinks to its axle at rest: the soil cannot carry the load";
+      } else {
+        branch_.start = Status::NoRestState;
+        branch_.start_reason = no_exit ? no_exit_message : "no rest state (slip 0, alpha 0): the vertical balance "
+                                                           "has no root";
+      }
       return false;
     }
     const double tf = detail::illinois(vertical, lo, hi, flo, fhi, 1e-10);
-    rest_ = {tf, theta_r_for(tf), 0.0};
-    rest_status_ = std::isfinite(rest_[1]) ? Status::Converged : Status::SolverFailure;
-    if (rest_status_ != Status::Converged) rest_failure_ = no_exit_message;
-    return rest_status_ == Status::Converged;
+    rest = {tf, theta_r_for(tf), 0.0};
+    if (std::isfinite(rest[1])) return true;
+    branch_.start = Status::NoRestState;
+    branch_.start_reason = no_exit_message;
+    return false;
   }
 
-  /// Continuation in slip from the rest state; the branch ending before `slip` means no equilibrium.
-  Status continuation(double slip, std::array<double, 3>& x, double& last_solved) noexcept {
-    std::array<double, 3> at = rest_;
-    double done = -1.0, step = 0.05;
-    constexpr double min_step = 1e-4;
-    constexpr int max_attempts = 100;  // bounds the work: at most 100 Newton solves of max_iterations each
-    for (int attempt = 0; done < slip; ++attempt) {
-      if (attempt == max_attempts) {  // still on the branch, but too slowly to follow it
-        last_solved = done < 0.0 ? NAN : done;
-        return Status::SolverFailure;
-      }
-      const double target = done < 0.0 ? 0.0 : std::min(slip, done + step);
-      if (newton(target, at, x, /*guarded=*/done >= 0.0)) {  // the rest state is only a start
-        at = x;
-        done = target;
-        step = std::min(1.5 * step, max_slip_step);
-      } else if (done < 0.0 || (step *= 0.5) < min_step) {
-        last_solved = done < 0.0 ? NAN : done;
-        if (last_domain_ == Domain::SinksPastRadius) return Status::SinksPastRadius;
-        return done < 0.0 ? Status::SolverFailure : Status::NoEquilibrium;
+  /// Starts the branch at (load, speed): the rest state, then Newton from it at slip 0 (the rest state is only a
+  /// start: at slip 0 the equilibrium has alpha != 0).
+  void start_branch(double load, double speed) noexcept {
+    branch_ = detail::Branch{};
+    branch_.load = load;
+    branch_.speed = speed;
+    branch_.start_reason = "";
+    Vec3 rest{}, x{};
+    if (!rest_state(rest)) return;
+    if (!correct({0.0, load, speed}, rest, rest, 0.0, x, pb_.numerics.max_iterations)) {
+      // the distance check of correct() does not apply to this first solve
+      if (!(work_.flag >= 0 && x[0] >= min_entry_angle)) {
+        branch_.start = out_of_work() ? Status::WorkLimit : Status::SolverFailure;
+        branch_.start_reason = out_of_work() ? work_limit_message
+                                             : "no equilibrium at slip 0 near the rest state (KINSOL failed)";
+        return;
       }
     }
-    return Status::Converged;
+    detail::BranchPoint p;
+    if (!make_point(0.0, x, p)) {
+      branch_.start = Status::SolverFailure;
+      branch_.start_reason = "the Jacobian is singular at slip 0";
+      return;
+    }
+    branch_.sign = ws_.jacobian.determinant() > 0.0 ? 1.0 : -1.0;
+    branch_.start = Status::Converged;
+    push(p);
   }
 
-  /// Every output of Result from a converged state.
-  void fill(Result& out, const std::array<double, 3>& x) const {
-    const double R = current_.radius, slip = out.slip, td = x[2] * current_.load;
-    const ContactForces f = forces_at(slip, x);
-    const ContactStress c(current_, terrain_, options_, slip, x[0], x[1], td);
+  /// A branch point at a converged state: its tangent in slip and the depth.
+  bool make_point(double slip, const Vec3& x, detail::BranchPoint& p) noexcept {
+    const detail::Linearisation<6> lin = linearise<6>({slip, branch_.load, branch_.speed}, x);
+    if (!lin.ok) return false;
+    p.slip = slip;
+    p.x = x;
+    for (int k = 0; k < 3; ++k) p.dx[k] = lin.dxdp(k, 0);
+    depth_along(lin, p);
+    return true;
+  }
+
+  void push(const detail::BranchPoint& p) noexcept {
+    if (branch_.count < detail::Branch::capacity) branch_.points[branch_.count++] = p;
+  }
+
+  Status end_branch(Status end, double slip, const Vec3& x) noexcept {
+    branch_.end = end;
+    branch_.end_slip = slip;
+    branch_.end_state = {x[0], x[1], x[2] * branch_.load};
+    return end;
+  }
+
+  /// How far the branch may go from p in slip before an end condition g >= 0 is crossed (linear prediction):
+  /// Td/W > -1, Td/W < 1, theta_f > min_entry_angle, depth < R.
+  struct Event {
+    Status kind = Status::Converged;
+    double slip = INFINITY;
+  };
+  Event next_event(const detail::BranchPoint& p) const noexcept {
+    Event e;
+    auto consider = [&](Status kind, double g, double dg) {
+      if (dg < 0.0) {
+        const double s = p.slip - g / dg;
+        if (s < e.slip) e = {kind, s};
+      }
+    };
+    consider(Status::TractionLimit, p.x[2] + 1.0 - end_margin, p.dx[2]);
+    consider(Status::TractionLimit, 1.0 - end_margin - p.x[2], -p.dx[2]);
+    consider(Status::ContactVanishes, p.x[0] - min_entry_angle, p.dx[0]);
+    consider(Status::SinksPastRadius, pb_.wheel.radius * (1.0 - end_margin) - p.depth, -p.ddepth);
+    return e;
+  }
+  double event_value(Status kind, const detail::BranchPoint& p, bool upper) const noexcept {
+    switch (kind) {
+      case Status::TractionLimit:
+        return upper ? 1.0 - end_margin - p.x[2] : p.x[2] + 1.0 - end_margin;
+      case Status::ContactVanishes: return p.x[0] - min_entry_angle;
+      default: return pb_.wheel.radius * (1.0 - end_margin) - p.depth;
+    }
+  }
+  double event_slope(Status kind, const detail::BranchPoint& p, bool upper) const noexcept {
+    switch (kind) {
+      case Status::TractionLimit: return upper ? -p.dx[2] : p.dx[2];
+      case Status::ContactVanishes: return p.dx[0];
+      default: return -p.ddepth;
+    }
+  }
+
+  /// Locates where the end condition `kind` is met after p, by Newton in slip along the branch (the corrector at
+  /// each slip, the tangent for the slope), safeguarded by bisection. Returns the branch point there.
+  bool locate_event(const detail::BranchPoint& p, Status kind, detail::BranchPoint& at) noexcept {
+    const bool upper = kind == Status::TractionLimit && p.x[2] > 0.0;
+    double lo = p.slip, hi = INFINITY;  // the event lies in (lo, hi)
+    detail::BranchPoint base = p, trial;
+    double s = p.slip - event_value(kind, p, upper) / event_slope(kind, p, upper);
+    for (int it = 0; it < 60 && !out_of_work(); ++it) {
+      if (!(s > lo && s < hi)) s = std::isfinite(hi) ? 0.5 * (lo + hi) : lo + 2.0 * (s - lo);
+      if (!(s < 1.0)) s = 0.5 * (lo + 1.0);
+      Vec3 xp, x;
+      for (int k = 0; k < 3; ++k) xp[k] = base.x[k] + base.dx[k] * (s - base.slip);
+      if (!correct({s, branch_.load, branch_.speed}, xp, base.x, branch_.sign, x) || !make_point(s, x, trial)) {
+        hi = s;  // beyond the domain (the end condition is crossed) or too far for the corrector
+        s = 0.5 * (lo + hi);
+        continue;
+      }
+      const double g = event_value(kind, trial, upper), dg = event_slope(kind, trial, upper);
+      if (g < 0.0) {
+        hi = s;
+      } else {
+        lo = s;
+        base = trial;
+        at = trial;
+        if (g <= 1e-13 || hi - lo <= 1e-12) return true;
+      }
+      s = dg < 0.0 ? s - g / dg : 0.5 * (lo + (std::isfinite(hi) ? hi : s + 1e-3));
+      if (std::abs(s - lo) <= 1e-14) return lo > p.slip;
+    }
+    return lo > p.slip && std::isfinite(hi) && hi - lo <= 1e-8;
+  }
+
+  /// Follows the branch in slip from its last point to `target`, recording the points, and locates its end on the
+  /// way. Returns Converged with x at target, or the end's status.
+  Status follow(double target, Vec3& x) noexcept {
+    detail::BranchPoint cur = branch_.points[branch_.count - 1];
+    double h = branch_.step;
+    while (true) {
+      if (out_of_work()) return Status::WorkLimit;
+      double next = std::min(target, cur.slip + h);
+      const Event e = next_event(cur);
+      if (e.slip <= next) {  // an end condition would be crossed within this step: locate it
+        detail::BranchPoint at;
+        if (locate_event(cur, e.kind, at)) {
+          if (at.slip >= target) {
+            next = target;  // the end lies beyond the target: step to the target within the located range
+          } else {
+            push(at);
+            return end_branch(e.kind, at.slip, at.x);
+          }
+        } else if (out_of_work()) {
+          return Status::WorkLimit;
+        }
+        // the linear prediction was pessimistic, or the event could not be reached: step carefully
+        next = std::min(next, cur.slip + std::max(0.5 * (e.slip - cur.slip), min_step));
+      }
+      Vec3 xp, xc;
+      for (int k = 0; k < 3; ++k) xp[k] = cur.x[k] + cur.dx[k] * (next - cur.slip);
+      const int before = work_.iterations;
+      detail::BranchPoint np;
+      if (correct({next, branch_.load, branch_.speed}, xp, cur.x, branch_.sign, xc) && make_point(next, xc, np)) {
+        const int used = work_.iterations - before;
+        if (used <= 3) h = std::min(2.0 * h, max_step);
+        cur = np;
+        push(np);
+        branch_.step = h;
+        if (next >= target) {
+          x = xc;
+          return Status::Converged;
+        }
+        continue;
+      }
+      if (out_of_work()) return Status::WorkLimit;
+      h = 0.25 * (next - cur.slip);
+      if (h < 1e-4 && fold_ahead(cur)) return follow_fold(cur, target, x);
+      if (h < min_step) {
+        work_.reason = "the continuation in slip stalled (the corrector failed for every step)";
+        return Status::SolverFailure;
+      }
+    }
+  }
+
+  /// A fold is ahead when the tangent in slip is steep: the corrector in slip fails there because the branch turns.
+  static bool fold_ahead(const detail::BranchPoint& p) noexcept {
+    return std::max({std::abs(p.dx[0]), std::abs(p.dx[1]), std::abs(p.dx[2])}) > 1.0;
+  }
+
+  // ---- pseudo-arclength near a fold ------------------------------------------------------------------------------
+
+  /// Residuals of the arclength corrector: F(x, slip) = 0 and t . (y - y0) = ds, y = (x, slip).
+  bool evaluate4(const double* y, double* f) noexcept {
+    if (!(y[3] >= 0.0 && y[3] < 1.0)) return false;
+    const detail::Linearisation<6> lin = linearise<6>({y[3], branch_.load, branch_.speed}, {y[0], y[1], y[2]});
+    if (lin.forces.domain != Domain::Inside) return false;
+    double c = -ws_.ds;
+    for (int k = 0; k < 4; ++k) c += ws_.tangent[k] * (y[k] - ws_.y0[k]);
+    for (int i = 0; i < 3; ++i) {
+      if (f) f[i] = lin.forces.residual[i].v;
+      for (int j = 0; j < 3; ++j) ws_.jacobian4(i, j) = lin.fx(i, j);
+      ws_.jacobian4(i, 3) = lin.fp(i, 0);
+    }
+    if (f) f[3] = c;
+    for (int k = 0; k < 4; ++k) ws_.jacobian4(3, k) = ws_.tangent[k], ws_.jacobian4_at[k] = y[k];
+    ws_.has_jacobian4 = true;
+    return true;
+  }
+
+  static int residual4(N_Vector u, N_Vector fu, void* self_ptr) {
+    auto* self = static_cast<Solver*>(self_ptr);
+    if (self->out_of_work()) return -1;
+    return self->evaluate4(N_VGetArrayPointer(u), N_VGetArrayPointer(fu)) ? 0 : 1;
+  }
+
+  static int jacobian4(N_Vector u, N_Vector, SUNMatrix jac, void* self_ptr, N_Vector, N_Vector) {
+    auto* self = static_cast<Solver*>(self_ptr);
+    const double* y = N_VGetArrayPointer(u);
+    const bool cached = self->ws_.has_jacobian4 && std::equal(y, y + 4, self->ws_.jacobian4_at.begin());
+    if (!cached && !self->evaluate4(y, nullptr)) return 1;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) SM_ELEMENT_D(jac, i, j) = self->ws_.jacobian4(i, j);
+    return 0;
+  }
+
+  using Vec4 = std::array<double, 4>;
+
+  /// Unit tangent of the solution curve at y: [dF/dx dF/dslip; t0^T] t = (0, 0, 0, 1), normalised, oriented
+  /// along t0. False where the state is outside the domain.
+  bool arc_tangent(const Vec4& y, const Vec4& t0, Vec4& t, detail::BranchPoint& p) noexcept {
+    const detail::Linearisation<6> lin = linearise<6>({y[3], branch_.load, branch_.speed}, {y[0], y[1], y[2]});
+    if (lin.forces.domain != Domain::Inside) return false;
+    Eigen::Matrix4d a;
+    a.topLeftCorner<3, 3>() = lin.fx;
+    a.topRightCorner<3, 1>() = lin.fp.col(0);
+    for (int k = 0; k < 4; ++k) a(3, k) = t0[k];
+    const Eigen::Vector4d z = a.fullPivLu().solve(Eigen::Vector4d(0.0, 0.0, 0.0, 1.0));
+    const double n = z.norm();
+    if (!(n > 0.0) || !z.allFinite()) return false;
+    for (int k = 0; k < 4; ++k) t[k] = z[k] / n;
+    p.slip = y[3];
+    p.x = {y[0], y[1], y[2]};
+    for (int k = 0; k < 3; ++k) p.dx[k] = lin.dxdp(k, 0);
+    const auto depth = lin.forces.s0 + lin.forces.slip_sinkage;
+    p.depth = depth.v;
+    p.ddepth = t[3] != 0.0 ? (depth.g[0] * t[0] + depth.g[1] * t[1] + depth.g[2] * t[2]) / t[3] + depth.g[3] : NAN;
+    return true;
+  }
+
+  /// The arclength corrector: from y0 along t0 by ds.
+  bool arc_correct(const Vec4& y0, const Vec4& t0, double ds, Vec4& y) noexcept {
+    ws_.y0 = y0;
+    ws_.tangent = t0;
+    ws_.ds = ds;
+    ws_.has_jacobian4 = false;
+    double* u = arclength_.u();
+    for (int k = 0; k < 4; ++k) u[k] = y0[k] + ds * t0[k];
+    work_.flag = arclength_.solve(corrector_iterations, work_.iterations);
+    if (work_.flag < 0) return false;
+    for (int k = 0; k < 4; ++k) y[k] = u[k];
+    return y[0] >= min_entry_angle;
+  }
+
+  /// Past a steep point the branch is followed in arclength; a turning point (the slip component of the tangent
+  /// changing sign) is the end Status::Fold, located by regula falsi on that component.
+  Status follow_fold(const detail::BranchPoint& from, double target, Vec3& x) noexcept {
+    Vec4 y{from.x[0], from.x[1], from.x[2], from.slip}, t{};
+    {
+      Vec4 t0{from.dx[0], from.dx[1], from.dx[2], 1.0};
+      detail::BranchPoint p;
+      if (!arc_tangent(y, t0, t, p)) return Status::SolverFailure;
+    }
+    double ds = 1e-3;
+    for (int step = 0; step < 400; ++step) {
+      if (out_of_work()) return Status::WorkLimit;
+      Vec4 yc, tc;
+      detail::BranchPoint pc;
+      if (!arc_correct(y, t, ds, yc) || !arc_tangent(yc, t, tc, pc)) {
+        ds *= 0.5;
+        if (ds < 1e-12) {
+          work_.reason = "the continuation in arclength stalled near a steep part of the branch";
+          return Status::SolverFailure;
+        }
+        continue;
+      }
+      if (tc[3] <= 0.0) return locate_fold(y, t, ds);  // the slip turned back between y and yc
+      if (yc[3] >= target) {  // passed the target going forward: the corrector in slip from the arc
+        detail::BranchPoint below;
+        below.slip = y[3];
+        below.x = {y[0], y[1], y[2]};
+        for (int k = 0; k < 3; ++k) below.dx[k] = t[k] / t[3];
+        Vec3 xp;
+        for (int k = 0; k < 3; ++k) xp[k] = below.x[k] + below.dx[k] * (target - below.slip);
+        if (correct({target, branch_.load, branch_.speed}, xp, below.x, branch_.sign, x)) return Status::Converged;
+        ds *= 0.5;
+        continue;
+      }
+      const Event e = next_event(pc);
+      if (e.slip <= yc[3] + 1e-3) {  // an end condition ahead: back to the corrector in slip, which locates it
+        push(pc);
+        branch_.step = 1e-4;
+        return follow(target, x);
+      }
+      push(pc);
+      y = yc, t = tc;
+      ds = std::min(2.0 * ds, 0.05);
+    }
+    work_.reason = "the continuation in arclength took too many steps";
+    return Status::SolverFailure;
+  }
+
+  /// The turning point between y (tangent slip component > 0) and the arc point at distance ds (< 0).
+  Status locate_fold(const Vec4& y, const Vec4& t, double ds) noexcept {
+    Vec4 best = y;
+    auto component = [&](double sigma) -> double {
+      Vec4 yc, tc;
+      detail::BranchPoint pc;
+      if (!arc_correct(y, t, sigma, yc) || !arc_tangent(yc, t, tc, pc)) return NAN;
+      if (yc[3] > best[3]) best = yc;
+      return tc[3];
+    };
+    double a = 0.0, b = ds, fa = t[3], fb = component(b);
+    if (std::isfinite(fb) && fb < 0.0) {
+      detail::illinois([&](double s) { const double v = component(s); return std::isfinite(v) ? v : -1.0; }, a, b,
+                       fa, fb, 1e-10 * ds + 1e-14, 60);
+    }
+    return end_branch(Status::Fold, best[3], {best[0], best[1], best[2]});
+  }
+
+  /// The state of the branch at `slip` (the branch of (load, speed) is current).
+  Status on_branch(double slip, Vec3& x) noexcept {
+    if (slip > branch_.end_slip) return branch_.end;
+    int k = branch_.count - 1;
+    while (k > 0 && branch_.points[k].slip > slip) --k;
+    const detail::BranchPoint& p = branch_.points[k];
+    if (slip == p.slip) {
+      x = p.x;
+      return Status::Converged;
+    }
+    if (k + 1 < branch_.count || slip <= p.slip) {  // within the followed range: one corrector from the point below
+      Vec3 xp;
+      for (int i = 0; i < 3; ++i) xp[i] = p.x[i] + p.dx[i] * (slip - p.slip);
+      if (correct({slip, branch_.load, branch_.speed}, xp, p.x, branch_.sign, x)) return Status::Converged;
+      // rare (near a fold): small steps from the point below, not recorded
+      detail::Branch saved = branch_;
+      branch_.count = k + 1;
+      branch_.step = std::min(branch_.step, 0.25 * (slip - p.slip));
+      branch_.end = Status::Converged;
+      branch_.end_slip = INFINITY;
+      const Status s = follow(slip, x);
+      branch_ = saved;
+      return s;
+    }
+    return follow(slip, x);
+  }
+
+  Result solve_locked(const OperatingPoint& op, Sensitivities want, bool use_warm) noexcept {
+    Result out;
+    out.slip = op.slip;
+    out.load = op.load;
+    out.peripheral_speed = op.speed;
+    if (const char* bad = invalid(op)) {
+      out.status = Status::InvalidInput;
+      out.reason = bad;
+      return out;
+    }
+    work_ = Work{};
+    Vec3 x{};
+    Status status = Status::SolverFailure;
+    bool done = false;
+    const bool same = branch_.at(op.load, op.speed);
+    if (same && (branch_.start != Status::Converged || op.slip > branch_.end_slip)) {
+      done = true;  // answered at once by the known start or end of this branch
+      status = branch_.start != Status::Converged ? branch_.start : branch_.end;
+    }
+    if (!done && use_warm && warm_.valid && near(warm_.op, op)) {
+      Vec3 xp = warm_.x;
+      const double dp[3] = {op.slip - warm_.op.slip, op.load - warm_.op.load, op.speed - warm_.op.speed};
+      for (int j = 0; j < 3; ++j)
+        for (int k = 0; k < 3; ++k) xp[k] += warm_.dxdp[j][k] * dp[j];
+      if (correct(op, xp, warm_.x, warm_.sign, x)) status = Status::Converged, done = true;
+    }
+    if (!done) {
+      if (!same) start_branch(op.load, op.speed);
+      if (branch_.start != Status::Converged) status = branch_.start;
+      else status = on_branch(op.slip, x);
+    }
+    out.iterations = work_.iterations;
+    out.evaluations = work_.evaluations;
+    out.kinsol_flag = work_.flag;
+    if (status == Status::Converged) {
+      if (fill(out, op, x, want)) {
+        out.status = status;
+        return out;
+      }
+      status = out_of_work() ? Status::WorkLimit : Status::SolverFailure;
+      work_.reason = "the Jacobian is singular at the solution";
+    }
+    out.status = status;
+    out.reason = reason_of(status);
+    if (branch_.at(op.load, op.speed) && status == branch_.end) {
+      out.last_solved_slip = branch_.end_slip;
+      out.end_state = branch_.end_state;
+    }
+    return out;
+  }
+
+  const char* reason_of(Status s) const noexcept {
+    switch (s) {
+      case Status::Fold: return "past a turning point (fold) of the equilibrium branch";
+      case Status::TractionLimit: return "past where Td reaches the bound |Td| < W of the model";
+      case Status::ContactVanishes: return "past where the entry angle falls to zero (the contact vanishes)";
+      case Status::SinksPastRadius:
+      case Status::NoRestState:
+        return branch_.start != Status::Converged ? branch_.start_reason
+                                                  : "past where the wheel sinks to its axle (s0 + s_s reaches R)";
+      case Status::WorkLimit: return work_limit_message;
+      case Status::SolverFailure: return *work_.reason ? work_.reason : branch_.start_reason;
+      default: return "";
+    }
+  }
+
+  static bool near(const OperatingPoint& a, const OperatingPoint& b) noexcept {
+    return std::abs(a.slip - b.slip) <= warm_slip_reach &&
+           std::abs(a.load - b.load) <= warm_relative_reach * a.load &&
+           std::abs(a.speed - b.speed) <= warm_relative_reach * a.speed;
+  }
+
+  /// Every output of Result at a converged state, the warm start of the next call, and the sensitivities if asked.
+  bool fill(Result& out, const OperatingPoint& op, const Vec3& x, Sensitivities want) noexcept {
+    if (want == Sensitivities::All) {
+      const detail::Linearisation<21> lin = linearise<21>(op, x);
+      return lin.ok && fill_from(out, op, x, lin, true);
+    }
+    const detail::Linearisation<6> lin = linearise<6>(op, x);
+    return lin.ok && fill_from(out, op, x, lin, want == Sensitivities::OperatingPoint);
+  }
+
+  template <int N>
+  bool fill_from(Result& out, const OperatingPoint& op, const Vec3& x, const detail::Linearisation<N>& lin,
+                 bool sensitivities) noexcept {
+    using D = detail::Dual<N>;
+    const double R = pb_.wheel.radius;
+    const BasicContactForces<D>& f = lin.forces;
+    warm_.valid = true;
+    warm_.op = op;
+    warm_.x = x;
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) warm_.dxdp[j][k] = lin.dxdp(k, j);
+    warm_.sign = lin.fx.determinant() > 0.0 ? 1.0 : -1.0;
+
+    const double td = x[2] * op.load;
+    const ContactStress c(pb_.wheel, op, pb_.terrain, pb_.options, x[0], x[1], td);
     out.theta_f = x[0];
     out.theta_r = x[1];
     out.theta_switch = c.theta_switch();
     out.td = td;
     out.alpha = c.alpha();
-    out.qd = f.torque;
-    out.driving_force = f.torque / R;
-    out.lcd = f.compaction;
-    out.s0 = f.s0;
-    out.u0 = f.u0;
-    out.ss = f.slip_sinkage;
-    out.s = f.sinkage;
-    out.ed0 = f.ed0;
-    out.ed = f.ed;
-    out.ld = f.ld;
-    out.theta_ed = f.theta_ed;
+    out.qd = f.torque.v;
+    out.driving_force = f.torque.v / R;
+    out.lcd = f.compaction.v;
+    out.s0 = f.s0.v;
+    out.u0 = f.u0.v;
+    out.ss = f.slip_sinkage.v;
+    out.s = f.sinkage.v;
+    out.ed0 = f.ed0.v;
+    out.ed = f.ed.v;
+    out.ld = f.ld.v;
+    out.theta_ed = f.theta_ed.v;
     out.contact_length = c.contact_length();
-    out.residual = f.residual;
-    const double omega = current_.peripheral_speed / R;
-    out.speed = current_.peripheral_speed * (1.0 - slip);  // eq. 2
-    out.e1 = f.torque * omega;                           // eq. 39
-    out.e2 = f.compaction * out.speed;                   // eq. 40
-    out.e3 = f.torque * omega * slip;                    // eq. 41
-    out.e4 = td * out.speed;                             // eq. 42
+    for (int i = 0; i < 3; ++i) out.residual[i] = f.residual[i].v;
+    const double omega = op.speed / R;
+    out.speed = op.speed * (1.0 - op.slip);           // eq. 2
+    out.e1 = out.qd * omega;                          // eq. 39
+    out.e2 = out.lcd * out.speed;                     // eq. 40
+    out.e3 = out.qd * omega * op.slip;                // eq. 41
+    out.e4 = td * out.speed;                          // eq. 42
     out.energy_residual = out.e1 - out.e2 - out.e3 - out.e4;
-    out.efficiency = td * R * (1.0 - slip) / f.torque;   // eq. 43
+    const bool input = out.qd > 0.0;
+    out.efficiency = input ? td * R * (1.0 - op.slip) / out.qd : 0.0;  // eq. 43
+    out.max_loading_speed = c.kinematics().loading_speed(x[0]);
+    out.warnings = 0;
+    if (!input) out.warnings |= Warning::NoInputPower;
+    if (!(out.lcd > 0.0)) out.warnings |= Warning::NoCompaction;
+    if (out.max_loading_speed > pb_.terrain.rate_speed_max) out.warnings |= Warning::RateLawExtrapolated;
     // largest normal stress: the best of a uniform scan, refined by golden section between its neighbours
     constexpr int scan = 32;
     const double lo = -x[1], h = (x[0] + x[1]) / scan;
@@ -405,42 +882,122 @@ class Solver {
     const double a = lo + h * std::max(best - 1, 0), b = lo + h * std::min(best + 1, scan);
     out.theta_n = detail::golden_max([&](double th) { return c.stresses(th).sigma; }, a, b, 80, 1e-9);
     out.sigma_max = c.stresses(out.theta_n).sigma;
+
+    bool finite = true;
+    for (const ResultField& field : result_fields) finite = finite && std::isfinite(out.*field.member);
+    if (!finite) return false;
+    if (!sensitivities) return true;
+    // outputs as duals of (x, p); total derivatives d y / d p = dy/dp + dy/dx dx/dp
+    const D slip_d = D::variable(op.slip, 3), speed_d = D::variable(op.speed, 5);
+    const D theta_f = D::variable(x[0], 0), theta_r = D::variable(x[1], 1);
+    const D e4 = lin.td * speed_d * (1.0 - slip_d);
+    const D eff = input ? lin.td * R * (1.0 - slip_d) / f.torque : D(0.0);
+    const std::array<const D*, output_count> ys{{&lin.td, &f.torque, nullptr, &f.compaction, &theta_f, &theta_r,
+                                                 &f.sinkage, &f.slip_sinkage, &e4, &eff}};
+    for (int i = 0; i < output_count; ++i) {
+      const D y = ys[i] ? *ys[i] : f.torque / R;
+      for (int j = 0; j < N - 3; ++j) {
+        double d = y.g[3 + j];
+        for (int k = 0; k < 3; ++k) d += y.g[k] * lin.dxdp(k, j);
+        out.sensitivity[i][j] = d;
+      }
+    }
+    return true;
   }
 
-  mutable std::mutex mutex_;  // serialises calls on one Solver
-  Wheel wheel_;               // as constructed
-  Wheel current_;             // with the load of the current solve
-  Terrain terrain_;
-  ModelOptions options_;
-  NumericalOptions numerics_;
-  const QuadratureRule* rule_;
-  detail::Kinsol kinsol_;
-  double slip_ = 0.0;
-  /// Largest change of theta_f, theta_r [rad] and Td/W that one Newton solve may make from a solved state, and the
-  /// largest slip step from one: the continuation's. Farther, Newton can land on another root of the same equations
-  /// (e.g. a deep contact where the branch's entry angle tends to 0); the solve continues in slip instead.
-  static constexpr std::array<double, 3> max_change{{0.05, 0.05, 0.1}};
-  static constexpr double max_slip_step = 0.05;
-  std::array<double, 3> state_{}, rest_{}, previous_{};
-  double state_slip_ = 0.0, previous_slip_ = 0.0;
-  bool has_previous_ = false;
-  bool has_state_ = false, has_rest_ = false;
-  bool has_last_forces_ = false;  // last_forces_: values of the last in-domain evaluation, at last_forces_at_
-  std::array<double, 3> last_forces_at_{};
-  ContactForces last_forces_;
-  bool jacobian_valid_ = false;     // jacobian_ belongs to jacobian_at_
-  std::array<double, 3> jacobian_at_{};
-  std::array<std::array<double, 3>, 3> jacobian_{};
-  Status rest_status_ = Status::SolverFailure;
+  /// State of one call's correctors (what the KINSOL callbacks read and write).
+  struct Workspace {
+    OperatingPoint op{};                  ///< the operating point of the 3-unknown corrector
+    Domain domain = Domain::Inside;       ///< of the last evaluation
+    bool has_jacobian = false;            ///< jacobian belongs to jacobian_at
+    Vec3 jacobian_at{};
+    Eigen::Matrix3d jacobian = Eigen::Matrix3d::Zero();
+    double ed = NAN;                      ///< eccentricity at jacobian_at
+    Vec4 y0{}, tangent{};                 ///< the arclength constraint
+    double ds = 0.0;
+    bool has_jacobian4 = false;
+    Vec4 jacobian4_at{};
+    Eigen::Matrix4d jacobian4 = Eigen::Matrix4d::Zero();
+  };
+  /// The work of one call.
+  struct Work {
+    int evaluations = 0, iterations = 0, flag = 0;
+    const char* reason = "";
+  };
+
   static constexpr const char* no_exit_message =
       "no rest state (slip 0, alpha 0): the unloading curve (kc2, kphi2, n2) does not bring the stress back to 0 "
       "before the exit angle reaches pi/2";
-  const char* rest_failure_ = "";  // why the rest state does not exist
-  const char* failure_ = "";       // why the last solve failed when KINSOL did not say
-  double branch_end_ = INFINITY;  // largest slip the continuation from rest reached before the branch ended
-  Status branch_end_status_ = Status::NoEquilibrium;
-  Domain last_domain_ = Domain::Inside;
-  int flag_ = 0, iterations_ = 0, evaluations_ = 0;
+  static constexpr const char* work_limit_message =
+      "the solve reached numerics.max_evaluations residual evaluations";
+
+  mutable std::mutex mutex_;  // serialises calls on one Solver
+  Problem pb_;
+  const QuadratureRule* rule_;
+  detail::Kinsol newton_;     // 3 unknowns: the corrector in slip
+  detail::Kinsol arclength_;  // 4 unknowns: the corrector in arclength near a fold
+  Workspace ws_;
+  Work work_;
+  detail::WarmStart warm_;
+  detail::Branch branch_;
 };
+
+/// Throws the error that matches a failed Result: std::invalid_argument for bad input, NoEquilibriumError past
+/// the end of the branch (or without one), SolverError otherwise; nothing for a converged Result.
+inline void throw_if_failed(const Result& r) {
+  char buf[320];
+  switch (r.status) {
+    case Status::Converged: return;
+    case Status::InvalidInput:
+      detail::require(r.slip >= 0.0 && r.slip < 1.0, "slip", r.slip, "in [0, 1)");
+      detail::require_positive("load", r.load);
+      detail::require_positive("peripheral_speed", r.peripheral_speed);
+      throw std::invalid_argument(r.reason);
+    case Status::Fold:
+    case Status::TractionLimit:
+    case Status::ContactVanishes:
+    case Status::SinksPastRadius:
+    case Status::NoRestState: {
+      const NoEquilibriumReason why = r.status == Status::Fold              ? NoEquilibriumReason::Fold
+                                      : r.status == Status::TractionLimit   ? NoEquilibriumReason::TractionLimit
+                                      : r.status == Status::ContactVanishes ? NoEquilibriumReason::ContactVanishes
+                                      : r.status == Status::SinksPastRadius ? NoEquilibriumReason::SinksPastRadius
+                                                                            : NoEquilibriumReason::NoRestState;
+      if (std::isfinite(r.last_solved_slip))
+        std::snprintf(buf, sizeof buf, "no equilibrium at slip %g (load %g N, peripheral speed %g m/s): %s; the "
+                      "equilibrium branch ends at slip %.10g", r.slip, r.load, r.peripheral_speed, r.reason,
+                      r.last_solved_slip);
+      else
+        std::snprintf(buf, sizeof buf, "no equilibrium at slip %g (load %g N, peripheral speed %g m/s): %s", r.slip,
+                      r.load, r.peripheral_speed, r.reason);
+      throw NoEquilibriumError(why, r.slip, r.last_solved_slip, buf);
+    }
+    case Status::WorkLimit:
+    case Status::SolverFailure:
+      std::snprintf(buf, sizeof buf, "solver did not converge at slip %g (load %g N, peripheral speed %g m/s): %s "
+                    "(KINSOL flag %d)", r.slip, r.load, r.peripheral_speed, r.reason, r.kinsol_flag);
+      throw SolverError(r.kinsol_flag, buf);
+  }
+}
+
+inline Result Solver::solve(const OperatingPoint& op, Sensitivities want) {
+  detail::require(op.slip >= 0.0 && op.slip < 1.0, "slip", op.slip, "in [0, 1)");
+  detail::require_positive("load", op.load);
+  detail::require_positive("peripheral_speed", op.speed);
+  Result r = try_solve(op, want);
+  throw_if_failed(r);
+  return r;
+}
+
+/// Solves points [begin, end) of `ops` on `solver` from its branch (seeded), each from the branch rather than
+/// from the previous point, so the answers do not depend on how a sweep is split.
+inline std::vector<Result> detail_solve_on_branch(Solver& solver, const std::vector<OperatingPoint>& ops,
+                                                  std::size_t begin, std::size_t end, Sensitivities want) {
+  std::vector<Result> out;
+  out.reserve(end - begin);
+  const std::lock_guard<std::mutex> lock(solver.mutex_);
+  for (std::size_t k = begin; k < end; ++k) out.push_back(solver.solve_locked(ops[k], want, false));
+  return out;
+}
 
 }  // namespace terrawheel

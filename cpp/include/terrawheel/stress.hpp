@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "terrawheel/detail/dual.hpp"
+#include "terrawheel/detail/search.hpp"
 #include "terrawheel/kinematics.hpp"
 #include "terrawheel/options.hpp"
 #include "terrawheel/parameters.hpp"
@@ -40,61 +41,26 @@ enum class Domain {
 
 namespace detail {
 /// Clamped power: round-off can make a base that is zero in exact arithmetic slightly negative.
-template <class T>
-T cpow(const T& x, double e) noexcept {
+template <class T, class E>
+T cpow(const T& x, const E& e) noexcept {
   using std::pow;
-  return x > 0.0 ? pow(x, e) : T(0.0);
+  return x > 0.0 ? T(pow(x, e)) : T(0.0);
 }
 
-/// Root of f in [a, b] (f(a), f(b) of opposite signs) by the Illinois variant of regula falsi.
-template <class F>
-double illinois(F&& f, double a, double b, double fa, double fb, double xtol, int max_iterations = 100) {
-  int side = 0;
-  double c = a;
-  for (int k = 0; k < max_iterations && std::abs(b - a) > xtol; ++k) {
-    c = (a * fb - b * fa) / (fb - fa);
-    const double fc = f(c);
-    if (fc == 0.0) return c;
-    if ((fc > 0.0) == (fb > 0.0)) {
-      b = c; fb = fc;
-      if (side == -1) fa *= 0.5;
-      side = -1;
-    } else {
-      a = c; fa = fc;
-      if (side == 1) fb *= 0.5;
-      side = 1;
-    }
-  }
-  return c;
-}
-
-/// Maximum of a unimodal f on [lo, hi] by golden-section search; returns its abscissa.
-template <class F>
-double golden_max(F&& f, double lo, double hi, int iterations = 80, double rel_tol = 1e-14) {
-  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
-  double f1 = f(x1), f2 = f(x2);
-  for (int k = 0; k < iterations && hi - lo > rel_tol * (1.0 + std::abs(lo)); ++k) {
-    if (f1 < f2) {
-      lo = x1; x1 = x2; f1 = f2; x2 = lo + g * (hi - lo); f2 = f(x2);
-    } else {
-      hi = x2; x2 = x1; f2 = f1; x1 = hi - g * (hi - lo); f1 = f(x1);
-    }
-  }
-  return f1 < f2 ? x2 : x1;
-}
 }  // namespace detail
 
-/// The stress field of one trial state: slip i_d, entry angle theta_f, exit angle theta_r and effective driving
-/// force Td (which sets alpha = atan(Td/W)). T is double, or a dual number for the Jacobian.
-template <class T>
+/// The stress field of one trial state: entry angle theta_f, exit angle theta_r and effective driving force Td
+/// (which sets alpha = atan(Td/W)) at an operating point (slip i_d, load W, peripheral speed R omega) of a wheel of
+/// radius R and width B. T is double, or a dual number for the Jacobian; P, the type of the operating point and of
+/// the terrain constants, is double, or T itself for derivatives with respect to them.
+template <class T, class P = double>
 class BasicContactStress {
  public:
-  BasicContactStress(const Wheel& wheel, const Terrain& terrain, const ModelOptions& options, double slip,
-                     const T& theta_f, const T& theta_r, const T& td) noexcept
-      : w_(wheel), t_(terrain), o_(options), theta_f_(theta_f), theta_r_(theta_r),
-        kin_(wheel.radius, wheel.peripheral_speed, slip, theta_f, atan_(td / wheel.load)),
-        inv_static_(1.0 / (1.0 + terrain.lam * std::pow(terrain.v0, terrain.kappa))) {
+  BasicContactStress(const Wheel& geometry, const BasicOperatingPoint<P>& op, const BasicTerrain<P>& terrain,
+                     const ModelOptions& options, const T& theta_f, const T& theta_r, const T& td) noexcept
+      : w_(geometry), op_(op), t_(terrain), o_(options), theta_f_(theta_f), theta_r_(theta_r),
+        kin_(geometry.radius, op.speed, op.slip, theta_f, atan_(td / op.load)),
+        inv_static_(1.0 / (1.0 + terrain.lam * pow_(terrain.v0, terrain.kappa))) {
     using std::sin;
     const double half_pi = 0.5 * M_PI;
     if (theta_f >= half_pi) {
@@ -102,11 +68,11 @@ class BasicContactStress {
       return;
     }
     const double tf = detail::value(theta_f), tr = detail::value(theta_r);
-    if (!(tf > 0.0) || !(std::abs(detail::value(td)) < wheel.load) || !(tr < half_pi) || !(tr > -tf)) {
+    if (!(tf > 0.0) || !(std::abs(detail::value(td)) < detail::value(op.load)) || !(tr < half_pi) || !(tr > -tf)) {
       domain_ = Domain::Outside;
       return;
     }
-    b_ = wheel.radius * (sin(theta_f) + sin(theta_r));  // size effect: contact length
+    b_ = geometry.radius * (sin(theta_f) + sin(theta_r));  // size effect: contact length
     k1_ = terrain.kc1 / b_ + terrain.kphi1;               // eq. 17
     k2_ = terrain.kc2 / b_ + terrain.kphi2;
     theta_dmax_ = kin_.theta_dmax();
@@ -138,8 +104,16 @@ class BasicContactStress {
     }
   }
 
+  /// The state at the wheel's own load and peripheral speed (for P = double).
+  BasicContactStress(const Wheel& wheel, const Terrain& terrain, const ModelOptions& options, double slip,
+                     const T& theta_f, const T& theta_r, const T& td) noexcept
+      : BasicContactStress(wheel, OperatingPoint{slip, wheel.load, wheel.peripheral_speed}, terrain, options, theta_f,
+                           theta_r, td) {}
+
   Domain domain() const noexcept { return domain_; }
-  const BasicKinematics<T>& kinematics() const noexcept { return kin_; }
+  const BasicKinematics<T, P>& kinematics() const noexcept { return kin_; }
+  const BasicOperatingPoint<P>& operating_point() const noexcept { return op_; }
+  const BasicTerrain<P>& terrain() const noexcept { return t_; }
   const T& theta_f() const noexcept { return theta_f_; }
   const T& theta_r() const noexcept { return theta_r_; }
   const T& alpha() const noexcept { return kin_.alpha(); }
@@ -150,14 +124,14 @@ class BasicContactStress {
   /// Angle where d has fallen back to d_s behind theta_dmax (MaxStress only; else theta_switch).
   const T& theta_back() const noexcept { return theta_back_; }
   /// Adhesion ca of the terrain: with ca > 0, sigma can be clamped at 0 (see sigma_numerator).
-  double adhesion() const noexcept { return t_.ca; }
+  double adhesion() const noexcept { return detail::value(t_.ca); }
 
   /// Numerator of sigma, q - ca g sin(alpha + theta), on values: sigma is clamped at 0 where it is negative, so
   /// its sign changes are kinks of every integrand (breakpoints of the quadrature).
   double sigma_numerator(double theta) const noexcept {
     const BasicStressPoint<T> s = stresses(T(theta));
-    const double g = 1.0 - std::exp(-t_.a * detail::value(s.jd));
-    return detail::value(s.q) - t_.ca * g * std::sin(theta + detail::value(kin_.alpha()));
+    const double g = 1.0 - std::exp(-detail::value(t_.a) * detail::value(s.jd));
+    return detail::value(s.q) - detail::value(t_.ca) * g * std::sin(theta + detail::value(kin_.alpha()));
   }
 
   /// Velocity factor (1 + lambda V^kappa) / (1 + lambda V0^kappa) (eq. 17).
@@ -175,8 +149,8 @@ class BasicContactStress {
   /// and Vp' = R omega cos(theta + alpha).
   T loading_slope(const T& theta) const noexcept {
     const BasicRimPoint<T> k = kin_.point(theta);
-    const T dd = -k.vp * (kin_.radius() / w_.peripheral_speed);
-    const T dvp = w_.peripheral_speed * (k.cos_t * kin_.cos_alpha() - k.sin_t * kin_.sin_alpha());
+    const T dd = -k.vp * (kin_.radius() / op_.speed);
+    const T dvp = op_.speed * (k.cos_t * kin_.cos_alpha() - k.sin_t * kin_.sin_alpha());
     const T df = k.vp > 0.0 ? t_.lam * t_.kappa * detail::cpow(k.vp, t_.kappa - 1.0) * inv_static_ * dvp : T(0.0);
     return df * detail::cpow(k.d, t_.n1) + velocity_factor(k.vp) * t_.n1 * detail::cpow(k.d, t_.n1 - 1.0) * dd;
   }
@@ -246,6 +220,10 @@ class BasicContactStress {
     using std::atan;
     return atan(x);
   }
+  static P pow_(const P& x, const P& e) {
+    using std::pow;
+    return pow(x, e);
+  }
 
   /// A2: velocity factor of the unloading branch, at the unloading speed |Vp|.
   T unloading_factor(const T& theta) const noexcept {
@@ -255,11 +233,12 @@ class BasicContactStress {
   }
 
   Wheel w_;  // copies: a trial state may outlive the arguments it was built from
-  Terrain t_;
+  BasicOperatingPoint<P> op_;
+  BasicTerrain<P> t_;
   ModelOptions o_;
   T theta_f_, theta_r_;
-  BasicKinematics<T> kin_;
-  double inv_static_;  ///< 1 / (1 + lambda V0^kappa)
+  BasicKinematics<T, P> kin_;
+  P inv_static_;  ///< 1 / (1 + lambda V0^kappa)
   Domain domain_ = Domain::Inside;
   T b_ = T(NAN), k1_ = T(NAN), k2_ = T(NAN);
   T theta_dmax_ = T(NAN), theta_s_ = T(NAN), theta_back_ = T(NAN), d_s_ = T(NAN), q_s_ = T(NAN);

@@ -32,88 +32,26 @@ struct SweepResult {
   Optimum td_max;   ///< argmax of Td
 };
 
-/// What a sweep needs to build one Solver per thread.
-struct Problem {
-  Wheel wheel;
-  Terrain terrain;
-  ModelOptions options{};
-  NumericalOptions numerics{};
-};
-
-/// Points are solved in fixed blocks of this many; each block starts from the rest state (Solver::reset()) and
-/// continues from point to point. Because a block's result does not depend on which thread runs it, any thread
-/// count gives the serial result. Callers that split a long sweep into chunks keep this property by cutting at
-/// multiples of sweep_block.
+/// Points are handed to the threads in fixed blocks of this many. Every point of a sweep over slip is solved from
+/// the branch, followed once before the blocks are shared out; every block of a batch starts from a new Solver
+/// state (Solver::reset()). Either way a block's results do not depend on which thread runs it, so any thread
+/// count gives the serial result, bit for bit.
 constexpr std::size_t sweep_block = 16;
 
 namespace detail {
 
-/// Maximum of f on [a, b] by Brent's method (parabolic steps, golden section where they do not help); returns its
-/// abscissa to about tol |x|. A smooth maximum takes 6-10 evaluations where golden section takes 60.
-template <class F>
-double brent_max(F&& f, double a, double b, double tol, int max_iterations = 60) {
-  constexpr double cgold = 0.3819660112501051;
-  double x = a + cgold * (b - a), w = x, v = x;
-  double fx = -f(x), fw = fx, fv = fx;  // minimises -f
-  double d = 0.0, e = 0.0;
-  for (int it = 0; it < max_iterations; ++it) {
-    const double xm = 0.5 * (a + b), tol1 = tol * std::abs(x) + 1e-15, tol2 = 2.0 * tol1;
-    if (std::abs(x - xm) <= tol2 - 0.5 * (b - a)) break;
-    bool golden = true;
-    if (std::abs(e) > tol1 && std::isfinite(fx) && std::isfinite(fw) && std::isfinite(fv)) {
-      const double r = (x - w) * (fx - fv);
-      double q = (x - v) * (fx - fw), p = (x - v) * q - (x - w) * r;
-      q = 2.0 * (q - r);
-      if (q > 0.0) p = -p;
-      q = std::abs(q);
-      if (std::abs(p) < std::abs(0.5 * q * e) && p > q * (a - x) && p < q * (b - x)) {
-        e = d;
-        d = p / q;
-        if (x + d - a < tol2 || b - (x + d) < tol2) d = std::copysign(tol1, xm - x);
-        golden = false;
-      }
-    }
-    if (golden) {
-      e = x >= xm ? a - x : b - x;
-      d = cgold * e;
-    }
-    const double u = std::abs(d) >= tol1 ? x + d : x + std::copysign(tol1, d);
-    const double fu = -f(u);
-    if (fu <= fx) {
-      (u >= x ? a : b) = x;
-      v = w, fv = fw, w = x, fw = fx, x = u, fx = fu;
-    } else {
-      (u < x ? a : b) = u;
-      if (fu <= fw || w == x) {
-        v = w, fv = fw, w = u, fw = fu;
-      } else if (fu <= fv || v == x || v == w) {
-        v = u, fv = fu;
-      }
-    }
-  }
-  return x;
-}
-
-
-inline std::vector<Result> solve_blocks(const Problem& pb, const std::vector<double>& slips,
-                                        const std::vector<double>* loads, int threads) {
-  validate(pb.wheel);  // fail here, not inside a worker
-  validate(pb.terrain);
-  validate(pb.options);
-  validate(pb.numerics);
-  const std::size_t n = slips.size(), blocks = (n + sweep_block - 1) / sweep_block;
-  std::vector<Result> out(n);
+/// Runs work(block) for every block of n points on `threads` workers, each with its own Solver.
+template <class Work>
+void for_blocks(const Problem& pb, std::size_t n, int threads, Work&& work) {
+  const std::size_t blocks = (n + sweep_block - 1) / sweep_block;
   std::atomic<std::size_t> next{0};
   std::mutex error_mutex;
   std::exception_ptr error;
-  auto work = [&]() noexcept {
+  auto run = [&]() noexcept {
     try {
-      Solver solver(pb.wheel, pb.terrain, pb.options, pb.numerics);
-      for (std::size_t b; (b = next.fetch_add(1)) < blocks;) {
-        solver.reset();
-        for (std::size_t k = b * sweep_block; k < std::min(n, (b + 1) * sweep_block); ++k)
-          out[k] = solver.try_solve(slips[k], loads ? (*loads)[k] : pb.wheel.load);
-      }
+      Solver solver(pb);
+      for (std::size_t b; (b = next.fetch_add(1)) < blocks;)
+        work(solver, b * sweep_block, std::min(n, (b + 1) * sweep_block));
     } catch (...) {  // e.g. std::bad_alloc building a Solver: stop all workers, report the first error
       next = blocks;
       const std::lock_guard<std::mutex> lock(error_mutex);
@@ -125,32 +63,68 @@ inline std::vector<Result> solve_blocks(const Problem& pb, const std::vector<dou
   std::vector<std::thread> pool;
   pool.reserve(workers - 1);
   try {
-    for (std::size_t t = 1; t < workers; ++t) pool.emplace_back(work);
+    for (std::size_t t = 1; t < workers; ++t) pool.emplace_back(run);
   } catch (...) {  // could not start a thread: the threads already running and this one do the work
   }
-  work();
+  run();
   for (auto& th : pool) th.join();
   if (error) std::rethrow_exception(error);
-  return out;
 }
 
 }  // namespace detail
 
-/// Solves every slip at the wheel's load, in sweep blocks on `threads` workers (1 = serial). Failed points keep
-/// their status and NaN values.
-inline std::vector<Result> solve_points(const Problem& pb, const std::vector<double>& slips, int threads = 1) {
-  return detail::solve_blocks(pb, slips, nullptr, threads);
+/// Solves every slip at the wheel's load and peripheral speed on `threads` workers (1 = serial). The branch is
+/// followed once up to the largest slip; then every point is solved from it. Failed points keep their status.
+inline std::vector<Result> solve_points(const Problem& pb, const std::vector<double>& slips, int threads = 1,
+                                        Sensitivities want = Sensitivities::None) {
+  validate(pb);  // fail here, not inside a worker
+  std::vector<OperatingPoint> ops(slips.size());
+  double top = -1.0;
+  for (std::size_t k = 0; k < slips.size(); ++k) {
+    ops[k] = {slips[k], pb.wheel.load, pb.wheel.peripheral_speed};
+    if (slips[k] >= 0.0 && slips[k] < 1.0) top = std::max(top, slips[k]);
+  }
+  std::vector<Result> out(slips.size());
+  if (top < 0.0) {  // no valid slip: every point is invalid input
+    Solver solver(pb);
+    for (std::size_t k = 0; k < ops.size(); ++k) out[k] = solver.try_solve(ops[k]);
+    return out;
+  }
+  Solver lead(pb);
+  lead.try_solve(top);  // follows the branch to the largest slip, or to its end
+  const detail::Branch branch = lead.branch();
+  detail::for_blocks(pb, ops.size(), threads, [&](Solver& solver, std::size_t begin, std::size_t end) {
+    solver.seed(branch);
+    const std::vector<Result> r = detail_solve_on_branch(solver, ops, begin, end, want);
+    std::copy(r.begin(), r.end(), out.begin() + static_cast<std::ptrdiff_t>(begin));
+  });
+  return out;
 }
 
-/// Solves independent (slip, load) pairs, e.g. all wheels of a fleet; same blocking as solve_points().
+/// Solves independent operating points, e.g. all wheels of a fleet at their slips, loads and peripheral speeds;
+/// each block of sweep_block points starts from a reset Solver and goes from point to point.
+inline std::vector<Result> solve_batch(const Problem& pb, const std::vector<OperatingPoint>& ops, int threads = 1,
+                                       Sensitivities want = Sensitivities::None) {
+  validate(pb);
+  std::vector<Result> out(ops.size());
+  detail::for_blocks(pb, ops.size(), threads, [&](Solver& solver, std::size_t begin, std::size_t end) {
+    solver.reset();
+    for (std::size_t k = begin; k < end; ++k) out[k] = solver.try_solve(ops[k], want);
+  });
+  return out;
+}
+
+/// Solves independent (slip, load) pairs at the wheel's peripheral speed.
 inline std::vector<Result> solve_batch(const Problem& pb, const std::vector<double>& slips,
                                        const std::vector<double>& loads, int threads = 1) {
   if (slips.size() != loads.size()) throw std::invalid_argument("solve_batch: slips and loads differ in length");
-  return detail::solve_blocks(pb, slips, &loads, threads);
+  std::vector<OperatingPoint> ops(slips.size());
+  for (std::size_t k = 0; k < ops.size(); ++k) ops[k] = {slips[k], loads[k], pb.wheel.peripheral_speed};
+  return solve_batch(pb, ops, threads);
 }
 
 /// Maximum of value(Result) over the converged points of a sweep (in any order): the best point, refined by
-/// golden-section search over slip between its neighbours in slip when both converged.
+/// Brent's method over slip between its neighbours in slip when both converged.
 template <class Value>
 Optimum find_maximum(const Problem& pb, const std::vector<Result>& points, Value value) {
   Optimum best;
@@ -168,7 +142,7 @@ Optimum find_maximum(const Problem& pb, const std::vector<Result>& points, Value
   }
   if (left == none || right == none || !points[left].converged() || !points[right].converged())
     return best;  // a maximum at the end of the solved range stays a grid value
-  Solver solver(pb.wheel, pb.terrain, pb.options, pb.numerics);
+  Solver solver(pb);
   auto f = [&](double s) {
     const Result r = solver.try_solve(s);
     return r.converged() ? value(r) : -INFINITY;

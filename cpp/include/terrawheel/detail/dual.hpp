@@ -2,7 +2,8 @@
 #pragma once
 /// \file detail/dual.hpp
 /// Forward-mode dual numbers: a value and its gradient with respect to N unknowns. The equilibrium residuals are
-/// evaluated once in Dual<3> to give both the residuals and their exact Jacobian (of the discretised integrals).
+/// evaluated once in Dual<3> to give both the residuals and their exact Jacobian (of the discretised integrals);
+/// Dual<6> and Dual<21> add the operating point and the terrain constants (tangents and sensitivities).
 
 #include <array>
 #include <cmath>
@@ -79,6 +80,13 @@ template <int N> Dual<N> pow(const Dual<N>& a, double e) {
   const double p = std::pow(a.v, e);
   return a.chain(p, e * p / a.v);
 }
+template <int N> Dual<N> pow(const Dual<N>& a, const Dual<N>& e) {  // a^e = exp(e log a), a > 0
+  const double p = std::pow(a.v, e.v), la = std::log(a.v);
+  Dual<N> r(p);
+  for (int i = 0; i < N; ++i) r.g[i] = p * (e.g[i] * la + e.v * a.g[i] / a.v);
+  return r;
+}
+template <int N> Dual<N> pow(double a, const Dual<N>& e) { return e.chain(std::pow(a, e.v), std::pow(a, e.v) * std::log(a)); }
 template <int N> Dual<N> atan(const Dual<N>& a) { return a.chain(std::atan(a.v), 1.0 / (1.0 + a.v * a.v)); }
 template <int N> Dual<N> asin(const Dual<N>& a) { return a.chain(std::asin(a.v), 1.0 / std::sqrt(1.0 - a.v * a.v)); }
 template <int N> Dual<N> acos(const Dual<N>& a) { return a.chain(std::acos(a.v), -1.0 / std::sqrt(1.0 - a.v * a.v)); }

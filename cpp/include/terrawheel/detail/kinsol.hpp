@@ -20,8 +20,11 @@ namespace detail {
 class Kinsol {
  public:
   using Residual = int (*)(N_Vector, N_Vector, void*);
+  using Jacobian = int (*)(N_Vector, N_Vector, SUNMatrix, void*, N_Vector, N_Vector);
 
-  Kinsol(int n, Residual residual, void* user_data) {
+  /// A Newton solver for n unknowns with an exact Jacobian: stops at the max-norm `tolerance` of the residuals,
+  /// and limits each Newton step to `max_step` (scaled) so the iterates stay near the branch they start on.
+  Kinsol(int n, Residual residual, Jacobian jacobian, void* user_data, double tolerance, double max_step) {
     if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::bad_alloc();
     u_ = N_VNew_Serial(n, ctx_);
     scale_ = N_VNew_Serial(n, ctx_);
@@ -37,21 +40,28 @@ class Kinsol {
     KINInit(mem_, residual, u_);
     KINSetUserData(mem_, user_data);
     KINSetLinearSolver(mem_, ls_, jac_);
+    KINSetJacFn(mem_, jacobian);
+    KINSetFuncNormTol(mem_, tolerance);
+    KINSetScaledStepTol(mem_, 1e-15);
+    KINSetMaxSetupCalls(mem_, 1);  // exact Newton: the Jacobian comes with every residual evaluation
+    KINSetMaxNewtonStep(mem_, max_step);
   }
   Kinsol(const Kinsol&) = delete;
   Kinsol& operator=(const Kinsol&) = delete;
   ~Kinsol() { release(); }
 
-  using Jacobian = int (*)(N_Vector, N_Vector, SUNMatrix, void*, N_Vector, N_Vector);
-
-  void* mem() const noexcept { return mem_; }
-  void set_jacobian(Jacobian jac) noexcept { KINSetJacFn(mem_, jac); }
   double* u() const noexcept { return N_VGetArrayPointer(u_); }
 
-  /// Solves from the current content of u(); returns KINSOL's flag.
-  int solve() noexcept {
+  /// Solves from the current content of u() in at most `max_iterations` Newton iterations; returns KINSOL's flag
+  /// and adds the iterations taken to `iterations`.
+  int solve(int max_iterations, int& iterations) noexcept {
     message_[0] = '\0';
-    return KINSol(mem_, u_, KIN_LINESEARCH, scale_, scale_);
+    KINSetNumMaxIters(mem_, max_iterations);
+    const int flag = KINSol(mem_, u_, KIN_LINESEARCH, scale_, scale_);
+    long int nni = 0;
+    KINGetNumNonlinSolvIters(mem_, &nni);
+    iterations += static_cast<int>(nni);
+    return flag;
   }
 
   /// KINSOL's message for the last error or warning ("" if none).
