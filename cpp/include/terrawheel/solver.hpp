@@ -488,35 +488,30 @@ class Solver {
   }
 
   /// Locates where the end condition `kind` is met after p, by Newton in slip along the branch (the corrector at
-  /// each slip, the tangent for the slope), safeguarded by bisection. Returns the branch point there.
+  /// each slip, the tangent for the slope), approaching from inside: a slip the corrector cannot reach halves the
+  /// step. Returns the branch point there (g <= 1e-13).
   bool locate_event(const detail::BranchPoint& p, Status kind, detail::BranchPoint& at) noexcept {
     const bool upper = kind == Status::TractionLimit && p.x[2] > 0.0;
-    double lo = p.slip, hi = INFINITY;  // the event lies in (lo, hi)
     detail::BranchPoint base = p, trial;
-    double s = p.slip - event_value(kind, p, upper) / event_slope(kind, p, upper);
+    double step = -event_value(kind, p, upper) / event_slope(kind, p, upper);
     for (int it = 0; it < 60 && !out_of_work(); ++it) {
-      if (!(s > lo && s < hi)) s = std::isfinite(hi) ? 0.5 * (lo + hi) : lo + 2.0 * (s - lo);
-      if (!(s < 1.0)) s = 0.5 * (lo + 1.0);
+      if (!(step > 0.0) || !std::isfinite(step)) return false;
+      const double s = std::min(base.slip + step, 1.0 - 1e-12);
       Vec3 xp, x;
       for (int k = 0; k < 3; ++k) xp[k] = base.x[k] + base.dx[k] * (s - base.slip);
       if (!correct({s, branch_.load, branch_.speed}, xp, base.x, branch_.sign, x) || !make_point(s, x, trial)) {
-        hi = s;  // beyond the domain (the end condition is crossed) or too far for the corrector
-        s = 0.5 * (lo + hi);
+        step *= 0.5;  // beyond the condition, or too far for the corrector
         continue;
       }
-      const double g = event_value(kind, trial, upper), dg = event_slope(kind, trial, upper);
-      if (g < 0.0) {
-        hi = s;
-      } else {
-        lo = s;
-        base = trial;
+      base = trial;
+      const double g = event_value(kind, trial, upper);
+      if (g <= 1e-13) {
         at = trial;
-        if (g <= 1e-13 || hi - lo <= 1e-12) return true;
+        return g >= 0.0;
       }
-      s = dg < 0.0 ? s - g / dg : 0.5 * (lo + (std::isfinite(hi) ? hi : s + 1e-3));
-      if (std::abs(s - lo) <= 1e-14) return lo > p.slip;
+      step = -g / event_slope(kind, trial, upper);
     }
-    return lo > p.slip && std::isfinite(hi) && hi - lo <= 1e-8;
+    return false;
   }
 
   /// Follows the branch in slip from its last point to `target`, recording the points, and locates its end on the
@@ -649,17 +644,24 @@ class Solver {
   }
 
   /// Past a steep point the branch is followed in arclength; a turning point (the slip component of the tangent
-  /// changing sign) is the end Status::Fold, located by regula falsi on that component.
+  /// changing sign) is the end Status::Fold, located by regula falsi on that component. The other ends are located
+  /// along the arc by regula falsi on their conditions.
   Status follow_fold(const detail::BranchPoint& from, double target, Vec3& x) noexcept {
     Vec4 y{from.x[0], from.x[1], from.x[2], from.slip}, t{};
-    {
-      Vec4 t0{from.dx[0], from.dx[1], from.dx[2], 1.0};
-      detail::BranchPoint p;
-      if (!arc_tangent(y, t0, t, p)) return Status::SolverFailure;
-    }
+    detail::BranchPoint p;
+    if (!arc_tangent(y, {from.dx[0], from.dx[1], from.dx[2], 1.0}, t, p)) return Status::SolverFailure;
     double ds = 1e-3;
     for (int step = 0; step < 400; ++step) {
       if (out_of_work()) return Status::WorkLimit;
+      // an end condition g(y) >= 0 predicted to be crossed within ds: locate it along the arc
+      const Event e = arc_event(p, t);
+      if (e.slip < ds) {
+        const double hi = std::min(ds, 2.0 * e.slip);
+        Vec4 ye;
+        const double sigma = locate_arc_event(y, t, hi, e.kind, ye);
+        if (std::isfinite(sigma)) return end_branch(e.kind, ye[3], {ye[0], ye[1], ye[2]});
+        ds = hi;  // not crossed within hi after all
+      }
       Vec4 yc, tc;
       detail::BranchPoint pc;
       if (!arc_correct(y, t, ds, yc) || !arc_tangent(yc, t, tc, pc)) {
@@ -671,29 +673,57 @@ class Solver {
         continue;
       }
       if (tc[3] <= 0.0) return locate_fold(y, t, ds);  // the slip turned back between y and yc
-      if (yc[3] >= target) {  // passed the target going forward: the corrector in slip from the arc
-        detail::BranchPoint below;
-        below.slip = y[3];
-        below.x = {y[0], y[1], y[2]};
-        for (int k = 0; k < 3; ++k) below.dx[k] = t[k] / t[3];
+      if (yc[3] >= target) {  // passed the target going forward: the corrector in slip from the arc point below
         Vec3 xp;
-        for (int k = 0; k < 3; ++k) xp[k] = below.x[k] + below.dx[k] * (target - below.slip);
-        if (correct({target, branch_.load, branch_.speed}, xp, below.x, branch_.sign, x)) return Status::Converged;
+        for (int k = 0; k < 3; ++k) xp[k] = y[k] + t[k] / t[3] * (target - y[3]);
+        if (correct({target, branch_.load, branch_.speed}, xp, {y[0], y[1], y[2]}, branch_.sign, x))
+          return Status::Converged;
         ds *= 0.5;
         continue;
       }
-      const Event e = next_event(pc);
-      if (e.slip <= yc[3] + 1e-3) {  // an end condition ahead: back to the corrector in slip, which locates it
-        push(pc);
-        branch_.step = 1e-4;
-        return follow(target, x);
-      }
-      push(pc);
-      y = yc, t = tc;
+      if (yc[3] > branch_.points[branch_.count - 1].slip + 1e-6) push(pc);
+      y = yc, t = tc, p = pc;
       ds = std::min(2.0 * ds, 0.05);
     }
     work_.reason = "the continuation in arclength took too many steps";
     return Status::SolverFailure;
+  }
+
+  /// The first end condition predicted to be crossed along the arc from p with unit tangent t; Event::slip holds
+  /// the arclength to it.
+  Event arc_event(const detail::BranchPoint& p, const Vec4& t) const noexcept {
+    Event e;
+    auto consider = [&](Status kind, double g, double dg) {
+      if (dg < 0.0 && -g / dg < e.slip) e = {kind, -g / dg};
+    };
+    consider(Status::TractionLimit, p.x[2] + 1.0 - end_margin, t[2]);
+    consider(Status::TractionLimit, 1.0 - end_margin - p.x[2], -t[2]);
+    consider(Status::ContactVanishes, p.x[0] - min_entry_angle, t[0]);
+    consider(Status::SinksPastRadius, pb_.wheel.radius * (1.0 - end_margin) - p.depth, -p.ddepth * t[3]);
+    return e;
+  }
+
+  /// Arclength in (0, hi] from y along t where the end condition `kind` is met (regula falsi; an arc point the
+  /// corrector cannot reach counts as beyond it), with the state there in ye; NaN if it is not crossed by hi.
+  double locate_arc_event(const Vec4& y, const Vec4& t, double hi, Status kind, Vec4& ye) noexcept {
+    const bool upper = kind == Status::TractionLimit && y[2] > 0.0;
+    auto g = [&](double sigma) -> double {
+      Vec4 yc, tc;
+      detail::BranchPoint pc;
+      if (!arc_correct(y, t, sigma, yc) || !arc_tangent(yc, t, tc, pc)) return -1.0;
+      const double v = event_value(kind, pc, upper);
+      if (v >= 0.0) ye = yc;
+      return v;
+    };
+    detail::BranchPoint p0;
+    p0.x = {y[0], y[1], y[2]};
+    p0.depth = NAN;
+    const double g_hi = g(hi);
+    if (g_hi >= 0.0) return NAN;
+    ye = y;
+    const double g0 = kind == Status::SinksPastRadius ? g(0.0) : event_value(kind, p0, upper);
+    detail::illinois(g, 0.0, hi, g0, g_hi, 1e-14, 100);
+    return 1.0;
   }
 
   /// The turning point between y (tangent slip component > 0) and the arc point at distance ds (< 0).

@@ -1,0 +1,234 @@
+// SPDX-License-Identifier: MIT
+// The equilibrium branch on a census of random plausible wheels and soils: every way of asking (cold solves, warm
+// solves up, down and in random order, sweeps on one and two threads) returns the state that a plain fixed-step
+// Newton continuation from rest, written here, reaches; every reported end meets its defining condition.
+// TERRAWHEEL_CENSUS_CASES sets the number of cases (default 1000; the sanitizer build runs fewer).
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+#include <doctest/doctest.h>
+
+#include <terrawheel/sweep.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <numeric>
+#include <random>
+#include <vector>
+#include <iomanip>
+#include <iostream>
+
+#include "census.hpp"
+
+using namespace terrawheel;
+
+namespace {
+
+using D = detail::Dual<3>;
+using Vec3 = std::array<double, 3>;
+
+struct RefState {
+  double slip;
+  Vec3 x;  // theta_f, theta_r, Td/W
+};
+
+/// Plain Newton on the three residuals with the dual-number Jacobian, no line search, no step bound.
+bool newton(const Problem& p, const QuadratureRule& rule, double slip, Vec3& x) {
+  const OperatingPoint op{slip, p.wheel.load, p.wheel.peripheral_speed};
+  for (int it = 0; it < 25; ++it) {
+    const auto f = detail::evaluate_forces<D, double>(p.wheel, op, p.terrain, p.options, rule, D::variable(x[0], 0),
+                                                      D::variable(x[1], 1), D::variable(x[2], 2) * op.load);
+    if (f.domain != Domain::Inside) return false;
+    Eigen::Matrix3d j;
+    Eigen::Vector3d r;
+    for (int a = 0; a < 3; ++a) {
+      r[a] = f.residual[a].v;
+      for (int b = 0; b < 3; ++b) j(a, b) = f.residual[a].g[b];
+    }
+    if (r.cwiseAbs().maxCoeff() <= 1e-12) return x[0] >= min_entry_angle && std::abs(f.ed.v) < p.wheel.radius;
+    const Eigen::Vector3d dx = j.partialPivLu().solve(r);
+    if (!dx.allFinite()) return false;
+    for (int a = 0; a < 3; ++a) x[a] -= dx[a];
+  }
+  return false;
+}
+
+/// The branch by fixed steps of 1e-3 in slip from the slip-0 state, with a secant predictor; it stops where Newton
+/// fails, leaves the domain or jumps (a change of more than 0.05 rad or 0.05 W in one step).
+std::vector<RefState> reference(const Problem& p, const Vec3& start, double top) {
+  const QuadratureRule& rule = smoothed_gauss_legendre(p.numerics.quadrature_nodes);
+  std::vector<RefState> out{{0.0, start}};
+  for (int k = 1; k * 1e-3 <= top + 1e-12; ++k) {
+    const double slip = k * 1e-3;
+    const Vec3& a = out.back().x;
+    Vec3 x = a;
+    if (out.size() > 1)
+      for (int i = 0; i < 3; ++i) x[i] = 2 * a[i] - out[out.size() - 2].x[i];
+    if (!newton(p, rule, slip, x)) break;
+    bool jump = false;  // a change much larger than the last one: Newton left the branch
+    for (int i = 0; i < 3; ++i) {
+      const double last = out.size() > 1 ? std::abs(a[i] - out[out.size() - 2].x[i]) : 0.01;
+      jump = jump || std::abs(x[i] - a[i]) > 0.01 + 4.0 * last;
+    }
+    if (jump) break;
+    out.push_back({slip, x});
+  }
+  return out;
+}
+
+int census_cases() {
+  const char* env = std::getenv("TERRAWHEEL_CENSUS_CASES");
+  return env ? std::max(1, std::atoi(env)) : 1000;
+}
+
+/// Relative singularity of dF/dx at a state: smallest over largest singular value.
+double singularity(const Problem& p, double slip, const Vec3& x) {
+  const QuadratureRule& rule = smoothed_gauss_legendre(p.numerics.quadrature_nodes);
+  const OperatingPoint op{slip, p.wheel.load, p.wheel.peripheral_speed};
+  const auto f = detail::evaluate_forces<D, double>(p.wheel, op, p.terrain, p.options, rule, D::variable(x[0], 0),
+                                                    D::variable(x[1], 1), D::variable(x[2], 2) * op.load);
+  if (f.domain != Domain::Inside) return NAN;
+  Eigen::Matrix3d j;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) j(a, b) = f.residual[a].g[b];
+  const Eigen::Vector3d s = Eigen::JacobiSVD<Eigen::Matrix3d>(j).singularValues();
+  return s[2] / s[0];
+}
+
+}  // namespace
+
+TEST_CASE("census: every way of asking returns the branch of a fixed-step continuation, or its located end") {
+  const int cases = census_cases();
+  constexpr double top = 0.6;
+  std::vector<double> slips;
+  for (int k = 0; k <= 60; ++k) slips.push_back(0.01 * k);
+  std::map<Status, int> ends, starts;
+  int points = 0, disagreements = 0, failures = 0, converged = 0, bad_ends = 0;
+  double slowest = 0.0;
+  std::mt19937 shuffle_rng(7);
+  for (int c = 0; c < cases; ++c) {
+    const Problem p = census::make_case(1993, c);
+    const double W = p.wheel.load;
+    Solver first(p);
+    const Result r0 = first.try_solve(0.0);
+    if (!r0.converged()) {
+      ++starts[r0.status];
+      failures += r0.status == Status::SolverFailure;
+      CHECK_MESSAGE(r0.status != Status::SolverFailure, "case " << c << ": " << r0.reason);
+      continue;
+    }
+    const std::vector<RefState> ref = reference(p, {r0.theta_f, r0.theta_r, r0.td / W}, top);
+    const double ref_last = ref.back().slip;
+    const bool ref_complete = ref_last >= top - 1e-12;
+
+    // the ways of asking
+    std::vector<std::vector<Result>> ways;
+    ways.push_back(solve_points(p, slips, 1));
+    ways.push_back(solve_points(p, slips, 2));
+    {
+      Solver s(p);
+      std::vector<Result> up, down(slips.size()), shuffled(slips.size());
+      for (double i : slips) up.push_back(s.try_solve(i));
+      ways.push_back(up);
+      Solver t(p);
+      for (std::size_t k = slips.size(); k-- > 0;) down[k] = t.try_solve(slips[k]);
+      ways.push_back(down);
+      std::vector<std::size_t> order(slips.size());
+      std::iota(order.begin(), order.end(), 0);
+      std::shuffle(order.begin(), order.end(), shuffle_rng);
+      Solver u(p);
+      for (std::size_t k : order) shuffled[k] = u.try_solve(slips[k]);
+      ways.push_back(shuffled);
+      std::vector<Result> cold;  // a new Solver for each of 6 slips drawn at random (every slip: too slow)
+      for (int k = 0; k < 6; ++k) {
+        const std::size_t at = shuffle_rng() % slips.size();
+        const auto t0 = std::chrono::steady_clock::now();
+        Solver fresh(p);
+        Result r = fresh.try_solve(slips[at]);
+        slowest = std::max(slowest, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        cold.push_back(r);
+      }
+      ways.push_back(cold);
+    }
+    double end_slip = NAN;
+    for (std::size_t w = 0; w < ways.size(); ++w)
+      for (const Result& r : ways[w]) {
+        ++points;
+        converged += r.converged();
+        if (r.status == Status::SolverFailure || r.status == Status::WorkLimit) {
+          ++failures;
+          CHECK_MESSAGE(false, "case " << c << " slip " << r.slip << ": " << std::string(to_string(r.status)) << ": " << r.reason);
+          continue;
+        }
+        const int k = static_cast<int>(std::lround(r.slip * 1000));
+        if (r.converged()) {
+          const bool in_ref = k < static_cast<int>(ref.size());
+          if (!in_ref) {  // only within the reference's last step of a located end
+            if (!(r.slip <= ref_last + 1e-3 + 1e-9)) {
+              ++disagreements;
+              CHECK_MESSAGE(false, "case " << c << " slip " << r.slip << " converged past the reference's end "
+                                           << ref_last);
+            }
+            continue;
+          }
+          const Vec3& x = ref[k].x;
+          const bool same = std::abs(r.td / W - x[2]) <= 1e-9 && std::abs(r.theta_f - x[0]) <= 1e-9 &&
+                            std::abs(r.theta_r - x[1]) <= 1e-9;
+          if (!same) {
+            ++disagreements;
+            CHECK_MESSAGE(false, "case " << c << " slip " << r.slip << ": Td/W " << r.td / W << " vs " << x[2]
+                                         << ", theta_f " << r.theta_f << " vs " << x[0]);
+          }
+          continue;
+        }
+        // an end: where the reference stops, within its step
+        if (std::isnan(end_slip)) end_slip = r.last_solved_slip;
+        const bool consistent = std::abs(r.last_solved_slip - end_slip) <= 1e-8;
+        const bool where = !ref_complete && r.last_solved_slip >= ref_last - 1e-6 &&
+                           r.last_solved_slip <= ref_last + 1e-3 + 1e-6 && r.slip > r.last_solved_slip;
+        if (!consistent || !where) {
+          ++disagreements;
+          CHECK_MESSAGE(false, "case " << c << " way " << w << " slip " << r.slip << ": "
+                                       << std::string(to_string(r.status)) << " at " << r.last_solved_slip
+                                       << ", reference ends at " << ref_last << ", first end " << end_slip);
+        }
+      }
+    // the end, checked once by its defining condition at its state
+    for (const auto& way : ways) {
+      auto it = std::find_if(way.begin(), way.end(), [](const Result& r) { return no_equilibrium(r.status); });
+      if (it == way.end()) continue;
+      const Result& r = *it;
+      ++ends[r.status];
+      const Vec3 x{r.end_state[0], r.end_state[1], r.end_state[2] / W};
+      const ContactForces f = Solver(p).evaluate(r.last_solved_slip, x[0], x[1], r.end_state[2]);
+      double residual = 0.0;
+      for (double v : f.residual) residual = std::max(residual, std::abs(v));
+      bool ok = f.domain == Domain::Inside && residual <= 1e-8;
+      switch (r.status) {
+        case Status::Fold: ok = ok && singularity(p, r.last_solved_slip, x) <= 1e-4; break;
+        case Status::TractionLimit: ok = ok && std::abs(std::abs(x[2]) - 1.0) <= 1e-9; break;
+        case Status::ContactVanishes: ok = ok && std::abs(x[0] - min_entry_angle) <= 1e-9; break;
+        case Status::SinksPastRadius: ok = ok && std::abs(f.s0 + f.slip_sinkage - p.wheel.radius) <= 1e-9 * p.wheel.radius; break;
+        default: ok = false;
+      }
+      if (!ok) {
+        ++bad_ends;
+        CHECK_MESSAGE(false, "case " << c << ": end " << std::string(to_string(r.status)) << " at " << r.last_solved_slip
+                                     << " fails its condition (residual " << residual << ", state " << x[0] << " "
+                                     << x[1] << " " << x[2] << ")");
+      }
+      break;
+    }
+  }
+  std::printf("census: %d cases, %d points, %d converged (%.1f %%), %d disagreements, %d failures, %d bad ends; "
+              "slowest cold solve %.1f ms\n  no branch:", cases, points, converged, 100.0 * converged / points,
+              disagreements, failures, bad_ends, 1e3 * slowest);
+  for (const auto& [s, n] : starts) std::printf(" %s %d", to_string(s), n);
+  std::printf("\n  ends:");
+  for (const auto& [s, n] : ends) std::printf(" %s %d", to_string(s), n);
+  std::printf("\n");
+  CHECK(disagreements == 0);
+  CHECK(failures == 0);
+  CHECK(bad_ends == 0);
+}
