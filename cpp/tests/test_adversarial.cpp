@@ -255,7 +255,7 @@ TEST_CASE("slip outside [0, 1): InvalidInput from try_solve, invalid_argument na
     const std::string what = invalid_message([&] { solver.solve(slip); });
     CHECK(contains(what, "slip = "));
     CHECK(contains(what, "must be in [0, 1)"));
-    CHECK_THROWS_AS(solver.raise_if_failed(r), std::invalid_argument);
+    CHECK_THROWS_AS(throw_if_failed(r), std::invalid_argument);
   }
   // the Solver is unharmed: the same state solves again
   solver.reset();

@@ -108,7 +108,7 @@ TEST_CASE("the reference cycle gives the expected statuses") {
   CHECK(c.results[2].status == Status::SinksPastRadius);
   CHECK(c.results[3].status == Status::InvalidInput);
   CHECK(c.results[4].status == Status::Converged);
-  CHECK(c.results[5].status == Status::NoEquilibrium);
+  CHECK(c.results[5].status == Status::TractionLimit);
   CHECK(c.results[6].status == Status::Converged);
   CHECK(c.invalid_arguments == 2);
   CHECK(c.no_equilibrium == 2);

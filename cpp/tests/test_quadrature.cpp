@@ -197,7 +197,7 @@ TEST_CASE("convergence of every integral of the model at a converged state (slip
     Solver solver(w, t, c.options, fine);
     const Result r = solver.try_solve(slip);
     REQUIRE_MESSAGE(r.converged(), std::string(c.name) << ": " << std::string(to_string(r.status)) << " "
-                                                        << std::string(solver.last_message()));
+                                                        << std::string(r.reason));
     auto forces = [&](int n) {
       return evaluate_forces(w, t, c.options, smoothed_gauss_legendre(n), slip, r.theta_f, r.theta_r, r.td);
     };

@@ -190,8 +190,8 @@ TEST_CASE("every combination of the 8 option enums solves at slip 0.1") {
     } else {
       failed.push_back(describe(o) + ": " + to_string(r.status));
       // the only acceptable failures are the documented ones, with their exception
-      if (r.status == Status::NoEquilibrium || r.status == Status::SinksPastRadius)
-        CHECK_THROWS_AS(solver.raise_if_failed(r), NoEquilibriumError);
+      if (no_equilibrium(r.status))
+        CHECK_THROWS_AS(throw_if_failed(r), NoEquilibriumError);
     }
   }
   std::ostringstream s;
@@ -333,7 +333,7 @@ TEST_CASE("a load the soil cannot carry: SinksPastRadius, and solve() throws NoE
   CHECK(normal.try_solve(0.1, paper_wheel.load).converged());
 }
 
-TEST_CASE("past the end of the branch: NoEquilibrium, last_solved_slip, NoEquilibriumError(Fold)") {
+TEST_CASE("past the end of the branch: TractionLimit, last_solved_slip, NoEquilibriumError(TractionLimit)") {
   // locate the end of the branch from the rest state: bisection on whether a fresh solver converges
   auto converges = [](double slip) { return Solver(paper_wheel, paper_terrain).try_solve(slip).converged(); };
   double lo = 0.2, hi = 0.6;
@@ -355,16 +355,17 @@ TEST_CASE("past the end of the branch: NoEquilibrium, last_solved_slip, NoEquili
     Solver solver(paper_wheel, paper_terrain);
     const Result r = solver.try_solve(slip);
     INFO("slip " << slip);
-    CHECK(r.status == Status::NoEquilibrium);
+    CHECK(r.status == Status::TractionLimit);
     CHECK(std::isfinite(r.last_solved_slip));
     CHECK(r.last_solved_slip <= hi);
-    CHECK(r.last_solved_slip > hi - 0.01);
+    CHECK(r.last_solved_slip >= lo);  // located to 1e-8, not only bracketed
+    CHECK(r.end_state[2] == doctest::Approx(-paper_wheel.load).epsilon(1e-9));
     CHECK(std::isnan(r.td));
     try {
       solver.solve(slip);
       FAIL("solve() did not throw");
     } catch (const NoEquilibriumError& e) {
-      CHECK(e.reason() == NoEquilibriumReason::Fold);
+      CHECK(e.reason() == NoEquilibriumReason::TractionLimit);
       CHECK(e.slip() == slip);
       CHECK(e.last_solved_slip() == r.last_solved_slip);
       CHECK(std::string(e.what()).find("no equilibrium") != std::string::npos);
@@ -373,7 +374,7 @@ TEST_CASE("past the end of the branch: NoEquilibrium, last_solved_slip, NoEquili
   // from a warm start at the end of the branch too, and the solver recovers afterwards
   Solver solver(paper_wheel, paper_terrain);
   for (double slip : slip_grid(0.0, 0.3, 0.05)) REQUIRE(solver.try_solve(slip).converged());
-  CHECK(solver.try_solve(hi + 0.01).status == Status::NoEquilibrium);
+  CHECK(solver.try_solve(hi + 0.01).status == Status::TractionLimit);
   const Result again = solver.try_solve(0.1);
   REQUIRE(again.converged());
   CHECK(again.td == doctest::Approx(Solver(paper_wheel, paper_terrain).solve(0.1).td).epsilon(1e-9));
@@ -493,7 +494,7 @@ TEST_CASE("bad slip or load per call: InvalidInput from try_solve, std::invalid_
     } catch (const std::invalid_argument& e) {
       CHECK(std::string(e.what()).rfind("slip = ", 0) == 0);
     }
-    CHECK_THROWS_AS(solver.raise_if_failed(r), std::invalid_argument);
+    CHECK_THROWS_AS(throw_if_failed(r), std::invalid_argument);
   }
   for (double load : {0.0, -5.0, nan, inf}) {
     INFO("load " << load);
@@ -511,7 +512,7 @@ TEST_CASE("bad slip or load per call: InvalidInput from try_solve, std::invalid_
   CHECK(solver.wheel().load == paper_wheel.load);
   // the edges of the valid range
   CHECK(solver.try_solve(0.0).converged());
-  CHECK(solver.try_solve(std::nextafter(1.0, 0.0)).status == Status::NoEquilibrium);
+  CHECK(solver.try_solve(std::nextafter(1.0, 0.0)).status == Status::TractionLimit);
 }
 
 TEST_CASE("per-call load agrees with a solver built for that load") {

@@ -59,9 +59,11 @@ TEST_CASE("result_fields lists every scalar of Result once") {
     for (const ResultField& g : result_fields)
       if (&f != &g) CHECK(std::string(f.name) != g.name);
   }
-  // Result = status + the listed doubles + residual[3] + last_solved_slip + 3 ints, with at most two 4-byte
-  // paddings: a double member missing from result_fields would make it larger
-  const std::size_t payload = sizeof(Status) + 3 * sizeof(int) + (doubles + 4) * sizeof(double);
+  // Result = status + reason + warnings + the listed doubles + residual[3] + last_solved_slip + end_state[3] +
+  // the sensitivities + 3 ints, with at most two 4-byte paddings: a double member missing from result_fields would
+  // make it larger
+  const std::size_t payload = sizeof(Status) + sizeof(const char*) + sizeof(unsigned) + 3 * sizeof(int) +
+                              (doubles + 7 + output_count * parameter_count) * sizeof(double);
   CHECK(sizeof(Result) >= payload);
   CHECK(sizeof(Result) <= payload + 2 * sizeof(int));
 }
@@ -78,7 +80,7 @@ TEST_CASE("a reset Solver reproduces a fresh one bit for bit (what makes a sweep
   }
   {
     Solver s(paper.wheel, paper.terrain);  // after the end of the branch was found at another slip
-    REQUIRE(s.try_solve(0.5).status == Status::NoEquilibrium);
+    REQUIRE(s.try_solve(0.5).status == Status::TractionLimit);
     s.reset();
     CHECK(first_difference(s.try_solve(0.35), fresh(0.35)) == "");
     s.reset();
@@ -174,7 +176,7 @@ TEST_CASE("sweep: failed points are marked, the others converge") {
     if (std::isnan(slips[k]) || slips[k] < 0.0) {
       CHECK(r.status == Status::InvalidInput);
     } else if (slips[k] >= 0.5) {
-      CHECK(r.status == Status::NoEquilibrium);
+      CHECK(r.status == Status::TractionLimit);
       CHECK(std::isfinite(r.last_solved_slip));
     } else {
       REQUIRE(r.converged());

@@ -119,7 +119,7 @@ TEST_CASE("8 threads with one Solver each give bitwise the results of the same s
       check_identical(parallel[t], serial, ("thread " + std::to_string(t)).c_str());
       for (const Result& r : serial) {
         converged += r.converged();
-        no_equilibrium += r.status == Status::NoEquilibrium || r.status == Status::SinksPastRadius;
+        no_equilibrium += terrawheel::no_equilibrium(r.status);
         invalid += r.status == Status::InvalidInput;
       }
     }
@@ -153,7 +153,7 @@ TEST_CASE("solve_batch gives identical results on 1 and 2 threads") {
   for (const Result& r : one) (r.converged() ? converged : failed)++;
   CHECK(converged == 97);
   CHECK(failed == 3);
-  CHECK((one[20].status == Status::NoEquilibrium || one[20].status == Status::SinksPastRadius));
+  CHECK((one[20].status == Status::TractionLimit || one[20].status == Status::SinksPastRadius));
   // the serial batch is the sweep's block rule: every block of 16 starts from the rest state
   Solver solver(pb.wheel, pb.terrain);
   std::vector<Result> blocks;

@@ -25,11 +25,13 @@ void register_errors(py::module_& m) {
     py::object type = py::exception<NoEquilibriumError>(m, "NoEquilibriumError", PyExc_RuntimeError);
     type.attr("__doc__") = "No equilibrium exists at the requested slip.\n\n"
                            "Attributes\n----------\n"
-                           "reason : str\n    'fold' (the branch ends: Td falls to -W) or 'sinks_past_radius'\n"
-                           "    (the wheel would sink to its axle).\n"
+                           "reason : str\n    How the equilibrium branch ends before the slip requested: 'fold' (a\n"
+                           "    turning point), 'traction_limit' (Td reaches -W or +W), 'contact_vanishes' (the entry\n"
+                           "    angle falls to zero), 'sinks_past_radius' (the wheel sinks to its axle), or\n"
+                           "    'no_rest_state' (there is no branch).\n"
                            "slip : float\n    The slip requested.\n"
                            "last_solved_slip : float\n"
-                           "    Largest slip of the continuation that solved (NaN if none).\n";
+                           "    The slip where the equilibrium branch ends (NaN if there is no branch).\n";
     type.attr("reason") = py::none();
     type.attr("slip") = nan;
     type.attr("last_solved_slip") = nan;
@@ -50,7 +52,9 @@ void register_errors(py::module_& m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const NoEquilibriumError& e) {
-      const char* reason = e.reason() == NoEquilibriumReason::Fold ? "fold" : "sinks_past_radius";
+      constexpr const char* names[] = {"fold", "traction_limit", "contact_vanishes", "sinks_past_radius",
+                                       "no_rest_state"};
+      const char* reason = names[static_cast<int>(e.reason())];
       raise(no_equilibrium_type.get_stored(), e.what(),
             py::dict(py::arg("reason") = reason, py::arg("slip") = e.slip(),
                      py::arg("last_solved_slip") = e.last_solved_slip()));

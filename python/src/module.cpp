@@ -10,5 +10,6 @@ PYBIND11_MODULE(_core, m) {
   register_parameters(m);
   register_options(m);
   register_units(m);
+  register_result(m);
   register_solver(m);
 }

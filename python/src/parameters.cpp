@@ -37,10 +37,15 @@ struct Record<Terrain> {
       quantity("c0", &Terrain::c0, "m Pa^-c1 m^-c2", "cm kPa^-c1 cm^-c2",
                "Slip-sinkage coefficient of eq. 23 [m Pa^-c1 m^-c2]."),
       quantity("c1", &Terrain::c1, "-", "-", "Slip-sinkage pressure exponent [-]."),
-      quantity("c2", &Terrain::c2, "-", "-", "Slip-sinkage slip exponent [-]."));
+      quantity("c2", &Terrain::c2, "-", "-", "Slip-sinkage slip exponent [-]."),
+      optional_quantity("rate_speed_min", &Terrain::rate_speed_min, "m/s", "cm/s",
+                        "Slowest loading speed of the dynamic plate tests behind lam and kappa [m/s]; NaN: unknown."),
+      optional_quantity("rate_speed_max", &Terrain::rate_speed_max, "m/s", "cm/s",
+                        "Fastest loading speed of those tests [m/s]; NaN: unknown. Results whose loading speed "
+                        "exceeds it carry Warning.RATE_LAW_EXTRAPOLATED."));
   static constexpr const char* doc =
       "Terrain constants from plate loading/unloading, plate traction and slip-sinkage tests, in SI units.\n"
-      "Every field is required and validated.";
+      "Every field but the rate-law speed range is required; all are validated.";
 };
 
 void register_parameters(py::module_& m) {

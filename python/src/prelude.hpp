@@ -23,7 +23,11 @@ void register_errors(py::module_& m);
 void register_parameters(py::module_& m);
 void register_options(py::module_& m);
 void register_units(py::module_& m);
+void register_result(py::module_& m);
 void register_solver(py::module_& m);
+
+/// (vertical force /W, exit condition /R, Td consistency /W) as a tuple.
+inline py::tuple residual_tuple(const std::array<double, 3>& r) { return py::make_tuple(r[0], r[1], r[2]); }
 
 /// One member of a record: its name, pointer, SI and paper units ("" for options) and docstring.
 template <class T, class M>
@@ -46,6 +50,21 @@ constexpr Field<T, M> quantity(const char* name, M T::*ptr, const char* unit, co
                                const char* doc) {
   return {name, ptr, unit, paper_unit, doc};
 }
+
+/// A quantity that may be omitted even in a record whose fields are required (it keeps the C++ default).
+template <class T, class M>
+struct OptionalField : Field<T, M> {};
+
+template <class T, class M>
+constexpr OptionalField<T, M> optional_quantity(const char* name, M T::*ptr, const char* unit,
+                                                const char* paper_unit, const char* doc) {
+  return {{name, ptr, unit, paper_unit, doc}};
+}
+
+template <class T, class M>
+constexpr bool is_optional(const Field<T, M>&) { return false; }
+template <class T, class M>
+constexpr bool is_optional(const OptionalField<T, M>&) { return true; }
 
 /// Specialised per record type: `name`, `doc` (a summary; the Parameters section is generated), `fields` (a
 /// tuple of Field) and `required` (true: the keyword constructor has no defaults; false: each keyword defaults to
@@ -94,7 +113,7 @@ T from_dict(const py::dict& d) {
   T value{};
   for_each_field<T>([&](const auto& fld) {
     if (!d.contains(fld.name)) {
-      if (Record<T>::required)
+      if (Record<T>::required && !is_optional(fld))
         throw py::value_error(std::string(Record<T>::name) + ": missing field '" + fld.name + "'");
       return;
     }
@@ -118,11 +137,16 @@ std::string class_doc() {
   for_each_field<T>([&](const auto& fld) {
     const py::object value = py::cast(defaults.*fld.ptr);
     doc += std::string(fld.name) + " : " + std::string(py::str(py::type::handle_of(value).attr("__name__")));
-    if (!Record<T>::required) doc += ", default " + std::string(py::str(value));
+    if (!Record<T>::required || is_optional(fld)) doc += ", default " + std::string(py::str(value));
     doc += "\n    " + std::string(fld.doc) + "\n";
   });
   return doc + "\nRaises\n------\nValueError\n    Naming the first invalid field, its value and its valid range.\n";
 }
+
+template <class T, class M>
+py::arg keyword(const Field<T, M>& fld) { return py::arg(fld.name); }
+template <class T, class M>
+py::arg_v keyword(const OptionalField<T, M>& fld) { return py::arg(fld.name) = T{}.*fld.ptr; }
 
 template <class T, std::size_t... I>
 void def_constructor(py::class_<T>& cls, std::index_sequence<I...>) {
@@ -135,7 +159,7 @@ void def_constructor(py::class_<T>& cls, std::index_sequence<I...>) {
   };
   constexpr const Fields& fields = Record<T>::fields;
   if constexpr (Record<T>::required) {
-    cls.def(py::init(make), py::kw_only(), py::arg(std::get<I>(fields).name)...);
+    cls.def(py::init(make), py::kw_only(), keyword(std::get<I>(fields))...);
   } else {
     const T defaults{};
     cls.def(py::init(make), py::kw_only(),

@@ -1,24 +1,196 @@
 # SPDX-License-Identifier: MIT
-"""The Solver, whose sweeps and batches return a `SweepResult`."""
+"""The Solver: one wheel on one terrain, solved at any operating point (slip, load, peripheral speed)."""
 
 from . import _core
+from ._core import Sensitivities
 from .sweep import SweepResult
 
 
-class Solver(_core.Solver):
-    __doc__ = _core.Solver.__doc__
+class _ReadOnly:
+    """A read-only view of a Solver's wheel, terrain or options: assignment raises and says what to do instead."""
 
-    def sweep(self, slips, threads=None, progress=None):
-        """Solve every slip at the wheel's load, on several threads with the serial result.
+    __slots__ = ("_value", "_what")
+
+    def __init__(self, value, what):
+        object.__setattr__(self, "_value", value)
+        object.__setattr__(self, "_what", what)
+
+    def __getattr__(self, name):
+        return getattr(object.__getattribute__(self, "_value"), name)
+
+    def __setattr__(self, name, value):
+        raise AttributeError(
+            f"Solver.{self._what} is read-only: build a new Solver with the changed {self._what}"
+            + (" (load and peripheral speed can also be passed to solve(), try_solve(), solve_batch())"
+               if self._what == "wheel" else "")
+        )
+
+    def __eq__(self, other):
+        return self._value == (other._value if isinstance(other, _ReadOnly) else other)
+
+    def __repr__(self):
+        return repr(self._value)
+
+    def copy(self):
+        """A modifiable copy of the value."""
+        return type(self._value).from_dict(self._value.to_dict())
+
+
+class Solver:
+    """Solves the driven-wheel equilibrium of one wheel on one terrain.
+
+    Every call returns the state of the equilibrium branch (followed in slip from the rest state at the call's
+    load and peripheral speed) at its operating point, whatever was solved before; each call starts from the
+    previous solution when it is near, so a simulator's calls are cheap. Calls on one Solver from several
+    threads are serialised; sweeps and batches build their own solvers.
+
+    Parameters
+    ----------
+    wheel : Wheel
+    terrain : Terrain
+    options : ModelOptions, optional
+        Readings of the paper's ambiguities; the defaults of docs/model.md.
+    numerics : NumericalOptions, optional
+        Quadrature and solver settings.
+
+    Raises
+    ------
+    ValueError
+        If any parameter is invalid.
+    """
+
+    def __init__(self, wheel, terrain, options=None, numerics=None):
+        self._core = _core.Solver(
+            wheel, terrain, _core.ModelOptions() if options is None else options,
+            _core.NumericalOptions() if numerics is None else numerics,
+        )
+
+    @property
+    def wheel(self):
+        """Wheel: the wheel (read-only); its load and peripheral speed are the defaults of every call."""
+        return _ReadOnly(self._core.wheel, "wheel")
+
+    @property
+    def terrain(self):
+        """Terrain: the terrain (read-only)."""
+        return _ReadOnly(self._core.terrain, "terrain")
+
+    @property
+    def options(self):
+        """ModelOptions: the readings of the paper (read-only)."""
+        return _ReadOnly(self._core.options, "options")
+
+    @property
+    def numerics(self):
+        """NumericalOptions: the numerical settings (read-only)."""
+        return _ReadOnly(self._core.numerics, "numerics")
+
+    def solve(self, slip, load=None, peripheral_speed=None, sensitivities=Sensitivities.NONE):
+        """The equilibrium at one operating point.
+
+        Parameters
+        ----------
+        slip : float
+            Slip ratio i_d in [0, 1).
+        load : float, optional
+            Axle load W [N]; the wheel's load if omitted.
+        peripheral_speed : float, optional
+            Peripheral speed R omega [m/s]; the wheel's if omitted.
+        sensitivities : Sensitivities, default NONE
+            OPERATING_POINT adds d(output)/d(slip, load, peripheral speed) to the Result (no extra cost),
+            ALL also the derivatives with respect to the 15 terrain constants (`Result.derivative`).
+
+        Returns
+        -------
+        Result
+
+        Raises
+        ------
+        ValueError
+            For a slip outside [0, 1), or a load or speed that is not finite and > 0.
+        NoEquilibriumError
+            Past the end of the equilibrium branch (its `reason` says how it ends) or without a branch.
+        SolverError
+            When the nonlinear solver fails otherwise, or the solve reaches ``numerics.max_evaluations``.
+        """
+        return self._core.solve(slip, load, peripheral_speed, sensitivities)
+
+    def try_solve(self, slip, load=None, peripheral_speed=None, sensitivities=Sensitivities.NONE):
+        """As `solve`, but never raises for a failed solve: its status and reason say why.
+
+        Returns
+        -------
+        Result
+            With ``status`` CONVERGED, or how it failed (``reason``, ``last_solved_slip``) and NaN values.
+        """
+        return self._core.try_solve(slip, load, peripheral_speed, sensitivities)
+
+    def reset(self):
+        """Forget the previous solution and the branch: the next call does what it would do on a new Solver."""
+        self._core.reset()
+
+    def distribution(self, result, points=101):
+        """Stresses of a converged result along the rim.
+
+        Parameters
+        ----------
+        result : Result
+            A converged result of this solver's problem.
+        points : int, default 101
+            Number of angles, evenly spaced from -theta_r to theta_f, in [2, 1000000].
+
+        Returns
+        -------
+        dict of numpy.ndarray
+            theta [rad], sigma, tau, p, q [Pa], delta [rad], d [m], jd [m], vp [m/s].
+
+        Raises
+        ------
+        ValueError
+            If the result did not converge, is not an equilibrium of this solver's problem, or `points` is out
+            of range.
+        """
+        return self._core.distribution(result, points)
+
+    def evaluate(self, slip, theta_f, theta_r, td, load=None, peripheral_speed=None):
+        """Forces and residuals at a trial state, for tests and diagnostics.
+
+        Parameters
+        ----------
+        slip : float
+            Slip ratio i_d.
+        theta_f, theta_r : float
+            Entry and exit angles [rad].
+        td : float
+            Effective driving force Td [N].
+        load, peripheral_speed : float, optional
+            Axle load W [N] and R omega [m/s]; the wheel's if omitted.
+
+        Returns
+        -------
+        dict
+            'domain' (Domain), 'load' (W from the stresses), 'torque', 'ground_slip', 'slip_sinkage', 's0',
+            'u0', 'sinkage', 'compaction', 'ed0', 'ed', 'theta_ed', 'td_model' (SI) and 'residual' (3 floats).
+        """
+        return self._core.evaluate(slip, theta_f, theta_r, td, load, peripheral_speed)
+
+    def sweep(self, slips, threads=None, sensitivities=Sensitivities.NONE, progress=None):
+        """Solve every slip at the wheel's load and peripheral speed, on several threads with the serial result.
+
+        The branch is followed once up to the largest slip, then every point is solved from it; a slip past
+        its end costs a lookup.
 
         Parameters
         ----------
         slips : array_like
-            1-D array of finite slip ratios; a point outside [0, 1) is marked ``Status.INVALID_INPUT``.
+            1-D array of slip ratios; a point outside [0, 1) (NaN and inf included) is marked
+            ``Status.INVALID_INPUT`` and the others are still solved.
         threads : int, optional
             Worker threads (1 = serial); all hardware threads if omitted.
+        sensitivities : Sensitivities, default NONE
+            As for `solve`; the SweepResult then has `derivative`.
         progress : callable, optional
-            Called as ``progress(done, total)`` after each chunk of points.
+            Called as ``progress(done, total)``.
 
         Returns
         -------
@@ -28,20 +200,25 @@ class Solver(_core.Solver):
         Raises
         ------
         TypeError, ValueError
-            If `slips` is not a 1-D array of finite numbers.
+            If `slips` is not a 1-D array of numbers.
         """
-        return SweepResult(super().sweep(slips, threads, progress))
+        return SweepResult(self._core.sweep(slips, threads, sensitivities, progress))
 
-    def solve_batch(self, slips, loads, threads=None, progress=None):
-        """Solve independent (slip, load) pairs, e.g. all wheels of a fleet.
+    def solve_batch(self, slips, loads, peripheral_speeds=None, threads=None, sensitivities=Sensitivities.NONE,
+                    progress=None):
+        """Solve independent operating points, e.g. all wheels of a fleet.
 
         Parameters
         ----------
         slips, loads : array_like
-            1-D arrays of equal length of finite slip ratios and axle loads [N]; a slip outside [0, 1) or a
-            load <= 0 is marked ``Status.INVALID_INPUT``.
+            1-D arrays of equal length of slip ratios and axle loads [N]; an invalid point is marked
+            ``Status.INVALID_INPUT``.
+        peripheral_speeds : array_like, optional
+            R omega of each point [m/s]; the wheel's if omitted.
         threads : int, optional
             Worker threads (1 = serial); all hardware threads if omitted.
+        sensitivities : Sensitivities, default NONE
+            As for `solve`.
         progress : callable, optional
             Called as ``progress(done, total)`` after each chunk of points.
 
@@ -53,9 +230,12 @@ class Solver(_core.Solver):
         Raises
         ------
         TypeError, ValueError
-            If an input is not a 1-D array of finite numbers or the lengths differ.
+            If an input is not a 1-D array of numbers or the lengths differ.
         """
-        return SweepResult(super().solve_batch(slips, loads, threads, progress))
+        return SweepResult(self._core.solve_batch(slips, loads, peripheral_speeds, threads, sensitivities, progress))
+
+    def __repr__(self):
+        return f"Solver(wheel={self.wheel!r}, terrain={self.terrain!r}, options={self.options!r}, numerics={self.numerics!r})"
 
 
 __all__ = ["Solver"]

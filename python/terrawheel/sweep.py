@@ -5,14 +5,14 @@ from typing import NamedTuple, Optional
 
 import numpy as np
 
-from ._core import Status, result_fields, status_text
+from ._core import Status, result_fields, sensitivity_outputs, sensitivity_parameters, status_text
 
 #: Names of the scalar outputs, one array each (from the C++ ``terrawheel::result_fields``).
 FIELDS = tuple(name for name, _ in result_fields)
 #: SI unit of each field.
 UNITS = dict(result_fields)
 #: Per-point diagnostics besides the fields.
-DIAGNOSTICS = ("status", "iterations", "evaluations", "kinsol_flag", "last_solved_slip", "residual")
+DIAGNOSTICS = ("status", "warnings", "iterations", "evaluations", "kinsol_flag", "last_solved_slip", "residual")
 #: Column names of the three equilibrium residuals (vertical force /W, exit condition /R, Td consistency /W).
 RESIDUAL_COLUMNS = ("residual_vertical", "residual_exit", "residual_td")
 
@@ -46,8 +46,10 @@ class SweepResult:
         `Status` codes (int).
     iterations, evaluations, kinsol_flag : numpy.ndarray
         Solver counters per point (int).
+    warnings : numpy.ndarray
+        `Warning` flags of each converged point (int).
     last_solved_slip : numpy.ndarray
-        For ``NO_EQUILIBRIUM`` points, the largest slip of the continuation that solved.
+        For points past the end of the equilibrium branch, the slip where it ends.
     residual : numpy.ndarray
         The three equilibrium residuals per point, shape (n, 3).
     optimum : Optimum or None
@@ -55,6 +57,9 @@ class SweepResult:
         converged.
     td_max : Optimum or None
         The argmax of Td; None for a batch or when no point converged.
+    sensitivity : numpy.ndarray or None
+        With sensitivities requested, d(output)/d(parameter) per point, shape (n, len(sensitivity_outputs),
+        len(sensitivity_parameters)); see `derivative`.
     """
 
     def __init__(self, arrays):
@@ -70,8 +75,37 @@ class SweepResult:
         optimum, td_max = arrays.pop("optimum", None), arrays.pop("td_max", None)
         self.optimum: Optional[Optimum] = None if optimum is None else Optimum(*optimum)
         self.td_max: Optional[Optimum] = None if td_max is None else Optimum(*td_max)
+        self.sensitivity = arrays.pop("sensitivity", None)
         self._arrays = {name: arrays[name] for name in FIELDS + DIAGNOSTICS}
         self.__dict__.update(self._arrays)
+
+    def derivative(self, output, wrt):
+        """d(output)/d(wrt) at every point, e.g. ``derivative("td", "slip")`` [N per unit slip].
+
+        Parameters
+        ----------
+        output : str
+            One of ``terrawheel.sensitivity_outputs``.
+        wrt : str
+            One of ``terrawheel.sensitivity_parameters`` (slip, load, peripheral_speed, the terrain constants).
+
+        Returns
+        -------
+        numpy.ndarray
+            NaN where a point did not converge or the derivative was not requested.
+
+        Raises
+        ------
+        ValueError
+            If the sweep was run without sensitivities, or for an unknown name.
+        """
+        if self.sensitivity is None:
+            raise ValueError("this sweep has no sensitivities: run it with sensitivities=Sensitivities.OPERATING_POINT "
+                             "(or ALL)")
+        for name, names, what in ((output, sensitivity_outputs, "output"), (wrt, sensitivity_parameters, "wrt")):
+            if name not in names:
+                raise ValueError(f"{what} = {name!r} is invalid: must be one of {names}")
+        return self.sensitivity[:, sensitivity_outputs.index(output), sensitivity_parameters.index(wrt)]
 
     def __len__(self):
         return len(self.status)

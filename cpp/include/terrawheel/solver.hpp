@@ -210,6 +210,7 @@ class Solver {
   static constexpr double max_newton_step = 0.25, max_step = 0.05, min_step = 1e-9;
   static constexpr double warm_slip_reach = 0.05, warm_relative_reach = 0.25;
   static constexpr int corrector_iterations = 8;
+  static constexpr double max_correction = 0.02;
   /// The ends are located where Td/W = -1 + margin, depth = R (1 - margin), theta_f = min_entry_angle.
   static constexpr double end_margin = 1e-12;
 
@@ -306,7 +307,8 @@ class Solver {
   // ---- correctors ----------------------------------------------------------------------------------------------
 
   /// KINSOL from the predictor xp at op. Accepts the solution only on the branch it was predicted from: inside the
-  /// domain with theta_f above min_entry_angle, no farther from xp than half the predicted step (or 1e-3), and with
+  /// domain with theta_f above min_entry_angle, no farther from xp than half the predicted step (or
+  /// max_correction: near slip 0 the slip sinkage grows as slip^c2, faster than any tangent when c2 < 1), and with
   /// det(dF/dx) of the branch's sign (it changes sign at a fold: beyond it lies the other half of the fold).
   bool correct(const OperatingPoint& op, const Vec3& xp, const Vec3& from, double sign, Vec3& x,
                int iterations = corrector_iterations) noexcept {
@@ -324,7 +326,7 @@ class Solver {
       step = std::max(step, std::abs(xp[k] - from[k]));
       change = std::max(change, std::abs(x[k] - xp[k]));
     }
-    if (!(change <= std::max(1e-3, 0.5 * step))) return false;
+    if (!(change <= std::max(max_correction, 0.5 * step))) return false;
     return sign == 0.0 || ws_.jacobian.determinant() * sign > 0.0;
   }
 
@@ -556,7 +558,7 @@ class Solver {
       }
       if (out_of_work()) return Status::WorkLimit;
       h = 0.25 * (next - cur.slip);
-      if (h < 1e-4 && fold_ahead(cur)) return follow_fold(cur, target, x);
+      if (h < 1e-4 && cur.slip > 0.0 && fold_ahead(cur)) return follow_fold(cur, target, x);
       if (h < min_step) {
         work_.reason = "the continuation in slip stalled (the corrector failed for every step)";
         return Status::SolverFailure;

@@ -41,6 +41,8 @@ inline Terrain terrain_from_paper(const Terrain& p) {
   t.kphi2 = kphi_from_paper(p.kphi2, p.n2);
   t.lam = lam_from_paper(p.lam, p.kappa);
   t.v0 = p.v0 * cm;
+  t.rate_speed_min = p.rate_speed_min * cm;
+  t.rate_speed_max = p.rate_speed_max * cm;
   t.ca = p.ca * kPa;
   t.a = p.a / cm;
   t.c0 = c0_from_paper(p.c0, p.c1, p.c2);
@@ -56,6 +58,8 @@ inline Terrain terrain_to_paper(const Terrain& s) {
   t.kphi2 = kphi_to_paper(s.kphi2, s.n2);
   t.lam = lam_to_paper(s.lam, s.kappa);
   t.v0 = s.v0 / cm;
+  t.rate_speed_min = s.rate_speed_min / cm;
+  t.rate_speed_max = s.rate_speed_max / cm;
   t.ca = s.ca / kPa;
   t.a = s.a * cm;
   t.c0 = c0_to_paper(s.c0, s.c1, s.c2);

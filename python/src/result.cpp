@@ -1,0 +1,191 @@
+// SPDX-License-Identifier: MIT
+// Result: one attribute per field of result_fields, the status and its reason, the warnings, the end of the
+// branch, the sensitivities, to_dict and pickling.
+#include <mutex>
+#include <set>
+#include <string>
+
+#include "prelude.hpp"
+
+namespace terrawheel::python {
+
+namespace {
+
+/// A reason read back from a pickle, kept for the life of the process (Result::reason is a static string).
+const char* interned(const std::string& text) {
+  static std::mutex mutex;
+  static std::set<std::string> strings;
+  const std::lock_guard<std::mutex> lock(mutex);
+  return strings.insert(text).first->c_str();
+}
+
+py::array_t<double> sensitivity_array(const Result& r) {
+  py::array_t<double> a({py::ssize_t{output_count}, py::ssize_t{parameter_count}});
+  auto v = a.mutable_unchecked<2>();
+  for (int i = 0; i < output_count; ++i)
+    for (int j = 0; j < parameter_count; ++j) v(i, j) = r.sensitivity[i][j];
+  return a;
+}
+
+int index_of(const py::tuple& names, const std::string& name, const char* what) {
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (names[k].cast<std::string>() == name) return static_cast<int>(k);
+  throw py::value_error(std::string(what) + " = '" + name + "' is invalid: must be one of " +
+                        std::string(py::str(names)));
+}
+
+/// Pickle state: status, every scalar field, residual, counters, the end, the reason, warnings, sensitivities.
+py::tuple result_state(const Result& r) {
+  py::tuple values(result_fields.size());
+  for (std::size_t k = 0; k < result_fields.size(); ++k) values[k] = r.*result_fields[k].member;
+  return py::make_tuple(static_cast<int>(r.status), values, residual_tuple(r.residual), r.iterations, r.evaluations,
+                        r.kinsol_flag, r.last_solved_slip, residual_tuple(r.end_state), std::string(r.reason),
+                        r.warnings, sensitivity_array(r));
+}
+
+Result result_from_state(const py::tuple& state) {
+  if (state.size() != 11) throw std::runtime_error("Result: invalid pickle state");
+  Result r;
+  r.status = static_cast<Status>(state[0].cast<int>());
+  const auto values = state[1].cast<py::tuple>();
+  for (std::size_t k = 0; k < result_fields.size(); ++k) r.*result_fields[k].member = values[k].cast<double>();
+  r.residual = state[2].cast<std::array<double, 3>>();
+  r.iterations = state[3].cast<int>();
+  r.evaluations = state[4].cast<int>();
+  r.kinsol_flag = state[5].cast<int>();
+  r.last_solved_slip = state[6].cast<double>();
+  r.end_state = state[7].cast<std::array<double, 3>>();
+  r.reason = interned(state[8].cast<std::string>());
+  r.warnings = state[9].cast<unsigned>();
+  const auto d = state[10].cast<py::array_t<double, py::array::c_style | py::array::forcecast>>();
+  if (d.size() != output_count * parameter_count) throw std::runtime_error("Result: invalid pickle state");
+  for (int i = 0; i < output_count; ++i)
+    for (int j = 0; j < parameter_count; ++j) r.sensitivity[i][j] = d.data()[i * parameter_count + j];
+  return r;
+}
+
+py::dict result_dict(const Result& r) {
+  py::dict out;
+  out["status"] = r.status;
+  out["reason"] = r.reason;
+  out["warnings"] = r.warnings;
+  for (const auto& f : result_fields) out[f.name] = r.*f.member;
+  out["residual"] = residual_tuple(r.residual);
+  out["iterations"] = r.iterations;
+  out["evaluations"] = r.evaluations;
+  out["kinsol_flag"] = r.kinsol_flag;
+  out["last_solved_slip"] = r.last_solved_slip;
+  out["end_state"] = residual_tuple(r.end_state);
+  return out;
+}
+
+std::string result_repr(const Result& r) {
+  std::string out = "Result(status=" + std::string(py::str(py::cast(r.status).attr("name")));
+  char buf[64];
+  for (const auto& f : result_fields) {
+    if (!r.converged() && f.member != &Result::slip && f.member != &Result::load &&
+        f.member != &Result::peripheral_speed)
+      continue;
+    std::snprintf(buf, sizeof buf, ", %s=%.6g", f.name, r.*f.member);
+    out += buf;
+  }
+  if (std::isfinite(r.last_solved_slip)) {
+    std::snprintf(buf, sizeof buf, ", last_solved_slip=%.10g", r.last_solved_slip);
+    out += buf;
+  }
+  return out + ")";
+}
+
+}  // namespace
+
+void register_result(py::module_& m) {
+  py::native_enum<Status>(m, "Status", "enum.IntEnum", "Outcome of a solve.")
+      .value("CONVERGED", Status::Converged, "the equilibrium on the branch")
+      .value("FOLD", Status::Fold, "past a turning point: the branch folds back in slip")
+      .value("TRACTION_LIMIT", Status::TractionLimit, "past where Td reaches -W or +W (the bound |Td| < W)")
+      .value("CONTACT_VANISHES", Status::ContactVanishes, "past where the entry angle falls to min_entry_angle")
+      .value("SINKS_PAST_RADIUS", Status::SinksPastRadius, "the wheel sinks to its axle")
+      .value("NO_REST_STATE", Status::NoRestState, "no rest state exists, so there is no branch")
+      .value("WORK_LIMIT", Status::WorkLimit, "the solve reached NumericalOptions.max_evaluations")
+      .value("SOLVER_FAILURE", Status::SolverFailure, "KINSOL failed otherwise (see Result.reason)")
+      .value("INVALID_INPUT", Status::InvalidInput, "slip, load or peripheral speed out of range")
+      .finalize();
+  py::native_enum<Domain>(m, "Domain", "enum.Enum", "Where a trial state lies relative to the physical domain.")
+      .value("INSIDE", Domain::Inside)
+      .value("SINKS_PAST_RADIUS", Domain::SinksPastRadius, "entry angle at or beyond pi/2, or sinkage to the axle")
+      .value("OUTSIDE", Domain::Outside, "any other impossible state")
+      .finalize();
+  py::native_enum<Warning>(m, "Warning", "enum.IntFlag", "Warnings of a converged Result (bits of Result.warnings).")
+      .value("RATE_LAW_EXTRAPOLATED", Warning::RateLawExtrapolated,
+             "the largest loading speed exceeds Terrain.rate_speed_max")
+      .value("NO_INPUT_POWER", Warning::NoInputPower, "Qd <= 0: efficiency reported as 0")
+      .value("NO_COMPACTION", Warning::NoCompaction, "Lcd = 0: ld (eq. 37) undefined, reported as 0")
+      .finalize();
+  m.def("status_text", [](Status s) { return to_string(s); }, py::arg("status"),
+        "A short description of a status.\n\nParameters\n----------\nstatus : Status\n\n"
+        "Returns\n-------\nstr\n    For example 'converged' or 'traction limit'.\n");
+  m.def("no_equilibrium", &no_equilibrium, py::arg("status"),
+        "True for the statuses that say no equilibrium exists (an end of the branch, or no branch).");
+  m.attr("min_entry_angle") = min_entry_angle;
+
+  py::tuple fields(result_fields.size());
+  for (std::size_t k = 0; k < result_fields.size(); ++k)
+    fields[k] = py::make_tuple(result_fields[k].name, result_fields[k].unit);
+  m.attr("result_fields") = fields;
+  py::tuple outputs(output_count), parameters(parameter_count);
+  for (int i = 0; i < output_count; ++i) outputs[i] = output_names[i];
+  for (int j = 0; j < operating_parameter_count; ++j) parameters[j] = operating_parameter_names[j];
+  for (int j = 0; j < terrain_constant_count; ++j)
+    parameters[operating_parameter_count + j] = terrain_constant_names[j];
+  m.attr("sensitivity_outputs") = outputs;
+  m.attr("sensitivity_parameters") = parameters;
+
+  py::class_<Result> result(m, "Result",
+                            "The driven wheel at one operating point, in SI units; NaN values where the solve "
+                            "failed.\n\nOne read-only attribute per entry of `result_fields` (name, SI unit), plus "
+                            "`status`, `reason`,\n`warnings`, `residual`, `iterations`, `evaluations`, "
+                            "`kinsol_flag`, `last_solved_slip`, `end_state`,\n`sensitivity`, `derivative()` and "
+                            "`converged`.");
+  for (const auto& f : result_fields)
+    result.def_property_readonly(f.name, [member = f.member](const Result& r) { return r.*member; },
+                                 (std::string("[") + f.unit + "]").c_str());
+  result.def_readonly("status", &Result::status, "Outcome of the solve.")
+      .def_property_readonly("reason", [](const Result& r) { return std::string(r.reason); },
+                             "Why the solve did not converge ('' when it did).")
+      .def_property_readonly("warnings", [](const Result& r) { return py::cast(static_cast<Warning>(r.warnings)); },
+                             "Warning flags of a converged result.")
+      .def_property_readonly("residual", [](const Result& r) { return residual_tuple(r.residual); },
+                             "Vertical force /W, exit condition /R, Td consistency /W.")
+      .def_readonly("iterations", &Result::iterations, "Newton iterations, summed over all attempts.")
+      .def_readonly("evaluations", &Result::evaluations, "Residual evaluations of this call.")
+      .def_readonly("kinsol_flag", &Result::kinsol_flag, "KINSOL's return flag of the last attempt.")
+      .def_readonly("last_solved_slip", &Result::last_solved_slip,
+                    "Past the end of the branch: the slip where it ends (NaN if there is no branch).")
+      .def_property_readonly("end_state", [](const Result& r) { return residual_tuple(r.end_state); },
+                             "Past the end of the branch: (theta_f [rad], theta_r [rad], Td [N]) at the end.")
+      .def_property_readonly("sensitivity", &sensitivity_array,
+                             "d(output)/d(parameter), shape (len(sensitivity_outputs), len(sensitivity_parameters)); "
+                             "NaN unless requested.")
+      .def(
+          "derivative",
+          [](const Result& r, const std::string& output, const std::string& wrt) {
+            const py::module_ core = py::module_::import("terrawheel._core");
+            const int i = index_of(core.attr("sensitivity_outputs"), output, "output");
+            const int j = index_of(core.attr("sensitivity_parameters"), wrt, "wrt");
+            return r.sensitivity[i][j];
+          },
+          py::arg("output"), py::arg("wrt"),
+          "d(output)/d(wrt), e.g. derivative('td', 'slip') [N]; NaN unless requested with `sensitivities`.\n\n"
+          "Parameters\n----------\noutput : str\n    One of `sensitivity_outputs`.\nwrt : str\n    One of "
+          "`sensitivity_parameters` (slip, load, peripheral_speed, then the terrain constants).\n\nReturns\n"
+          "-------\nfloat\n    In SI units of the output per SI unit of the parameter.\n")
+      .def_property_readonly("converged", &Result::converged, "True if an equilibrium was found.")
+      .def("to_dict", &result_dict,
+           "The result as a dict.\n\nReturns\n-------\ndict\n    'status', 'reason', 'warnings', every field of "
+           "`result_fields`, 'residual',\n    'iterations', 'evaluations', 'kinsol_flag', 'last_solved_slip' and "
+           "'end_state'.")
+      .def("__repr__", &result_repr)
+      .def(py::pickle(&result_state, &result_from_state));
+}
+
+}  // namespace terrawheel::python
