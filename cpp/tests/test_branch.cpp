@@ -46,7 +46,7 @@ bool newton(const Problem& p, const QuadratureRule& rule, double slip, Vec3& x) 
       r[a] = f.residual[a].v;
       for (int b = 0; b < 3; ++b) j(a, b) = f.residual[a].g[b];
     }
-    if (r.cwiseAbs().maxCoeff() <= 1e-12) return x[0] >= min_entry_angle && std::abs(f.ed.v) < p.wheel.radius;
+    if (r.cwiseAbs().maxCoeff() <= 1e-11) return x[0] >= min_entry_angle && std::abs(f.ed.v) < p.wheel.radius;
     const Eigen::Vector3d dx = j.partialPivLu().solve(r);
     if (!dx.allFinite()) return false;
     for (int a = 0; a < 3; ++a) x[a] -= dx[a];

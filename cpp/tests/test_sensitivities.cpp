@@ -83,12 +83,13 @@ void compare(const Problem& p, const Result& r, int j, double value, double scal
   }
 }
 
-void check_case(const Problem& base, double slip, Check& check, const char* what) {
+/// False if the solve at tolerance 1e-14 does not converge (round-off can keep the residuals above it).
+bool check_case(const Problem& base, double slip, Check& check, const char* what) {
   Problem p = base;
   p.numerics.tolerance = 1e-14;
   Solver solver(p);
   const Result r = solver.try_solve(slip, Sensitivities::All);
-  REQUIRE(r.converged());
+  if (!r.converged()) return false;
   const double W = p.wheel.load, V = p.wheel.peripheral_speed;
   compare(p, r, 0, slip, 1.0, [&](double s) { return Solver(p).try_solve(s, W, V); }, check, what);
   compare(p, r, 1, W, W, [&](double w) { return Solver(p).try_solve(slip, w, V); }, check, what);
@@ -104,6 +105,7 @@ void check_case(const Problem& base, double slip, Check& check, const char* what
             },
             check, what);
   }
+  return true;
 }
 
 }  // namespace
@@ -111,7 +113,7 @@ void check_case(const Problem& base, double slip, Check& check, const char* what
 TEST_CASE("sensitivities equal Richardson-extrapolated finite differences of solves (paper case)") {
   const Problem paper{presets::muro1993_wheel(), presets::muro1993_terrain(), {}, {}};
   Check check;
-  for (double slip : {0.02, 0.1, 0.25}) check_case(paper, slip, check, "paper");
+  for (double slip : {0.02, 0.1, 0.25}) REQUIRE(check_case(paper, slip, check, "paper"));
   std::printf("paper case: %d derivatives compared, worst |exact - FD| / (|FD| + scale) = %.2g\n", check.compared,
               check.worst);
   CHECK(check.failed == 0);
@@ -127,8 +129,7 @@ TEST_CASE("sensitivities on random plausible cases, at slips inside their branch
     const Result end = s.try_solve(0.6);
     const double top = end.converged() ? 0.6 : end.last_solved_slip;
     if (!(top > 0.05)) continue;
-    ++cases;
-    check_case(p, 0.5 * top, check, ("case " + std::to_string(c)).c_str());
+    cases += check_case(p, 0.5 * top, check, ("case " + std::to_string(c)).c_str());
   }
   std::printf("random cases: %d, %d derivatives compared, worst %.2g\n", cases, check.compared, check.worst);
   CHECK(cases == 6);

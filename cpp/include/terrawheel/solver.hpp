@@ -540,6 +540,7 @@ class Solver {
         // the linear prediction was pessimistic, or the event could not be reached: step carefully
         next = std::min(next, cur.slip + std::max(0.5 * (e.slip - cur.slip), min_step));
       }
+      if (cur.slip > 0.0 && steep(cur)) return follow_fold(cur, target, x);  // a turning point may be near
       Vec3 xp, xc;
       for (int k = 0; k < 3; ++k) xp[k] = cur.x[k] + cur.dx[k] * (next - cur.slip);
       const int before = work_.iterations;
@@ -567,9 +568,12 @@ class Solver {
   }
 
   /// A fold is ahead when the tangent in slip is steep: the corrector in slip fails there because the branch turns.
-  static bool fold_ahead(const detail::BranchPoint& p) noexcept {
-    return std::max({std::abs(p.dx[0]), std::abs(p.dx[1]), std::abs(p.dx[2])}) > 1.0;
+  static double steepness(const detail::BranchPoint& p) noexcept {
+    return std::max({std::abs(p.dx[0]), std::abs(p.dx[1]), std::abs(p.dx[2])});
   }
+  static bool fold_ahead(const detail::BranchPoint& p) noexcept { return steepness(p) > 1.0; }
+  /// So steep (more than 0.03 rad or W per 1e-3 in slip) that arclength is the better parameter.
+  static bool steep(const detail::BranchPoint& p) noexcept { return steepness(p) > 30.0; }
 
   // ---- pseudo-arclength near a fold ------------------------------------------------------------------------------
 
@@ -738,10 +742,12 @@ class Solver {
       if (yc[3] > best[3]) best = yc;
       return tc[3];
     };
+    // near the turning point slip(sigma) = slip_fold - c (sigma - sigma*)^2: sigma* to 1e-5 ds gives the slip of
+    // the fold to c 1e-10 ds^2
     double a = 0.0, b = ds, fa = t[3], fb = component(b);
     if (std::isfinite(fb) && fb < 0.0) {
       detail::illinois([&](double s) { const double v = component(s); return std::isfinite(v) ? v : -1.0; }, a, b,
-                       fa, fb, 1e-10 * ds + 1e-14, 60);
+                       fa, fb, 1e-5 * ds, 30);
     }
     return end_branch(Status::Fold, best[3], {best[0], best[1], best[2]});
   }
