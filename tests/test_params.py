@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 """TOML parameter files: the shipped paper case, round trips, and every kind of bad file."""
 
+import math
 import textwrap
 
 import pytest
@@ -58,7 +59,33 @@ def test_round_trip(tmp_path, unit_system):
         assert (wheel2, terrain2) == (wheel, terrain)  # exact: shortest round-trip floats
     else:
         assert wheel2.to_dict() == pytest.approx(wheel.to_dict(), rel=1e-14)
-        assert terrain2.to_dict() == pytest.approx(terrain.to_dict(), rel=1e-14)
+        assert terrain2.to_dict() == pytest.approx(terrain.to_dict(), rel=1e-14, nan_ok=True)
+
+
+@pytest.mark.parametrize("unit_system", ["si", "paper"])
+def test_optional_rate_speed_range(tmp_path, unit_system):
+    """The unknown (NaN) rate-law speed range is left out of a file; a known one is written and read back."""
+    terrain = tw.presets.muro1993_terrain()
+    path = tmp_path / "unknown.toml"
+    tw.save_parameters(path, terrain=terrain, units=unit_system)
+    assert "rate_speed" not in path.read_text(encoding="utf-8")
+    back = tw.load_terrain(path).to_dict()
+    assert back == pytest.approx(terrain.to_dict(), rel=1e-14, nan_ok=True)
+    assert math.isnan(back["rate_speed_min"]) and math.isnan(back["rate_speed_max"])  # unknown read back as NaN
+    known = tw.Terrain.from_dict(dict(terrain.to_dict(), rate_speed_min=0.001, rate_speed_max=0.2))
+    tw.save_parameters(path, terrain=known, units=unit_system)
+    text = path.read_text(encoding="utf-8")
+    if unit_system == "paper":
+        assert "rate_speed_min = 0.1 " in text and "rate_speed_max = 20.0 " in text and "[cm/s]" in text
+    back = tw.load_terrain(path)
+    assert (back.rate_speed_min, back.rate_speed_max) == pytest.approx((0.001, 0.2), rel=1e-14)
+
+
+def test_rate_speed_range_needs_both_ends(tmp_path):
+    text = tw.presets.muro1993_file().read_text(encoding="utf-8") + "rate_speed_min = 0.1\n"
+    error = load_error(write(tmp_path, text, "terrain.toml"))
+    assert "terrain.rate_speed_max = nan is invalid" in str(error) and "(paper units)" in str(error)
+    assert error.key == "rate_speed_max" and error.value is None
 
 
 def test_round_trip_of_one_table(tmp_path):
@@ -104,6 +131,11 @@ def test_missing_key(tmp_path):
     assert "[wheel] missing key 'width' [m]" in str(error)
     assert "load, radius, width, peripheral_speed" in str(error)
     assert error.key == "width" and error.value is None
+    text = tw.presets.muro1993_file().read_text(encoding="utf-8").replace("kappa = 1.35", "")
+    error = load_error(write(tmp_path, text, "terrain.toml"))
+    assert "[terrain] missing key 'kappa' [-]" in str(error)
+    assert "needs kc1, kphi1, n1, kc2, kphi2, n2, lam, kappa, v0, ca, tan_phi, a, c0, c1, c2; " in str(error)
+    assert "it may also have rate_speed_min, rate_speed_max)" in str(error)
 
 
 def test_unknown_key_suggests_the_closest(tmp_path):

@@ -72,8 +72,12 @@ def test_terrain_from_paper_converts_each_field():
         ca=0.0,
         a=176.0,
         c0=9.738e-6 * 0.01 * 1000.0**-2.065 * 100.0**1.074,
+        rate_speed_min=math.nan,  # unknown stays unknown
+        rate_speed_max=math.nan,
     )
-    assert si == pytest.approx(expected, rel=1e-14)
+    assert si == pytest.approx(expected, rel=1e-14, nan_ok=True)
+    ranged = units.terrain_from_paper(tw.Terrain(**TABLE_1, rate_speed_min=0.5, rate_speed_max=20.0))
+    assert (ranged.rate_speed_min, ranged.rate_speed_max) == pytest.approx((0.005, 0.2), rel=1e-14)  # cm/s -> m/s
 
 
 @given(
@@ -83,13 +87,20 @@ def test_terrain_from_paper_converts_each_field():
             "lam": constant, "kappa": exponent, "v0": constant, "ca": constant, "tan_phi": st.floats(0.01, 5.0),
             "a": constant, "c0": constant, "c1": exponent, "c2": exponent,
         }
-    )
+    ),
+    st.one_of(st.none(), st.tuples(st.floats(0.0, 1e3), st.floats(1e-6, 1e3))),
 )
-def test_terrain_round_trips(values):
+def test_terrain_round_trips(values, rate_range):
+    if rate_range is None:  # unknown: NaN both ways
+        values = dict(values, rate_speed_min=math.nan, rate_speed_max=math.nan)
+    else:
+        values = dict(values, rate_speed_min=rate_range[0], rate_speed_max=rate_range[0] + rate_range[1])
     terrain = tw.Terrain(**values)
     back = units.terrain_to_paper(units.terrain_from_paper(terrain)).to_dict()
-    assert back == pytest.approx(values, rel=1e-13)
-    assert units.terrain_from_paper(units.terrain_to_paper(terrain)).to_dict() == pytest.approx(values, rel=1e-13)
+    assert back == pytest.approx(values, rel=1e-13, nan_ok=True)
+    assert units.terrain_from_paper(units.terrain_to_paper(terrain)).to_dict() == pytest.approx(
+        values, rel=1e-13, nan_ok=True
+    )
 
 
 def test_wheel_both_ways():

@@ -12,14 +12,19 @@ paper's Table 1)::
     radius = 16.0            # cm
     width = 9.5              # cm
     peripheral_speed = 7.07  # cm/s
+
+A field that may be unknown (the terrain's ``rate_speed_min`` and ``rate_speed_max``, NaN when unknown) may be
+left out, and `save_parameters` leaves it out when it is NaN.
 """
 
 import difflib
+import math
 import os
 import re
 import sys
 
 from ._core import Terrain, Wheel
+from . import presets as _presets
 from . import units as _units
 
 if sys.version_info >= (3, 11):
@@ -33,6 +38,7 @@ _TABLES = {
     "terrain": (Terrain, _units.terrain_from_paper, _units.terrain_to_paper),
 }
 _UNIT_SYSTEMS = ("si", "paper")
+_MISSING_FIELD = re.compile(r"missing field '(\w+)'")
 _TOP_LEVEL = ("units",) + tuple(_TABLES)
 
 
@@ -54,6 +60,27 @@ class ParameterFileError(ValueError):
         self.path = str(path)
         self.key = key
         self.value = value
+
+
+def _optional_fields(example):
+    """The fields the core lets a record of `example`'s type leave out (they keep their default, NaN: unknown)."""
+    values = example.to_dict()
+
+    def optional(key):
+        try:
+            type(example).from_dict({k: v for k, v in values.items() if k != key})
+        except ValueError as error:
+            return not _MISSING_FIELD.search(str(error))
+        return True
+
+    return tuple(key for key in values if optional(key))
+
+
+#: Table name -> the fields it may leave out.
+_OPTIONAL = {
+    "wheel": _optional_fields(_presets.muro1993_wheel()),
+    "terrain": _optional_fields(_presets.muro1993_terrain()),
+}
 
 
 def _suggestion(key, valid):
@@ -84,12 +111,14 @@ def _read_table(path, document, name, unit_system):
             raise ParameterFileError(
                 path, f"[{name}] {key} = {value!r}: expected a number [{units[key]}]", key, value
             )
-    missing = [key for key in cls.fields if key not in table]
+    required = [key for key in cls.fields if key not in _OPTIONAL[name]]
+    missing = [key for key in required if key not in table]
     if missing:
+        optional = f"; it may also have {', '.join(_OPTIONAL[name])}" if _OPTIONAL[name] else ""
         raise ParameterFileError(
             path,
             f"[{name}] missing key {missing[0]!r} [{units[missing[0]]}] "
-            f"(a [{name}] table needs {', '.join(cls.fields)})",
+            f"(a [{name}] table needs {', '.join(required)}{optional})",
             missing[0],
         )
     try:
@@ -203,7 +232,7 @@ def save_parameters(path, wheel=None, terrain=None, units="si"):
     terrain : Terrain, optional
         In SI units.
     units : {"si", "paper"}, default "si"
-        The units written in the file; SI values read back exactly.
+        The units written in the file; SI values read back exactly. A NaN (unknown) optional field is left out.
 
     Raises
     ------
@@ -224,6 +253,8 @@ def save_parameters(path, wheel=None, terrain=None, units="si"):
         unit_of = cls.paper_units if units == "paper" else cls.units
         lines += ["", f"[{name}]"]
         for key, value in record.to_dict().items():
+            if math.isnan(value):  # an unknown optional field: left out, read back as NaN
+                continue
             lines.append(f"{key + ' = ' + repr(float(value)):<30} # [{unit_of[key]}]")
     with open(os.fspath(path), "w", encoding="utf-8") as stream:
         stream.write("\n".join(lines) + "\n")
