@@ -97,6 +97,13 @@ py::dict to_dict(const T& value) {
   return out;
 }
 
+/// Field equality, with NaN equal to NaN (an unknown optional quantity equals itself).
+template <class M>
+bool same(const M& a, const M& b) {
+  if constexpr (std::is_floating_point_v<M>) return a == b || (std::isnan(a) && std::isnan(b));
+  else return a == b;
+}
+
 template <class T>
 bool has_field(const std::string& name) {
   bool found = false;
@@ -195,7 +202,7 @@ py::class_<T> bind_record(py::module_& m) {
   cls.def("__repr__", &records::repr<T>);
   cls.def("__eq__", [](const T& a, const T& b) {
     bool equal = true;
-    records::for_each_field<T>([&](const auto& fld) { equal = equal && a.*fld.ptr == b.*fld.ptr; });
+    records::for_each_field<T>([&](const auto& fld) { equal = equal && records::same(a.*fld.ptr, b.*fld.ptr); });
     return equal;
   }, py::is_operator());
   cls.def("to_dict", &records::to_dict<T>,

@@ -59,11 +59,8 @@ class Solver:
         If any parameter is invalid.
     """
 
-    def __init__(self, wheel, terrain, options=None, numerics=None):
-        self._core = _core.Solver(
-            wheel, terrain, _core.ModelOptions() if options is None else options,
-            _core.NumericalOptions() if numerics is None else numerics,
-        )
+    def __init__(self, wheel, terrain, options=_core.ModelOptions(), numerics=_core.NumericalOptions()):
+        self._core = _core.Solver(wheel, terrain, options, numerics)  # copies: the defaults are never shared
 
     @property
     def wheel(self):
