@@ -11,5 +11,6 @@ PYBIND11_MODULE(_core, m) {
   register_options(m);
   register_units(m);
   register_result(m);
+  register_laws(m);
   register_solver(m);
 }

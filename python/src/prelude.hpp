@@ -24,6 +24,7 @@ void register_parameters(py::module_& m);
 void register_options(py::module_& m);
 void register_units(py::module_& m);
 void register_result(py::module_& m);
+void register_laws(py::module_& m);
 void register_solver(py::module_& m);
 
 /// (vertical force /W, exit condition /R, Td consistency /W) as a tuple.

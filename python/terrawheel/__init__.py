@@ -10,7 +10,7 @@
 Every quantity is SI (N, m, s, Pa, rad); `terrawheel.units` converts the paper's units.
 """
 
-from . import _core, presets, units
+from . import _core, laws, presets, units
 from ._core import (
     CompactionFactor,
     CompactionSpeed,
@@ -77,6 +77,7 @@ __all__ = [
     "__version__",
     "load_parameters",
     "load_terrain",
+    "laws",
     "load_wheel",
     "presets",
     "min_entry_angle",

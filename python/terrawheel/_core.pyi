@@ -7,9 +7,29 @@ from typing import Any, Callable, ClassVar, Dict, Mapping, Optional, Tuple
 import numpy as np
 import numpy.typing as npt
 
+_Float = npt.ArrayLike  # a float or an array_like: the laws are vectorised
+
 __version__: str
 units: Any  # submodule: the conversions of terrawheel.units
 presets: Any  # submodule: the paper's case of terrawheel.presets
+
+class _Laws:  # the submodule laws: the plate-test laws of eqs. 17, 19, 23 (terrawheel/laws.hpp)
+    @staticmethod
+    def size_effect(kc: _Float, kphi: _Float, b: _Float) -> Any: ...
+    @staticmethod
+    def velocity_factor(v: _Float, lam: _Float, kappa: _Float, v0: _Float) -> Any: ...
+    @staticmethod
+    def loading_pressure(z: _Float, k: _Float, n: _Float, factor: _Float = 1.0) -> Any: ...
+    @staticmethod
+    def unloading_pressure(z: _Float, z_max: _Float, p_max: _Float, k2: _Float, n2: _Float) -> Any: ...
+    @staticmethod
+    def shear_fraction(j: _Float, a: _Float) -> Any: ...
+    @staticmethod
+    def shear_stress(j: _Float, sigma: _Float, ca: _Float, tan_phi: _Float, a: _Float) -> Any: ...
+    @staticmethod
+    def slip_sinkage(j: _Float, p: _Float, c0: _Float, c1: _Float, c2: _Float) -> Any: ...
+
+laws: _Laws
 
 class NoEquilibriumError(RuntimeError):
     reason: Optional[str]

@@ -10,6 +10,7 @@
 #include "terrawheel/detail/dual.hpp"
 #include "terrawheel/detail/search.hpp"
 #include "terrawheel/kinematics.hpp"
+#include "terrawheel/laws.hpp"
 #include "terrawheel/options.hpp"
 #include "terrawheel/parameters.hpp"
 
@@ -40,13 +41,6 @@ enum class Domain {
 };
 
 namespace detail {
-/// Clamped power: round-off can make a base that is zero in exact arithmetic slightly negative.
-template <class T, class E>
-T cpow(const T& x, const E& e) noexcept {
-  using std::pow;
-  return x > 0.0 ? T(pow(x, e)) : T(0.0);
-}
-
 }  // namespace detail
 
 /// The stress field of one trial state: entry angle theta_f, exit angle theta_r and effective driving force Td

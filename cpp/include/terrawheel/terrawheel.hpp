@@ -6,6 +6,7 @@
 #include "terrawheel/errors.hpp"
 #include "terrawheel/forces.hpp"
 #include "terrawheel/kinematics.hpp"
+#include "terrawheel/laws.hpp"
 #include "terrawheel/options.hpp"
 #include "terrawheel/parameters.hpp"
 #include "terrawheel/presets.hpp"

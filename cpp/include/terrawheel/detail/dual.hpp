@@ -80,13 +80,17 @@ template <int N> Dual<N> pow(const Dual<N>& a, double e) {
   const double p = std::pow(a.v, e);
   return a.chain(p, e * p / a.v);
 }
-template <int N> Dual<N> pow(const Dual<N>& a, const Dual<N>& e) {  // a^e = exp(e log a), a > 0
-  const double p = std::pow(a.v, e.v), la = std::log(a.v);
-  Dual<N> r(p);
-  for (int i = 0; i < N; ++i) r.g[i] = p * (e.g[i] * la + e.v * a.g[i] / a.v);
+/// a^e with a variable exponent (a > 0): d(a^e) = a^e (e da / a + log(a) de).
+template <int N> Dual<N> pow(const Dual<N>& a, const Dual<N>& e) {
+  Dual<N> r(std::pow(a.v, e.v));
+  const double da = e.v * r.v / a.v, de = r.v * std::log(a.v);
+  for (int i = 0; i < N; ++i) r.g[i] = da * a.g[i] + de * e.g[i];
   return r;
 }
-template <int N> Dual<N> pow(double a, const Dual<N>& e) { return e.chain(std::pow(a, e.v), std::pow(a, e.v) * std::log(a)); }
+template <int N> Dual<N> pow(double a, const Dual<N>& e) {
+  const double p = std::pow(a, e.v);
+  return e.chain(p, p * std::log(a));
+}
 template <int N> Dual<N> atan(const Dual<N>& a) { return a.chain(std::atan(a.v), 1.0 / (1.0 + a.v * a.v)); }
 template <int N> Dual<N> asin(const Dual<N>& a) { return a.chain(std::asin(a.v), 1.0 / std::sqrt(1.0 - a.v * a.v)); }
 template <int N> Dual<N> acos(const Dual<N>& a) { return a.chain(std::acos(a.v), -1.0 / std::sqrt(1.0 - a.v * a.v)); }

@@ -1,0 +1,100 @@
+# SPDX-License-Identifier: MIT
+"""The slip-sinkage test -> c0, c1, c2 (eq. 23).
+
+Sinkage against slip displacement at several plate pressures p: s = c0 p^c1 j^c2, in SI (s in m from p in Pa and j
+in m: c0 in m Pa^-c1 m^-c2; `terrawheel.units.c0_to_paper` gives the paper's value for s in cm, p in kPa, j in cm).
+The sinkage is the one caused by slip, measured from the static sinkage under the pressure.
+"""
+
+import numpy as np
+
+from .. import laws
+from .errors import IdentificationError
+from .fit import FitResult, Parameter, solve
+from .table import distinct, load
+
+NAMES = ("c0", "c1", "c2")
+
+
+class SlipSinkageFit(FitResult):
+    """`FitResult` of the slip-sinkage test."""
+
+    def predict(self, j, p):
+        """The fitted law: slip sinkage after the slip displacement j under the pressure p [m, Pa] -> [m].
+
+        Returns
+        -------
+        numpy.ndarray
+        """
+        c = self.constants
+        return laws.slip_sinkage(j=j, p=p, c0=c["c0"], c1=c["c1"], c2=c["c2"])
+
+    def _draw(self, data, residuals):
+        t = self.table
+        j, s, p = t.columns["displacement"], t.columns["sinkage"], t.columns["pressure"]
+        pressures = distinct(p)
+        for rows in t.curves:
+            colour = f"C{int(np.argmin([abs(q - p[rows[0]]) for q in pressures])) % 10}"
+            data.plot(j[rows] * 100, s[rows] * 1e3, "o", ms=3, color=colour, label=f"p = {p[rows[0]] / 1e3:g} kPa")
+            dense = np.linspace(0.0, j[rows].max(), 100)
+            data.plot(dense * 100, self.predict(dense, p[rows[0]]) * 1e3, "-", color=colour, lw=1)
+            residuals.plot(j[rows] * 100, self.residuals[rows] * 1e3, "o", ms=3, color=colour)
+        data.set_ylabel("slip sinkage s [mm]")
+        data.set_title("Slip sinkage (eq. 23)")
+        residuals.set_xlabel("slip displacement j [cm]")
+        residuals.set_ylabel("residual [mm]")
+
+
+def fit_slip_sinkage(data=None, *, displacement=None, sinkage=None, pressure=None, curve=None):
+    """Fit the slip-sinkage test: c0, c1, c2.
+
+    Parameters
+    ----------
+    data : str, os.PathLike, pandas.DataFrame, Mapping, or a list of them, optional
+        CSV files or tables with ``displacement [unit]`` (the slip displacement), ``sinkage [unit]`` (the slip
+        sinkage) and ``pressure [unit]`` (a column or a file constant), optionally ``curve``.
+    displacement, sinkage, pressure, curve : array_like or float, optional
+        Without `data`: the columns in SI (m, m, Pa). With `data`: one SI value for sources without that column.
+
+    Returns
+    -------
+    SlipSinkageFit
+        c0 [m Pa^-c1 m^-c2], c1, c2 [-].
+
+    Raises
+    ------
+    IdentificationError
+        For a single pressure (c0 and c1 cannot be separated), a pressure that is not > 0, too few points, and
+        bad data.
+    """
+    table = load(data, ("displacement", "sinkage", "pressure"), per_curve=("pressure",), optional=("curve",),
+                 displacement=displacement, sinkage=sinkage, pressure=pressure, curve=curve)
+    j, s, p = table.columns["displacement"], table.columns["sinkage"], table.columns["pressure"]
+    bad = np.flatnonzero(p <= 0)
+    if bad.size:
+        raise IdentificationError(f"slip-sinkage: {table.where(bad[0])}: pressure = {p[bad[0]]:g} Pa (the plate "
+                                  f"pressure must be > 0)")
+    pressures = distinct(p)
+    if len(pressures) < 2:
+        raise IdentificationError(f"slip-sinkage: a single pressure ({pressures[0] / 1e3:g} kPa): c0 and c1 cannot "
+                                  f"be separated; the law c0 p^c1 j^c2 needs at least 2 pressures")
+
+    # Starting values: linear least squares of ln s = ln c0 + c1 ln p + c2 ln j
+    keep = (j > 0) & (s > 0.05 * s.max())
+    design = np.column_stack([np.ones(keep.sum()), np.log(p[keep]), np.log(j[keep])])
+    (ln_c0, c1, c2), *_ = np.linalg.lstsq(design, np.log(s[keep]), rcond=None)
+    c1, c2 = float(np.clip(c1, 0.05, 4.9)), float(np.clip(c2, 0.05, 4.9))
+    c0 = float(np.exp(np.mean(np.log(s[keep]) - c1 * np.log(p[keep]) - c2 * np.log(j[keep]))))
+    parameters = [Parameter("c0", c0, c0, 0.0, np.inf), Parameter("c1", c1, 1.0, 0.0, 5.0),
+                  Parameter("c2", c2, 1.0, 0.0, 5.0)]
+
+    def residual(x, _):
+        return s - laws.slip_sinkage(j=j, p=p, c0=x[0], c1=x[1], c2=x[2])
+
+    fit = solve(residual, parameters, "slip-sinkage")
+    return SlipSinkageFit(test="slip-sinkage", names=NAMES, values=fit.values, covariance=fit.covariance,
+                          residuals=fit.residuals, dof=fit.dof, quantity=("sinkage", "m"), table=table,
+                          at_bound=fit.at_bound, extras={"pressures": pressures})
+
+
+__all__ = ["NAMES", "SlipSinkageFit", "fit_slip_sinkage"]

@@ -1,0 +1,30 @@
+# SPDX-License-Identifier: MIT
+"""The plate-test laws of Muro (1993), eqs. 17, 19 and 23, in SI units.
+
+Every law is the compiled one of the C++ core (``terrawheel/laws.hpp``), the implementation the wheel model uses;
+each accepts floats or numpy arrays (broadcast as in numpy) by keyword:
+
+>>> from terrawheel import laws
+>>> k = laws.size_effect(kc=kc, kphi=kphi, b=0.1)      # k = kc/b + kphi (eq. 17)
+>>> p = laws.loading_pressure(z=z, k=k, n=n)            # p = k z^n
+"""
+
+from ._core import laws as _laws
+
+size_effect = _laws.size_effect
+velocity_factor = _laws.velocity_factor
+loading_pressure = _laws.loading_pressure
+unloading_pressure = _laws.unloading_pressure
+shear_fraction = _laws.shear_fraction
+shear_stress = _laws.shear_stress
+slip_sinkage = _laws.slip_sinkage
+
+__all__ = [
+    "loading_pressure",
+    "shear_fraction",
+    "shear_stress",
+    "size_effect",
+    "slip_sinkage",
+    "unloading_pressure",
+    "velocity_factor",
+]
