@@ -15,6 +15,7 @@ import sys
 import numpy as np
 
 from . import __version__, presets, validation
+from .identify import command as fit_command
 from ._core import NoEquilibriumError, SolverError, Status, result_fields, status_text
 from .params import ParameterFileError, load_terrain, load_wheel
 from .solver import Solver
@@ -83,6 +84,10 @@ def build_parser():
     validation.add_arguments(commands.add_parser(
         "validate", help="compare with the numbers the paper reports; write figures 10-17 and tables",
         description="Solve the paper's case and compare it with every number the paper reports (docs/validation.md)."))
+    fit_command.add_arguments(commands.add_parser(
+        "fit", help="terrain constants from plate-test CSV files, into a terrain file",
+        description="Fit the plate tests (docs/identification.md) and write a terrain file: complete with all four "
+                    "tests, else merged into --base."))
     return parser
 
 
@@ -317,6 +322,8 @@ def main(argv=None):
         return int(exit_.code or 0)
     if args.command == "validate":
         return validation.main(args)
+    if args.command == "fit":
+        return fit_command.main(args)
     try:
         return _run_sweep(args) if args.command == "sweep" else _run_solve(args)
     except (UsageError, ParameterFileError) as error:

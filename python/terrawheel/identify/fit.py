@@ -133,6 +133,7 @@ def solve(residual, parameters: Sequence[Parameter], test, fixed=None, fixed_cov
         sensitivity[free] = -inverse @ (jac_free.T @ jac_fixed)
         covariance = covariance + sensitivity @ fixed_covariance @ sensitivity.T
         cross = sensitivity @ fixed_covariance
+    covariance = 0.5 * (covariance + covariance.T)  # exactly symmetric despite round-off
     return Solution(values, covariance, residuals, dof, tuple(p.name for p in held), cross)
 
 

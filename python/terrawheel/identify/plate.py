@@ -65,7 +65,6 @@ class PlateFit(FitResult):
                 dense = np.linspace(z[rows[rows > top]].min(), zm, 100)
                 data.plot(dense * 100, self.predict(dense, width, (zm, pm)) / 1e3, "--", color=colour, lw=1)
             residuals.plot(z[rows] * 100, self.residuals[rows] / 1e3, "o", ms=3, color=colour)
-        data.set_xlabel("sinkage z [cm]")
         data.set_ylabel("pressure p [kPa]")
         data.set_title("Plate loading (solid) and unloading (dashed)")
         residuals.set_xlabel("sinkage z [cm]")

@@ -203,12 +203,7 @@ def _from_mapping(name, mapping, notes, si):
         if key in out:
             raise IdentificationError(f"{name}: column {key.replace('_', ' ')!r} given twice")
         numbers = _numbers(values, header, name)
-        if si:
-            if unit:
-                raise IdentificationError(f"{name}: keyword arrays are in SI, without units (got {header!r})")
-            out[key] = numbers
-        else:
-            out[key] = _convert(numbers, unit, key, f"{name}: column {header!r}")
+        out[key] = numbers if si else _convert(numbers, unit, key, f"{name}: column {header!r}")
     return out
 
 
@@ -320,7 +315,7 @@ def load(data, required, per_curve=(), optional=(), **values):
         _, unit, lower, closed = COLUMNS[key]
         bad = np.flatnonzero(~np.isfinite(column))
         if bad.size:
-            raise IdentificationError(f"{table.where(bad[0])}: {key.replace('_', ' ')} = {column[bad[0]]!r} "
+            raise IdentificationError(f"{table.where(bad[0])}: {key.replace('_', ' ')} = {float(column[bad[0]])!r} "
                                       f"(values must be finite numbers)")
         bad = np.flatnonzero(column < lower if closed else column <= lower)
         if bad.size:
