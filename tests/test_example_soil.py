@@ -1,0 +1,43 @@
+# SPDX-License-Identifier: MIT
+"""The example examples/python/soil_from_plate_tests.py runs from its shipped synthetic CSV files, and its data
+script makes exactly those files."""
+
+import os
+import subprocess
+import sys
+
+import pytest
+
+import terrawheel as tw
+
+EXAMPLES = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "examples", "python")
+DATA = os.path.join(EXAMPLES, "data")
+FILES = ("plate_loading.csv", "plate_dynamic.csv", "plate_traction.csv", "slip_sinkage.csv")
+
+
+def run(*args, cwd):
+    return subprocess.run([sys.executable, *args], cwd=cwd, capture_output=True, text=True, timeout=300)
+
+
+def test_shipped_data_are_the_synthetic_ones_of_the_script(tmp_path):
+    done = run(os.path.join(DATA, "make_synthetic_plate_tests.py"), "--output", str(tmp_path), cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    for name in FILES:
+        with open(os.path.join(DATA, name), encoding="utf-8") as stream:
+            shipped = stream.read()
+        assert shipped.startswith("# SYNTHETIC DATA, not measurements")
+        assert (tmp_path / name).read_text(encoding="utf-8") == shipped, name
+
+
+def test_example_goes_from_csv_files_to_a_terrain_file_to_a_sweep(tmp_path):
+    done = run(os.path.join(EXAMPLES, "soil_from_plate_tests.py"), "--output", str(tmp_path / "out"), cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert "## plate test" in done.stdout and "optimum slip (max E4)" in done.stdout
+    terrain = tw.load_terrain(tmp_path / "out" / "terrain.toml")
+    made_up = tw.units.terrain_from_paper(tw.Terrain(  # the soil of make_synthetic_plate_tests.py
+        kc1=8.0, kphi1=7.5, n1=0.95, kc2=30.0, kphi2=55.0, n2=0.62, lam=0.35, kappa=0.9, v0=0.05,
+        ca=1.5, tan_phi=0.62, a=1.1, c0=2e-4, c1=1.6, c2=0.9))
+    for name in tw.Terrain.fields:
+        assert getattr(terrain, name) == pytest.approx(getattr(made_up, name), rel=0.15), name
+    report = tmp_path / "out" / "report"
+    assert {p.name for p in report.iterdir()} >= {"report.md", "fit.json", "plate.png", "dynamic.png"}
