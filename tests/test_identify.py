@@ -122,6 +122,13 @@ def test_table1_regenerated_into_plate_tests_is_fitted_back():
     assert fitted.s == pytest.approx(paper.s, rel=1e-7)
 
 
+def test_table1_with_measurement_errors_is_fitted_back_within_the_intervals():
+    for fit in fit_all(tw.presets.muro1993_terrain(), np.random.default_rng(1)):
+        for name, (lo, hi) in fit.intervals(0.99).items():
+            truth = getattr(tw.presets.muro1993_terrain(), name)
+            assert lo <= truth <= hi or (name in fit.at_bound and truth == 0.0), (fit.test, name, truth, lo, hi)
+
+
 def test_quasi_static_covariance_is_propagated_into_lam_and_kappa():
     rng = np.random.default_rng(7)
     plate = fit_plate(synthetic.plate_test(LOAM, rng=rng, noise=0.03))
