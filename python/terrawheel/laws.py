@@ -5,8 +5,8 @@ Every law is the compiled one of the C++ core (``terrawheel/laws.hpp``), the imp
 each accepts floats or numpy arrays (broadcast as in numpy) by keyword:
 
 >>> from terrawheel import laws
->>> k = laws.size_effect(kc=kc, kphi=kphi, b=0.1)      # k = kc/b + kphi (eq. 17)
->>> p = laws.loading_pressure(z=z, k=k, n=n)            # p = k z^n
+>>> k = laws.size_effect(kc=6.0e4, kphi=2.05e6, b=[0.05, 0.1])     # k = kc/b + kphi (eq. 17)
+>>> p = laws.loading_pressure(z=0.02, k=k, n=0.809)                 # p = k z^n [Pa]
 """
 
 from ._core import laws as _laws

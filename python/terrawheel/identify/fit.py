@@ -18,7 +18,8 @@ import numpy as np
 
 from .errors import IdentificationError
 
-#: A constant whose relative standard deviation 1 / singular value exceeds this is not determined by the data.
+#: The data determine no combination of the scaled unknowns whose singular value is below this fraction of the
+#: largest (its variance would be 1e20 times that of the best-determined one).
 _RANK_TOLERANCE = 1e-10
 
 

@@ -75,10 +75,10 @@ def write_report(directory, terrain_fit, level=0.95, dpi=90):
         image = f"{test}.png"
         fit.figure().savefig(os.path.join(directory, image), dpi=dpi)
         lines += ["", f"## {test} test", "", constants_table(fit, level), "", f"![{test} test]({image})"]
-    lines += ["", f"The joint covariance of the terrain's constants (SI, rows in the order of `Terrain.fields`) is "
-                  f"in `fit.json`."]
+    lines += ["", "The joint covariance of the terrain's constants (SI, rows in the order of `Terrain.fields`) is "
+                  "in `fit.json`."]
     with open(os.path.join(directory, "fit.json"), "w", encoding="utf-8") as stream:
-        json.dump(terrain_fit.to_dict(), stream, indent=1)
+        json.dump(terrain_fit.to_dict(), stream, indent=1, allow_nan=False)
         stream.write("\n")
     path = os.path.join(directory, "report.md")
     with open(path, "w", encoding="utf-8") as stream:
