@@ -1,10 +1,9 @@
 # SPDX-License-Identifier: MIT
-"""Validation against the paper (docs/validation.md).
+"""Validation against the paper (docs/validation.md): the default options' numbers, the readings, the files.
 
-Every number the paper reports for its case has a test: the ones the model reproduces within the tolerance the
-document states (`validation.AGREE_RELATIVE`, `validation.AGREE_SLIP`), the others within a band around the
-documented model value, so that a change that silently moves the model is caught. Also: the arithmetic on the
-paper's own numbers, the readings of the ambiguities, the files, the figures and the command.
+Every number the paper reports for its case has a test: the ones the defaults reproduce within the tolerance of
+the score (`validation.score`), the others within a band around the value documented in docs/validation.md, so that
+a change that silently moves the model is caught. The score function itself is tested in test_validation_score.py.
 """
 
 import csv
@@ -17,44 +16,43 @@ import pytest
 
 import terrawheel as tw
 from terrawheel import cli, validation
+from terrawheel.validation import figures
 
-#: Reproduced by the default options: within 5 % of the paper's value (a slip: within 2 percentage points).
-REPRODUCED = ("slip_opt", "ecc_min_slip", "theta_r_0", "sigma_max_10", "ratio_10")
+#: Reproduced by the default options (deviation <= 1: within 5 %, a slip within 2 percentage points).
+REPRODUCED = ("td_max_slip", "td_zero_slip", "eff_zero_slip", "ecc_min_slip", "theta_r_0", "theta_r_max",
+              "sigma_max_10", "ratio_10", "branch_end")
 
 #: Not reproduced: the model's value documented in docs/validation.md (paper units).
 DOCUMENTED = {
-    "td_max": 0.184,
-    "td_max_slip": 11.3,
-    "td_zero_slip": 27.1,
-    "td_opt": 0.182,
-    "s_rapid_slip": 24.6,
-    "ecc_min": 3.47,
-    "theta_f_min": 0.596,  # 5.3 % below the paper's: just outside the tolerance
-    "theta_f_min_slip": 20.4,
-    "theta_r_max": 0.198,
-    "e2_0": 1.809,
-    "e4_max": 1.168,
-    "eff_0": 28.2,
-    "eff_max_slip": 6.0,
-    "eff_zero_slip": 27.1,
-    "theta_n_10": 0.265,
-    "eq5_a": 0.452,
-    "eq5_b": -1.44e-3,
-    "branch_end": 35.2,
+    "td_max": 0.341,
+    "td_opt": 0.327,
+    "slip_opt": 12.8,
+    "s_rapid_slip": 27.7,
+    "ecc_min": 3.53,
+    "theta_f_min": 0.560,
+    "theta_f_min_slip": 33.5,
+    "e2_0": 1.127,
+    "e4_max": 2.017,
+    "eff_0": 54.7,
+    "eff_max_slip": 5.0,
+    "theta_n_10": 0.267,
+    "theta_f_10": 0.603,
+    "eq5_a": 0.433,
+    "eq5_b": -6.69e-4,
 }
 #: Reported by the paper, absent from the model (documented why).
-ABSENT = {"qd_rapid_slip": "no rapid rise before the branch ends"}
+ABSENT = {"qd_rapid_slip": "no rapid rise before the branch ends", "e1_rapid_slip": "no rapid rise",
+          "e3_rapid_slip": "no rapid rise"}
 
-#: Band of a documented value: 2 % (a slip: 0.5 percentage point). Every reading that moves a number noticeably
-#: moves it by more than 5 % (1 percentage point), and the documented values are rounded to 3 digits.
+#: Band of a documented value: 2 % (a slip: 0.5 percentage point). The documented values are rounded to 3 digits.
 BAND_RELATIVE = 0.02
 BAND_SLIP = 0.5
 
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
-    """The paper's case with every reading, solved once (no figures: see test_figures)."""
-    return validation.run(tmp_path_factory.mktemp("validation"), figures=False)
+    """The paper's case with every one-at-a-time reading, solved once (no grid, no figures)."""
+    return validation.run(tmp_path_factory.mktemp("validation"), grid=False, figures=False)
 
 
 def within_band(key, model, documented, a=None):
@@ -81,11 +79,10 @@ def test_reproduced_number(report, key):
     row = report.baseline.row(key)
     paper = row.quantity.paper
     if row.quantity.slip:
-        assert abs(row.model - paper) <= validation.AGREE_SLIP == 2.0
+        assert abs(row.model - paper) <= 2.0
     else:
-        assert abs(row.model - paper) <= validation.AGREE_RELATIVE * abs(paper)
-        assert validation.AGREE_RELATIVE == 0.05
-    assert row.agrees
+        assert abs(row.model / paper - 1.0) <= 0.05
+    assert row.agrees and row.deviation <= 1.0
 
 
 @pytest.mark.parametrize("key", sorted(DOCUMENTED))
@@ -102,6 +99,21 @@ def test_documented_absence_holds(report, key):
     assert row.model is None and ABSENT[key] in row.note
 
 
+def test_the_default_score(report):
+    s = report.baseline.score()
+    assert s.reproduced == 8 and s.count == 23
+    assert s.total == pytest.approx(6.26, abs=0.02)
+    medians = {g: s.groups[g].median for g in validation.GROUPS}
+    assert medians == pytest.approx({"stress": 2.11, "slips": 1.42, "forces": 22.58, "energies": 3.86,
+                                     "geometry": 1.34}, abs=0.01)
+
+
+def test_the_defaults_score_better_than_every_one_at_a_time_alternative(report):
+    best = report.baseline.score().total
+    for case in report.readings:
+        assert case.score().total > best, case.name
+
+
 def test_branch_end_is_where_td_reaches_minus_w(report):
     case = report.baseline
     assert case.branch_end_reason.startswith("no equilibrium beyond; Td = -1.5")
@@ -110,16 +122,28 @@ def test_branch_end_is_where_td_reaches_minus_w(report):
     solver.solve(case.branch_end - 0.01)
     r = solver.solve(case.branch_end)
     assert r.td < -0.95 * wheel.load  # the resultant tilts back 45 degrees: the wheel must be pushed
+    with pytest.raises(tw.NoEquilibriumError):
+        solver.solve(case.branch_end + 2 * validation.cases.BRANCH_END_RESOLUTION)
 
 
 def test_td_and_ed_roots_agree(report):
     # Ed = Td R (1 - i_d)/Qd with Qd > 0: the same root
-    assert report.baseline.value("td_zero_slip") == pytest.approx(report.baseline.value("eff_zero_slip"), abs=1e-6)
+    # (refined separately, each by inverse quadratic interpolation on a 0.1 % grid: to about 1e-5 pp)
+    assert report.baseline.value("td_zero_slip") == pytest.approx(report.baseline.value("eff_zero_slip"), abs=1e-5)
 
 
-def test_eq5_fit_range_is_the_converged_part_of_0_to_50_percent(report):
-    first, last = report.baseline.fit_range
-    assert first == 0.0 and last == pytest.approx(0.35)
+def test_e1_rises_like_qd_r():
+    # E1 = (Qd/R) R omega: the rapid-rise criterion is scale-free, so the onsets agree wherever they exist
+    case = validation.solve_case("A1 max q", tw.ModelOptions(switch_point=tw.SwitchPoint.MAX_STRESS))
+    assert case.value("qd_rapid_slip") == pytest.approx(case.value("e1_rapid_slip"), abs=1e-9)
+
+
+def test_eq5_fits(report):
+    fits = report.baseline.fits
+    assert fits["all"][2:] == (0.0, pytest.approx(0.50))
+    # without the slips within 5 pp of the end of the branch (53.6 %): 0-48 %
+    assert fits["trimmed"][2:] == (0.0, pytest.approx(0.48))
+    assert fits["trimmed"][1] < 0.0  # the slope stays negative: the sign of b is not an end-of-branch effect
 
 
 # --- the paper's own numbers
@@ -129,106 +153,87 @@ def test_paper_arithmetic():
     a = validation.paper_arithmetic()
     assert a["speed_from_e4"] == pytest.approx(tw.presets.energy_consistent_speed_cm_s, rel=1e-12)
     assert a["v_at_optimum"] == pytest.approx(24.32, abs=0.01)
+    assert a["td_opt_from_e4_printed"] == pytest.approx(0.371, abs=5e-4)  # resolution (b)
+    assert a["td_max_factor_printed"] == pytest.approx(2.92, abs=0.01)
     assert a["qd_r0_bound"] == pytest.approx(0.1865, abs=1e-4)
     assert a["lcd0_printed"] == pytest.approx(0.132, abs=5e-4)
     assert a["lcd0_consistent"] == pytest.approx(0.0346, abs=1e-4)
-    assert a["td0_printed"] > 0.127 and a["td0_printed_zero_angle"] > 0.127  # incompatible with Td_max
-    assert a["td0_consistent"] < 0.127 and a["td0_consistent_zero_angle"] < 0.127  # compatible
+    assert 0.127 < a["td0_printed"] < a["td_opt_from_e4_printed"]  # agrees with (b), not with the printed Td_max
+    assert a["td0_consistent"] < 0.127 and a["td0_consistent_zero_angle"] < 0.127  # agrees with (a)
     assert 7.07 < a["speed_min_for_e2_zero_angle"] < a["speed_min_for_e2"] < a["speed_from_e4"]
     assert a["e4_ratio_21_10"] == pytest.approx(1.149, abs=1e-3)  # > 1 at any speed
-    assert a["td_21_max_for_opt_10"] < 0.127
-    assert a["td_mean_slope_10_21"] > 2.5 * a["td_slope_at_opt"]
     assert a["parabola_slip_opt"] == pytest.approx(0.179, abs=1e-3)
-    assert a["e2_0_floor_advance_printed"] > 0.934 and a["e2_0_floor_advance_consistent"] > 0.934
-    assert a["td0_floor_advance_zero_angle"] > 0.127
+    # eq. 31 at the paper's angles at rest, from the engine: no factor is the closed form B k1 s^(n1+1)/(n1+1)
+    assert a["s_at_rest"] == pytest.approx(2.818, abs=1e-3)
+    assert a["lcd0_none_advance_printed"] == pytest.approx(0.1743, abs=1e-4)
+    assert a["lcd0_none_advance_consistent"] == a["lcd0_none_advance_printed"]
+    assert a["e2_0_none_advance_printed"] == pytest.approx(1.232, abs=1e-3)
+    assert a["e2_0_direct_advance_printed"] == pytest.approx(2.056, abs=1e-3)  # 2.2 x the printed E2(0)
+    assert a["e2_0_inverted_advance_printed"] == pytest.approx(0.755, abs=1e-3)
+    assert a["e2_0_inverted_advance_consistent"] == pytest.approx(1.021, abs=1e-3)
+    assert a["lcd0_none_contact_printed"] > a["lcd0_none_advance_printed"]  # the shorter plate is stiffer
     assert a["theta_f_10"] == pytest.approx(2.0 / 3.0)
     assert a["eq5_at_10"] == pytest.approx(0.4092)
     text = validation.arithmetic_markdown(a)
-    assert "27.02 cm/s" in text and "1.149" in text
+    assert "27.02 cm/s" in text and "1.149" in text and "Resolution (b)" in text
 
 
 # --- the readings
 
 
-def test_every_alternative_value_is_a_reading(report):
-    names = [case.name for case in report.readings]
-    expected = sum(len(list(type(getattr(tw.ModelOptions(), f)))) - 1
-                   for f in tw.ModelOptions.fields if f != "slip_sinkage_steps")
-    assert len(names) == expected + 2  # LITERAL_SUM with N = 10 too, and the energy-consistent speed
-    assert len(set(names)) == len(names)
-    assert "speed=energy-consistent" in names and "compaction_speed=NONE" in names
-    assert report.reading("speed=energy-consistent").peripheral_speed == pytest.approx(0.2702176403)
-
-
-def test_energy_consistent_speed_pulls_at_no_slip(report):
+def test_energy_consistent_speed(report):
     case = report.reading("speed=energy-consistent")
-    assert case.value("td_max") < 0.0 and case.value("e4_max") < 0.0
-    assert case.value("td_zero_slip") is None and "< 0 at every slip" in case.row("td_zero_slip").note
-    assert within_band("sigma_max_10", case.value("sigma_max_10"), 258.5)  # the loading velocity factor: +66 %
-    assert within_band("branch_end", case.value("branch_end"), 20.6)
-    assert within_band("td_max_slip", case.value("td_max_slip"), 4.3)
+    assert case.peripheral_speed == pytest.approx(0.2702176403)
+    assert within_band("td_max", case.value("td_max"), 0.322)
+    assert within_band("e4_max", case.value("e4_max"), 7.19)
+    assert within_band("eff_0", case.value("eff_0"), 66.6)
+    assert within_band("sigma_max_10", case.value("sigma_max_10"), 256.5)  # the loading velocity factor: +64 %
+    assert within_band("theta_f_min", case.value("theta_f_min"), 0.428)
 
 
 @pytest.mark.parametrize("name, key, documented", [
-    ("compaction_speed=NONE", "td_max", 0.341),
-    ("compaction_speed=NONE", "td_max_slip", 20.1),
-    ("compaction_speed=NONE", "td_zero_slip", 43.5),
-    ("compaction_speed=NONE", "theta_r_max", 0.241),
-    ("compaction_speed=NONE", "eff_0", 54.7),
-    ("compaction_speed=NONE", "branch_end", 53.6),
-    ("rut_plate=CONTACT_LENGTH", "td_max", 0.117),
-    ("rut_plate=CONTACT_LENGTH", "td_zero_slip", 21.3),
-    ("rut_plate=CONTACT_LENGTH", "theta_f_min", 0.602),
-    ("rut_plate=CONTACT_LENGTH", "e2_0", 2.152),
-    ("rut_plate=CONTACT_LENGTH", "branch_end", 31.2),
-    ("switch_point=MAX_STRESS", "theta_r_0", 0.283),
-    ("switch_point=MAX_STRESS", "theta_n_10", -0.246),
-    ("switch_point=MAX_STRESS", "e2_0", 0.950),
-    ("switch_point=MAX_STRESS", "e4_max", 2.367),
-    ("compaction_speed=NONE, rut_plate=CONTACT_LENGTH", "td_max", 0.295),
-    ("compaction_speed=NONE, rut_plate=CONTACT_LENGTH", "td_zero_slip", 39.1),
-    ("compaction_speed=NONE, rut_plate=CONTACT_LENGTH", "branch_end", 48.0),
-    ("compaction_speed=NONE, speed=energy-consistent", "td_max", 0.322),
-    ("compaction_speed=NONE, speed=energy-consistent", "e4_max", 7.19),
-    ("compaction_speed=NONE, speed=energy-consistent", "eff_0", 66.6),
-    ("compaction_speed=NONE, speed=energy-consistent", "sigma_max_10", 256.5),
+    ("compaction_speed=DEPTH_FROM_SURFACE", "td_max", 0.184),
+    ("compaction_speed=DEPTH_FROM_SURFACE", "td_max_slip", 11.3),
+    ("compaction_speed=DEPTH_FROM_SURFACE", "td_zero_slip", 27.1),
+    ("compaction_speed=DEPTH_FROM_SURFACE", "e2_0", 1.809),
+    ("compaction_speed=DEPTH_FROM_SURFACE", "branch_end", 35.2),
+    ("compaction_speed=DEPTH_FROM_SURFACE, compaction_factor=INVERTED", "td_max", 0.445),
+    ("compaction_speed=DEPTH_FROM_SURFACE, compaction_factor=INVERTED", "e2_0", 0.708),
+    ("compaction_speed=DEPTH_FROM_SURFACE, compaction_factor=INVERTED", "eff_0", 70.8),
+    ("compaction_speed=DEPTH_FROM_SURFACE, compaction_factor=INVERTED", "td_zero_slip", 58.2),
+    ("compaction_speed=LITERAL", "td_max", 0.147),
+    ("rut_plate=CONTACT_LENGTH", "td_max", 0.295),
+    ("rut_plate=CONTACT_LENGTH", "td_zero_slip", 39.1),
+    ("rut_plate=CONTACT_LENGTH", "branch_end", 48.0),
+    ("switch_point=MAX_STRESS", "theta_r_0", 0.282),
+    ("switch_point=MAX_STRESS", "theta_n_10", -0.250),
+    ("resultant_angle=ZERO", "eff_0", 57.1),
 ])
 def test_documented_reading(report, name, key, documented):
     case = report.reading(name)
     assert within_band(key, case.value(key), documented, case.value("eq5_a")), (name, key, case.value(key))
 
 
-def test_reproduced_by_the_documented_readings(report):
-    assert len(report.baseline.agreeing) == 5
-    assert set(report.reading("compaction_speed=NONE").agreeing) == {
-        "td_max_slip", "td_zero_slip", "eff_zero_slip", "branch_end", "theta_r_max", "ecc_min_slip", "theta_r_0",
-        "sigma_max_10", "ratio_10"}
-    contact = report.reading("rut_plate=CONTACT_LENGTH")
-    assert set(contact.agreeing) == set(report.baseline.agreeing) | {"theta_f_min"}
-    assert max(len(c.agreeing) for c in report.readings + report.combinations
-               if c.peripheral_speed > 0.2) == 5  # none at 27.02 cm/s reproduces more
-
-
-def test_combinations(report):
-    assert [c.name for c in report.combinations] == [name for name, _, _ in validation.COMBINATIONS]
-    assert all(c.options.rut_plate == tw.RutPlate.CONTACT_LENGTH for c in report.combinations[1:])
-    # an override that is already the baseline's leaves its combination out (it would repeat a single reading)
-    contact = tw.ModelOptions(rut_plate=tw.RutPlate.CONTACT_LENGTH)
-    assert [n for n, _, _ in validation.combined_readings(contact)] == [validation.COMBINATIONS[0][0]]
-    assert validation.combined_readings(peripheral_speed="energy-consistent")[0][0] == validation.COMBINATIONS[1][0]
+def test_inverted_factor_has_no_end_of_the_branch_before_60_percent(report):
+    case = report.reading("compaction_speed=DEPTH_FROM_SURFACE, compaction_factor=INVERTED")
+    row = case.row("branch_end")
+    assert row.model is None and row.bound == 60.0 and row.deviation == pytest.approx(2.5)
 
 
 def test_noticeable_changes(report):
     assert report.noticeable["eccentricity_moment=LITERAL"] == ["ecc_min"]
-    assert report.noticeable["corrected_entry=LITERAL"] == ["ecc_min"]
-    assert report.noticeable["rut_plate=CONTACT_LENGTH"] == [
-        "td_max", "td_max_slip", "td_zero_slip", "td_opt", "slip_opt", "s_rapid_slip", "theta_f_min_slip", "e2_0",
-        "e4_max", "eff_0", "eff_zero_slip", "branch_end"]
+    assert report.noticeable["resultant_angle=MOMENT_BALANCE"] == ["branch_end"]
     for name, moved in report.noticeable.items():
         for key in moved:
             change = report.changes[name][key]
-            limit = validation.NOTICEABLE_SLIP if validation.QUANTITY[key].slip else validation.NOTICEABLE_RELATIVE
+            limit = (validation.report.NOTICEABLE_SLIP if validation.QUANTITY[key].slip
+                     else validation.report.NOTICEABLE_RELATIVE)
             assert abs(change) > limit
+
+
+def test_the_alternative_is_the_best_scoring_reading(report):
+    assert report.alternative.name == "eccentricity_moment=LITERAL"
+    assert report.alternative.score().total == min(c.score().total for c in report.readings)
 
 
 # --- files and the command
@@ -237,21 +242,20 @@ def test_noticeable_changes(report):
 def test_tables_are_written(report):
     path = {os.path.basename(p): p for p in report.files}
     assert sorted(path) == ["readings.csv", "readings.md", "readings_long.csv", "table.csv", "table.md"]
-    assert all(os.path.getsize(p) > 0 for p in report.files)
     with open(path["table.csv"], encoding="utf-8", newline="") as stream:
         rows = list(csv.DictReader(stream))
     assert len(rows) == len(validation.QUANTITIES)
     td_max = next(r for r in rows if r["quantity"] == "td_max")
     assert float(td_max["paper"]) == 0.127 and float(td_max["model"]) == pytest.approx(report.baseline.value("td_max"))
+    assert float(td_max["deviation"]) == pytest.approx(report.baseline.row("td_max").deviation)
     with open(path["table.md"], encoding="utf-8") as stream:
         text = stream.read()
-    assert "| Td_max | kN | 0.127 |" in text and "27.02 cm/s" in text
+    assert "| Td_max | kN | forces | 0.127 |" in text and "Resolution (b)" in text and "## Score" in text
     with open(path["readings.md"], encoding="utf-8") as stream:
-        matrix = stream.read()
-    assert "`compaction_speed=NONE`" in matrix and "## Combined readings" in matrix
+        assert "`compaction_speed=DEPTH_FROM_SURFACE`" in stream.read()
     with open(path["readings.csv"], encoding="utf-8", newline="") as stream:
         wide = list(csv.reader(stream))
-    assert len(wide) == 2 + 1 + len(report.readings) + len(report.combinations)  # header, paper, baseline, ...
+    assert len(wide) == 2 + 1 + len(report.readings)  # header, paper, baseline, readings
 
 
 def test_figures(tmp_path, monkeypatch, report):
@@ -259,7 +263,7 @@ def test_figures(tmp_path, monkeypatch, report):
     monkeypatch.delenv("DISPLAY", raising=False)
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
     had_pyplot = "matplotlib.pyplot" in sys.modules
-    files = validation.write_figures(report.baseline, tmp_path)
+    files = figures.write_figures(report.baseline, tmp_path, report.alternative)
     assert [os.path.basename(p) for p in files] == [f"fig{k}.png" for k in range(10, 18)]
     for path in files:
         with open(path, "rb") as stream:
@@ -268,28 +272,46 @@ def test_figures(tmp_path, monkeypatch, report):
         width, height = struct.unpack(">II", data[16:24])
         assert width > 300 and height > 200
         assert b"Matplotlib" in data[:4096]  # the Agg writer's Software tag
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-    assert isinstance(validation._figure().canvas, FigureCanvasAgg)
     assert had_pyplot or "matplotlib.pyplot" not in sys.modules  # no pyplot, no GUI backend
+
+
+def test_figures_use_the_papers_axes_and_one_paper_colour(tmp_path):
+    pytest.importorskip("matplotlib")
+    for key, axes in validation.paper.AXES.items():
+        fig = figures._figure()
+        ax = fig.add_subplot()
+        ax.plot([0.0, 100.0], [-1e3, 1e3], "-", color="C0", label="a curve beyond the paper's axes")
+        figures._finish(fig, ax, key, str(tmp_path / f"{key}.png"), key)
+        assert ax.get_xlim() == axes["x"] and ax.get_ylim() == axes["y"]
+    # the paper's values are drawn in a colour that no model curve uses
+    assert figures.PAPER_MARKER["markeredgecolor"] == figures.PAPER_LINE["color"] == figures.PAPER_COLOR
+    from matplotlib.colors import to_hex
+
+    assert figures.PAPER_COLOR not in {to_hex(f"C{k}") for k in range(4)}
+
+
+def test_curves_stop_at_the_end_of_the_branch(report):
+    slip, field = figures._branch(report.baseline)
+    assert slip.max() <= 100 * report.baseline.branch_end and len(field("td")) == len(slip)
 
 
 def test_cli_validate(tmp_path):
     out = tmp_path / "v"
-    assert cli.main(["validate", "--output", str(out), "--no-readings", "--no-figures",
+    assert cli.main(["validate", "--output", str(out), "--no-readings", "--no-grid", "--no-figures",
                      "--speed", "energy-consistent"]) == 0
     text = (out / "table.md").read_text(encoding="utf-8")
     assert "speed=energy-consistent, Rω = 27.02 cm/s" in text
     assert not (out / "readings.md").exists() and not (out / "fig10.png").exists()
+    assert not (out / "ranking.md").exists()
 
 
 def test_validate_bad_arguments(capsys):
-    assert validation.main(["--speed", "fast"]) == 2
+    assert cli.main(["validate", "--speed", "fast"]) == 2
     assert "invalid choice" in capsys.readouterr().err
 
 
 def test_run_accepts_a_speed_in_m_per_s(tmp_path):
-    r = validation.run(tmp_path, peripheral_speed=0.0707, readings=False, figures=False)
+    r = validation.run(tmp_path, peripheral_speed=0.0707, readings=False, grid=False, figures=False)
     assert r.baseline.name == "default" and math.isclose(r.baseline.peripheral_speed, 0.0707)
     with pytest.raises(ValueError):
         validation.run(tmp_path, peripheral_speed="fast")

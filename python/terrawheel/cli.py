@@ -81,9 +81,19 @@ def build_parser():
                                 description="Solve the wheel at one slip and print its state.")
     solve.add_argument("--slip", type=float, required=True, metavar="I", help="slip ratio i_d in [0, 1)")
 
-    validation.add_arguments(commands.add_parser(
-        "validate", help="compare with the numbers the paper reports; write figures 10-17 and tables",
-        description="Solve the paper's case and compare it with every number the paper reports (docs/validation.md)."))
+    validate = commands.add_parser(
+        "validate", help="compare with the numbers the paper reports; write figures 10-17, tables and the ranking",
+        description="Solve the paper's case, compare it with every number the paper reports, score and rank the "
+                    "readings of its ambiguities, and write figures 10-17 and the tables (docs/validation.md).")
+    validate.add_argument("--output", "-o", metavar="DIR", default="validation",
+                          help="output directory (default: ./validation)")
+    validate.add_argument("--speed", choices=("printed", "energy-consistent"), default="printed",
+                          help="peripheral speed of the baseline: the printed 7.07 cm/s or the energy-consistent "
+                               "27.02 cm/s (default: printed)")
+    validate.add_argument("--no-readings", action="store_true", help="skip the one-at-a-time readings")
+    validate.add_argument("--no-grid", action="store_true", help="skip the ranked grid of readings (minutes)")
+    validate.add_argument("--no-figures", action="store_true", help="only the tables, not the figures")
+    validate.add_argument("--threads", type=_positive_int, metavar="N", help="worker threads (default: all cores)")
     fit_command.add_arguments(commands.add_parser(
         "fit", help="terrain constants from plate-test CSV files, into a terrain file",
         description="Fit the plate tests (docs/identification.md) and write a terrain file: complete with all four "
@@ -301,6 +311,25 @@ def _run_solve(args):
     return 0
 
 
+def _run_validate(args):
+    progress = _ProgressBar(sys.stderr) if sys.stderr.isatty() else None
+    try:
+        report = validation.run(args.output, peripheral_speed=args.speed, readings=not args.no_readings,
+                                grid=not args.no_grid, figures=False if args.no_figures else None,
+                                threads=args.threads, progress=progress)
+    except OSError as error:
+        print(f"terrawheel validate: error: cannot write {args.output}: {error.strerror}", file=sys.stderr)
+        return 2
+    print(report.table_markdown())
+    if report.ranking is not None:
+        print(f"ranked {len(report.ranking.entries)} readings in {report.ranking.seconds:.0f} s; best: "
+              f"{report.ranking.entries[0].name}")
+    if not report.figures and not args.no_figures:
+        print("figures skipped: matplotlib is not installed (pip install terrawheel[plot])", file=sys.stderr)
+    print(f"wrote {len(report.files)} files to {args.output}")
+    return 0
+
+
 def main(argv=None):
     """Run the ``terrawheel`` command.
 
@@ -321,7 +350,7 @@ def main(argv=None):
     except SystemExit as exit_:  # argparse has printed its message (or --help / --version)
         return int(exit_.code or 0)
     if args.command == "validate":
-        return validation.main(args)
+        return _run_validate(args)
     if args.command == "fit":
         return fit_command.main(args)
     try:

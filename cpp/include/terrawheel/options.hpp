@@ -28,9 +28,9 @@ enum class SlipSinkage {
 
 /// A5: vertical speed in the velocity factor of eq. 31.
 enum class CompactionSpeed {
-  DepthFromSurface,  ///< rim speed where the rim reaches depth z below the surface; default
+  DepthFromSurface,  ///< rim speed where the rim reaches depth z below the surface
   Literal,           ///< R omega sin(acos(1 - z/R)) as printed
-  None,              ///< no velocity factor
+  None,              ///< no velocity factor; default
 };
 
 /// A5: how the velocity factor enters eq. 31.
@@ -70,7 +70,7 @@ struct ModelOptions {
   VelocityEffect velocity_effect = VelocityEffect::LoadingOnly;
   SlipSinkage slip_sinkage = SlipSinkage::Integral;
   int slip_sinkage_steps = 100;  ///< N of eq. 29 for SlipSinkage::LiteralSum
-  CompactionSpeed compaction_speed = CompactionSpeed::DepthFromSurface;
+  CompactionSpeed compaction_speed = CompactionSpeed::None;
   CompactionFactor compaction_factor = CompactionFactor::Direct;
   RutPlate rut_plate = RutPlate::WheelAdvance;
   EccentricityMoment eccentricity_moment = EccentricityMoment::VerticalTraction;
