@@ -19,7 +19,7 @@ from terrawheel.sweep import FIELDS
 #: The paper's case with the default options: the branch ends where Td reaches -W (docs/model.md, "Existence of an
 #: equilibrium"). The continuation that finds the end steps down to 1e-4 in slip, so the end it remembers is up to
 #: that much below the true one: slips in that window may be reported as past the end after a solve beyond it.
-BRANCH_END = 0.35242
+BRANCH_END = 0.53572
 END_WINDOW = 2e-4
 TOLERANCE = tw.NumericalOptions().tolerance
 
@@ -456,7 +456,7 @@ def test_extreme_slip(solver, slip):
 )
 def test_extreme_numerics(paper, numerics):
     solver = tw.Solver(*paper, numerics=tw.NumericalOptions(**numerics))
-    for slip in (0.0, 0.1, 0.3, 0.36):
+    for slip in (0.0, 0.1, 0.3, 0.55):
         assert_clean(solver.try_solve(slip), solver)
 
 
@@ -510,7 +510,7 @@ def test_batch_marks_invalid_loads_and_slips(solver):
 
 
 def test_points_past_the_end_between_valid_ones(solver):
-    slips = np.array([0.1, 0.5, 0.1, 0.9, 0.2, 0.36, 0.3])
+    slips = np.array([0.1, 0.7, 0.1, 0.9, 0.2, 0.55, 0.3])
     sweep = solver.sweep(slips, threads=1)
     past = slips > BRANCH_END
     assert (sweep.status[past] == tw.Status.NO_EQUILIBRIUM).all()
@@ -522,7 +522,7 @@ def test_points_past_the_end_between_valid_ones(solver):
 # --- across the end of the equilibrium branch
 
 
-END_SLIPS = np.unique(np.round(np.concatenate([np.arange(0.30, 0.4001, 0.002), np.arange(0.3518, 0.3532, 0.00002)]), 8))
+END_SLIPS = np.unique(np.round(np.concatenate([np.arange(0.48, 0.5801, 0.002), np.arange(0.5350, 0.5364, 0.00002)]), 8))
 
 
 @pytest.fixture(scope="module")
@@ -574,21 +574,21 @@ def test_no_jump_to_another_root_across_the_branch_end(cold_end, direction, how)
         assert cold_end[k].converged, END_SLIPS[k]
         assert td[k] == pytest.approx(cold_end[k].td, abs=1e-7 * W), END_SLIPS[k]
         assert theta_f[k] == pytest.approx(cold_end[k].theta_f, abs=1e-9), END_SLIPS[k]
-    # and the branch is smooth: Td falls monotonically, with steps bounded by its slope (-74 kN at the end)
+    # and the branch is smooth: Td falls monotonically, with steps bounded by its slope (-15 kN at the end)
     slips, values = END_SLIPS[converged], td[converged]
     assert np.all(np.diff(values) < 0)
     assert np.all(-np.diff(values) <= 80e3 * np.diff(slips))
 
 
 def test_cold_solves_past_the_end_find_no_root(paper):
-    for slip in np.arange(0.36, 0.96, 0.05):
+    for slip in np.arange(0.55, 0.96, 0.05):
         assert tw.Solver(*paper).try_solve(slip).status == tw.Status.NO_EQUILIBRIUM
 
 
 def test_warm_start_far_past_the_end(solver):
-    solver.solve(0.34)
+    solver.solve(0.52)
     assert solver.try_solve(0.9).status == tw.Status.NO_EQUILIBRIUM
-    assert solver.solve(0.34).converged  # back on the branch
+    assert solver.solve(0.52).converged  # back on the branch
 
 
 # --- bugs found (each test fails until the fix in docs/robustness.md is applied)

@@ -20,9 +20,9 @@ trapezoid = getattr(np, "trapezoid", None) or np.trapz  # numpy < 2 has only tra
 ZERO_ALLOWED = {"kc1", "kphi1", "kc2", "kphi2", "lam", "ca", "c0"}
 #: The end of the equilibrium branch of the paper's case with the default options, where Td reaches -W
 #: (docs/model.md, "Existence of an equilibrium"), a slip before it and one past it.
-BRANCH_END = 0.3524
-BEFORE_BRANCH_END = 0.34
-PAST_BRANCH_END = 0.37
+BRANCH_END = 0.5357
+BEFORE_BRANCH_END = 0.52
+PAST_BRANCH_END = 0.56
 
 
 def nan_equal(a, b):
@@ -354,7 +354,7 @@ def test_sweep_matches_single_solves(paper_sweep, solver):
 
 
 def test_sweep_marks_invalid_slips_without_raising(solver):
-    slips = [-0.1, 0.05, 1.0, 0.1, 1.5, 0.5]
+    slips = [-0.1, 0.05, 1.0, 0.1, 1.5, 0.6]
     sweep = solver.sweep(slips)
     S = tw.Status
     expected = [S.INVALID_INPUT, S.CONVERGED, S.INVALID_INPUT, S.CONVERGED, S.INVALID_INPUT, S.NO_EQUILIBRIUM]

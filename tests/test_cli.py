@@ -48,7 +48,7 @@ def test_default_sweep_prints_61_rows(capsys):
     assert re.search(r"^Td_max = [\d.]+ N at slip 0\.\d+$", out, re.M)
     converged = sum(len(row.split()) > 3 for row in rows)
     assert f"{converged} of 61 points converged; {61 - converged} no equilibrium" in out
-    assert re.search(r"^the equilibrium branch ends at slip 0\.3\d+$", out, re.M)
+    assert re.search(r"^the equilibrium branch ends at slip 0\.53\d+$", out, re.M)
 
 
 def test_paper_units(capsys):
@@ -126,9 +126,9 @@ def test_solve_json(capsys):
 
 
 def test_solve_without_equilibrium_exits_1(capsys):
-    status, out, err = run(capsys, "solve", "--slip", "0.5")
+    status, out, err = run(capsys, "solve", "--slip", "0.6")
     assert status == 1 and out == ""
-    assert "no equilibrium at slip 0.5" in err and "Traceback" not in err
+    assert "no equilibrium at slip 0.6" in err and "Traceback" not in err
 
 
 def test_wheel_options_and_files(capsys, tmp_path):

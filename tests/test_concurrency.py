@@ -17,8 +17,8 @@ import pytest
 import terrawheel as tw
 from terrawheel.sweep import DIAGNOSTICS, FIELDS
 
-#: Slips of the paper's case: the branch and, from 0.36, past its end (0.3524).
-SLIPS = np.round(np.concatenate([np.arange(0.0, 0.345, 0.01), [0.36, 0.4]]), 12)
+#: Slips of the paper's case: the branch and, from 0.55, past its end (0.5357).
+SLIPS = np.round(np.concatenate([np.arange(0.0, 0.525, 0.01), [0.55, 0.6]]), 12)
 W = 1520.0
 
 
@@ -70,10 +70,10 @@ def own_solver_work(k):
     def progress(done, total):
         calls.append((done, total, threading.get_ident() == ident))
 
-    out.append(sweep_snapshot(solver.sweep(np.linspace(0.0, 0.4, 81), threads=1 + k % 2, progress=progress)))
+    out.append(sweep_snapshot(solver.sweep(np.linspace(0.0, 0.6, 81), threads=1 + k % 2, progress=progress)))
     assert calls and all(same for _, _, same in calls) and calls[-1][:2] == (81, 81)
     out.append(sweep_snapshot(solver.solve_batch(SLIPS, np.linspace(500.0, 3000.0, len(SLIPS)), threads=2)))
-    slip = 0.37 + 0.01 * k
+    slip = 0.6 + 0.01 * k
     with pytest.raises(tw.NoEquilibriumError) as info:
         solver.solve(slip)
     assert info.value.slip == slip and info.value.reason == "fold"  # this thread's error, not another's
@@ -89,7 +89,7 @@ def test_threads_with_their_own_solvers_give_the_serial_results():
 
 
 def test_sweep_on_two_threads_while_other_threads_solve(paper):
-    slips = np.linspace(0.0, 0.4, 1201)
+    slips = np.linspace(0.0, 0.6, 1201)
     reference = sweep_snapshot(tw.Solver(*paper).sweep(slips, threads=1))
     solving = threading.Event()
 
@@ -198,8 +198,8 @@ def longest_pause(call):
 def test_solve_keeps_the_gil(paper):
     slow = tw.NumericalOptions(quadrature_nodes=256)
     for call in (
-        lambda: tw.Solver(*paper, numerics=slow).try_solve(0.37),  # a cold solve past the end: ~0.06 s
-        lambda: tw.Solver(*paper, numerics=slow).solve(0.34),
+        lambda: tw.Solver(*paper, numerics=slow).try_solve(0.56),  # a cold solve past the end: ~0.15 s
+        lambda: tw.Solver(*paper, numerics=slow).solve(0.52),
     ):
         pause, duration = longest_pause(call)
         assert pause >= 0.5 * duration, f"the GIL was released: longest pause {pause:.3f} s of {duration:.3f} s"
