@@ -52,6 +52,28 @@ double contact_integral(const ContactStress& c, F&& f) {
   std::vector<double> pts{-c.theta_r(), c.theta_f()};
   for (double x : {c.theta_switch(), c.theta_dmax(), c.theta_back()})
     if (x > -c.theta_r() && x < c.theta_f()) pts.push_back(x);
+  if (c.adhesion() > 0.0) {
+    // with adhesion sigma is clamped at 0 and the vertical traction p_v can turn negative (eq. 29 clamps p_v^c1):
+    // kinks of the integrands, found here by a scan and bisection, independently of the engine
+    const auto sign_changes = [&](auto&& g) {
+      const int n = 2000;
+      const double a = -c.theta_r(), h = (c.theta_f() + c.theta_r()) / n;
+      for (int k = 0; k < n; ++k) {
+        double lo = a + k * h, hi = lo + h;
+        if ((g(lo) > 0.0) == (g(hi) > 0.0)) continue;
+        for (int it = 0; it < 200 && hi - lo > 1e-15; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          ((g(mid) > 0.0) == (g(lo) > 0.0) ? lo : hi) = mid;
+        }
+        pts.push_back(0.5 * (lo + hi));
+      }
+    };
+    sign_changes([&](double th) { return c.sigma_numerator(th); });
+    sign_changes([&](double th) {
+      const StressPoint s = c.at(th);
+      return s.p * std::cos(s.theta - s.delta);
+    });
+  }
   std::sort(pts.begin(), pts.end());
   double sum = 0.0;
   for (std::size_t k = 0; k + 1 < pts.size(); ++k)

@@ -69,7 +69,7 @@ Cycle cycle(bool deep) {
   c.results.push_back(solver.try_solve(0.15, 1200.0));  // another load
   if (deep) {
     solver.reset();
-    c.results.push_back(solver.try_solve(0.5, 1520.0));  // past the fold
+    c.results.push_back(solver.try_solve(0.7, 1520.0));  // past the fold
     try {
       solver.solve(0.6);
     } catch (const NoEquilibriumError&) {
@@ -178,7 +178,7 @@ TEST_CASE("many Solvers alive at once are independent of each other and of their
 TEST_CASE("repeated sweeps on worker threads give identical results") {
   Problem pb{presets::muro1993_wheel(), presets::muro1993_terrain()};
   std::vector<double> slips;
-  for (int k = 0; k < 40; ++k) slips.push_back(0.01 * k);  // up to 0.39: past the fold, so some points fail
+  for (int k = 0; k < 40; ++k) slips.push_back(0.015 * k);  // up to 0.585: past the fold, so some points fail
   const SweepResult ref = sweep(pb, slips, 1);
   std::size_t failed = 0;
   for (const Result& r : ref.points) failed += !r.converged();

@@ -242,9 +242,12 @@ TEST_CASE("convergence of every integral of the model at a converged state (slip
       at_default[k] = std::abs(integrals(forces(default_order))[k] - exact[k]) / std::abs(exact[k]);
       INFO(std::string(c.name) << ": " << std::string(names[k]) << " with the default " << default_order << " nodes");
       CHECK(at_default[k] < 1e-10);
-      const bool literal_sum = k == 2 && c.options.slip_sinkage == SlipSinkage::LiteralSum;
-      if (literal_sum)
-        CHECK(at_4[k] == 0.0);  // the printed sum of eq. 29 samples the stresses directly: no quadrature
+      // the printed sum of eq. 29 samples the stresses directly, and without a velocity factor eq. 31 has a closed
+      // form in s = s0 - u0 + s_s: no quadrature
+      const bool literal_sum = c.options.slip_sinkage == SlipSinkage::LiteralSum;
+      const bool exact = literal_sum && (k == 2 || (k == 3 && c.options.compaction_speed == CompactionSpeed::None));
+      if (exact)
+        CHECK(at_4[k] == 0.0);
       else
         CHECK(at_4[k] > 1e-4);  // 4 nodes are visibly wrong: the study resolves something
     }

@@ -169,7 +169,7 @@ TEST_CASE("paper's case, slips 0 to 0.3: physically sensible trends") {
   CHECK(e4_turns == 1);  // a single maximum of E4: the optimum slip
   CHECK(rs.front().ss == 0.0);  // no slip, no slip sinkage
   CHECK(rs.front().td > 0.0);   // j_d > 0 even at i_d = 0: the wheel still pulls
-  CHECK(rs.back().td < 0.0);    // at 30 % the wheel has to be pushed
+  CHECK(solver.solve(0.45).td < 0.0);  // past Td = 0 (43.5 % with the defaults) the wheel has to be pushed
   const auto best = std::max_element(rs.begin(), rs.end(), [](const Result& a, const Result& b) { return a.e4 < b.e4; });
   MESSAGE("E4 is largest on the 1 % grid at slip " << best->slip << ": E4 = " << best->e4 << " W, Td = " << best->td
                                                   << " N");
@@ -347,8 +347,8 @@ TEST_CASE("past the end of the branch: TractionLimit, last_solved_slip, NoEquili
   MESSAGE("the paper's case (default options) stops converging at slip " << lo << " (Td = " << last.td
                                                                           << " N, W = " << paper_wheel.load
                                                                           << " N, theta_r = " << last.theta_r << ")");
-  CHECK(lo > 0.25);
-  CHECK(lo < 0.5);
+  CHECK(lo > 0.5);  // 0.5357 with the defaults (docs/model.md)
+  CHECK(lo < 0.55);
   CHECK(last.td < -0.5 * paper_wheel.load);  // the branch ends with the wheel pushed hard (Td -> -W)
 
   for (double slip : {hi + 1e-3, hi + 0.02, 0.6, 0.9}) {

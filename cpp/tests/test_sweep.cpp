@@ -80,7 +80,7 @@ TEST_CASE("a reset Solver reproduces a fresh one bit for bit (what makes a sweep
   }
   {
     Solver s(paper.wheel, paper.terrain);  // after the end of the branch was found at another slip
-    REQUIRE(s.try_solve(0.5).status == Status::TractionLimit);
+    REQUIRE(s.try_solve(0.7).status == Status::TractionLimit);
     s.reset();
     CHECK(first_difference(s.try_solve(0.35), fresh(0.35)) == "");
     s.reset();
@@ -96,7 +96,7 @@ TEST_CASE("a reset Solver reproduces a fresh one bit for bit (what makes a sweep
 
 TEST_CASE("sweep: serial and 2 or 3 threads give bitwise identical results") {
   std::vector<double> slips = grid(0.0, 0.3, 96);  // 97 points: seven blocks
-  slips[40] = 0.45;                                 // and a failure inside a block
+  slips[40] = 0.7;                                  // and a failure inside a block
   const SweepResult serial = sweep(paper, slips, 1);
   REQUIRE(serial.points.size() == slips.size());
   for (int threads : {2, 3, 2}) {
@@ -166,7 +166,7 @@ TEST_CASE("sweep optimum does not depend on the order of the slips") {
 
 TEST_CASE("sweep: failed points are marked, the others converge") {
   const double nan = std::nan("");
-  const std::vector<double> slips{0.0, 0.05, 0.5, 0.1, -1.0, 0.15, nan, 0.2, 0.25, 0.9, 0.3};
+  const std::vector<double> slips{0.0, 0.05, 0.6, 0.1, -1.0, 0.15, nan, 0.2, 0.25, 0.9, 0.3};
   const SweepResult s = sweep(paper, slips, 2);
   REQUIRE(s.points.size() == slips.size());
   Solver reference(paper.wheel, paper.terrain);
@@ -175,7 +175,7 @@ TEST_CASE("sweep: failed points are marked, the others converge") {
     INFO("slip " << slips[k] << ": " << std::string(to_string(r.status)));
     if (std::isnan(slips[k]) || slips[k] < 0.0) {
       CHECK(r.status == Status::InvalidInput);
-    } else if (slips[k] >= 0.5) {
+    } else if (slips[k] >= 0.6) {
       CHECK(r.status == Status::TractionLimit);
       CHECK(std::isfinite(r.last_solved_slip));
     } else {
