@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from typing import Optional
 
 from .. import presets
-from .._core import CompactionFactor, CompactionSpeed, ModelOptions, PaperSpeed, RutPlate
+from .._core import CompactionFactor, CompactionSpeed, ModelOptions, RutPlate
 from ..solver import Solver
 from ..units import cm, kN
 
