@@ -210,7 +210,7 @@ class Solver {
   static constexpr double max_newton_step = 0.25, max_step = 0.05, min_step = 1e-9;
   static constexpr double warm_slip_reach = 0.05, warm_relative_reach = 0.25;
   static constexpr int corrector_iterations = 8;
-  static constexpr double max_correction = 0.02;
+  static constexpr double max_correction = 0.05;
   /// The ends are located where Td/W = -1 + margin, depth = R (1 - margin), theta_f = min_entry_angle.
   static constexpr double end_margin = 1e-12;
 
@@ -307,10 +307,11 @@ class Solver {
   // ---- correctors ----------------------------------------------------------------------------------------------
 
   /// KINSOL from the predictor xp at op. Accepts the solution only on the branch it was predicted from: inside the
-  /// domain with theta_f above min_entry_angle, no farther from xp than half the predicted step (or
-  /// max_correction: near slip 0 the slip sinkage grows as slip^c2, faster than any tangent when c2 < 1), and with
+  /// domain with theta_f above min_entry_angle, no farther from xp than half the predicted step or
+  /// max_correction (reach / 1)^min(c2, 1), reach being the step as a fraction of the largest (near slip 0 the slip
+  /// sinkage grows as slip^c2, faster than any tangent when c2 < 1), and with
   /// det(dF/dx) of the branch's sign (it changes sign at a fold: beyond it lies the other half of the fold).
-  bool correct(const OperatingPoint& op, const Vec3& xp, const Vec3& from, double sign, Vec3& x,
+  bool correct(const OperatingPoint& op, const Vec3& xp, const Vec3& from, double sign, double reach, Vec3& x,
                int iterations = corrector_iterations) noexcept {
     ws_.op = op;
     ws_.has_jacobian = false;
@@ -326,7 +327,9 @@ class Solver {
       step = std::max(step, std::abs(xp[k] - from[k]));
       change = std::max(change, std::abs(x[k] - xp[k]));
     }
-    if (!(change <= std::max(max_correction, 0.5 * step))) return false;
+    // the bound on the correction scales with the step as the branch near slip 0 does (slip^c2)
+    const double floor = max_correction * std::pow(std::min(reach, 1.0), std::min(pb_.terrain.c2, 1.0));
+    if (!(change <= std::max({floor, 0.5 * step, 1e-9}))) return false;
     return sign == 0.0 || ws_.jacobian.determinant() * sign > 0.0;
   }
 
@@ -411,7 +414,7 @@ class Solver {
     branch_.start_reason = "";
     Vec3 rest{}, x{};
     if (!rest_state(rest)) return;
-    if (!correct({0.0, load, speed}, rest, rest, 0.0, x, pb_.numerics.max_iterations)) {
+    if (!correct({0.0, load, speed}, rest, rest, 0.0, 1.0, x, pb_.numerics.max_iterations)) {
       // the distance check of correct() does not apply to this first solve
       if (!(work_.flag >= 0 && x[0] >= min_entry_angle)) {
         branch_.start = out_of_work() ? Status::WorkLimit : Status::SolverFailure;
@@ -501,7 +504,8 @@ class Solver {
       const double s = std::min(base.slip + step, 1.0 - 1e-12);
       Vec3 xp, x;
       for (int k = 0; k < 3; ++k) xp[k] = base.x[k] + base.dx[k] * (s - base.slip);
-      if (!correct({s, branch_.load, branch_.speed}, xp, base.x, branch_.sign, x) || !make_point(s, x, trial)) {
+      if (!correct({s, branch_.load, branch_.speed}, xp, base.x, branch_.sign, (s - base.slip) / max_step, x) ||
+          !make_point(s, x, trial)) {
         step *= 0.5;  // beyond the condition, or too far for the corrector
         continue;
       }
@@ -541,11 +545,14 @@ class Solver {
         next = std::min(next, cur.slip + std::max(0.5 * (e.slip - cur.slip), min_step));
       }
       if (cur.slip > 0.0 && steep(cur)) return follow_fold(cur, target, x);  // a turning point may be near
+      // at slip 0 with c2 < 1 the branch starts with an infinite slope (slip^c2): no tangent predicts it
+      const bool singular_start = cur.slip == 0.0 && pb_.terrain.c2 < 1.0;
       Vec3 xp, xc;
-      for (int k = 0; k < 3; ++k) xp[k] = cur.x[k] + cur.dx[k] * (next - cur.slip);
+      for (int k = 0; k < 3; ++k) xp[k] = cur.x[k] + (singular_start ? 0.0 : cur.dx[k] * (next - cur.slip));
       const int before = work_.iterations;
       detail::BranchPoint np;
-      if (correct({next, branch_.load, branch_.speed}, xp, cur.x, branch_.sign, xc) && make_point(next, xc, np)) {
+      if (correct({next, branch_.load, branch_.speed}, xp, cur.x, branch_.sign, (next - cur.slip) / max_step, xc) &&
+          make_point(next, xc, np)) {
         const int used = work_.iterations - before;
         if (used <= 3) h = std::min(2.0 * h, max_step);
         cur = np;
@@ -682,7 +689,8 @@ class Solver {
       if (yc[3] >= target) {  // passed the target going forward: the corrector in slip from the arc point below
         Vec3 xp;
         for (int k = 0; k < 3; ++k) xp[k] = y[k] + t[k] / t[3] * (target - y[3]);
-        if (correct({target, branch_.load, branch_.speed}, xp, {y[0], y[1], y[2]}, branch_.sign, x))
+        if (correct({target, branch_.load, branch_.speed}, xp, {y[0], y[1], y[2]}, branch_.sign,
+                    (target - y[3]) / max_step, x))
           return Status::Converged;
         ds *= 0.5;
         continue;
@@ -713,12 +721,13 @@ class Solver {
   /// corrector cannot reach counts as beyond it), with the state there in ye; NaN if it is not crossed by hi.
   double locate_arc_event(const Vec4& y, const Vec4& t, double hi, Status kind, Vec4& ye) noexcept {
     const bool upper = kind == Status::TractionLimit && y[2] > 0.0;
+    double best = INFINITY;  // the smallest g >= 0 met, whose state is ye
     auto g = [&](double sigma) -> double {
       Vec4 yc, tc;
       detail::BranchPoint pc;
       if (!arc_correct(y, t, sigma, yc) || !arc_tangent(yc, t, tc, pc)) return -1.0;
       const double v = event_value(kind, pc, upper);
-      if (v >= 0.0) ye = yc;
+      if (v >= 0.0 && v < best) best = v, ye = yc;
       return v;
     };
     detail::BranchPoint p0;
@@ -765,7 +774,8 @@ class Solver {
     if (k + 1 < branch_.count || slip <= p.slip) {  // within the followed range: one corrector from the point below
       Vec3 xp;
       for (int i = 0; i < 3; ++i) xp[i] = p.x[i] + p.dx[i] * (slip - p.slip);
-      if (correct({slip, branch_.load, branch_.speed}, xp, p.x, branch_.sign, x)) return Status::Converged;
+      if (correct({slip, branch_.load, branch_.speed}, xp, p.x, branch_.sign, (slip - p.slip) / max_step, x))
+        return Status::Converged;
       // rare (near a fold): small steps from the point below, not recorded
       detail::Branch saved = branch_;
       branch_.count = k + 1;
@@ -803,7 +813,10 @@ class Solver {
       const double dp[3] = {op.slip - warm_.op.slip, op.load - warm_.op.load, op.speed - warm_.op.speed};
       for (int j = 0; j < 3; ++j)
         for (int k = 0; k < 3; ++k) xp[k] += warm_.dxdp[j][k] * dp[j];
-      if (correct(op, xp, warm_.x, warm_.sign, x)) status = Status::Converged, done = true;
+      const double reach = std::max({std::abs(dp[0]) / warm_slip_reach,
+                                     std::abs(dp[1]) / (warm_relative_reach * warm_.op.load),
+                                     std::abs(dp[2]) / (warm_relative_reach * warm_.op.speed)});
+      if (correct(op, xp, warm_.x, warm_.sign, reach, x)) status = Status::Converged, done = true;
     }
     if (!done) {
       if (!same) start_branch(op.load, op.speed);
