@@ -551,7 +551,8 @@ class Solver {
       for (int k = 0; k < 3; ++k) xp[k] = cur.x[k] + (singular_start ? 0.0 : cur.dx[k] * (next - cur.slip));
       const int before = work_.iterations;
       detail::BranchPoint np;
-      if (correct({next, branch_.load, branch_.speed}, xp, cur.x, branch_.sign, (next - cur.slip) / max_step, xc) &&
+      const double reach = singular_start ? 1.0 : (next - cur.slip) / max_step;
+      if (correct({next, branch_.load, branch_.speed}, xp, cur.x, branch_.sign, reach, xc) &&
           make_point(next, xc, np)) {
         const int used = work_.iterations - before;
         if (used <= 3) h = std::min(2.0 * h, max_step);
