@@ -16,11 +16,14 @@ from conftest import PAPER_SLIPS
 
 BAD_NUMBERS = [math.nan, math.inf, -math.inf, -1.0]
 trapezoid = getattr(np, "trapezoid", None) or np.trapz  # numpy < 2 has only trapz
-#: Terrain fields that may be zero (moduli, lambda, adhesion, c0); every other field must be > 0.
-ZERO_ALLOWED = {"kc1", "kphi1", "kc2", "kphi2", "lam", "ca", "c0"}
+#: Terrain fields that may be zero (moduli, lambda, adhesion, c0, the slowest rate-law speed); every other field
+#: must be > 0.
+ZERO_ALLOWED = {"kc1", "kphi1", "kc2", "kphi2", "lam", "ca", "c0", "rate_speed_min"}
+#: A known range of rate-law speeds [m/s], so that each end can be tested alone (both NaN is the other valid case).
+RATE_SPEED_RANGE = dict(rate_speed_min=0.001, rate_speed_max=0.2)
 #: The end of the equilibrium branch of the paper's case with the default options, where Td reaches -W
-#: (docs/model.md, "Existence of an equilibrium"), a slip before it and one past it.
-BRANCH_END = 0.5357
+#: (docs/model.md, "The equilibrium branch"), a slip before it and one past it.
+BRANCH_END = 0.5357195094
 BEFORE_BRANCH_END = 0.52
 PAST_BRANCH_END = 0.56
 
@@ -53,14 +56,22 @@ def test_result_is_read_only(solver):
 
 
 def test_result_to_dict_repr_and_pickle(solver):
-    r = solver.solve(0.1)
+    r = solver.solve(0.1, sensitivities=tw.Sensitivities.OPERATING_POINT)
     d = r.to_dict()
-    assert set(d) == set(FIELDS) | set(DIAGNOSTICS)
+    assert set(d) == set(FIELDS) | set(DIAGNOSTICS) | {"reason", "end_state"}
     assert d["status"] is tw.Status.CONVERGED and d["td"] == r.td and d["residual"] == r.residual
-    assert repr(r).startswith("Result(status=CONVERGED, slip=0.1, ")
-    for other in (pickle.loads(pickle.dumps(r)), copy.deepcopy(r)):
-        assert other.status == r.status
-        assert all(nan_equal(getattr(other, key), getattr(r, key)) for key in d)
+    assert d["reason"] == "" and d["warnings"] == 0
+    assert repr(r).startswith("Result(status=CONVERGED, slip=0.1, load=1520, peripheral_speed=0.0707, ")
+    past = solver.try_solve(PAST_BRANCH_END)
+    for result in (r, past):  # a converged one with sensitivities, and a failed one with its reason and end
+        for other in (pickle.loads(pickle.dumps(result)), copy.deepcopy(result)):
+            assert other.status == result.status and other.reason == result.reason
+            assert other.warnings == result.warnings
+            for key in d:
+                mine, theirs = getattr(other, key), getattr(result, key)
+                assert mine == theirs or nan_equal(mine, theirs), key
+            assert nan_equal(other.sensitivity, result.sensitivity)
+    assert np.isfinite(r.sensitivity[:, :3]).all() and np.isnan(past.sensitivity).all()
 
 
 # --- errors
@@ -72,25 +83,43 @@ def test_solve_raises_past_the_branch_end(solver):
         solver.solve(PAST_BRANCH_END)
     error = info.value
     assert isinstance(error, RuntimeError)
-    assert error.reason == "fold"
+    assert error.reason == "traction_limit"
     assert error.slip == PAST_BRANCH_END
-    assert error.last_solved_slip == pytest.approx(BRANCH_END, abs=2e-3)
-    assert f"no equilibrium at slip {PAST_BRANCH_END}" in str(error)
+    assert error.last_solved_slip == pytest.approx(BRANCH_END, abs=1e-9)
+    assert f"no equilibrium at slip {PAST_BRANCH_END} (load 1520 N, peripheral speed 0.0707 m/s)" in str(error)
+    assert f"the equilibrium branch ends at slip {BRANCH_END}" in str(error)
 
 
 def test_try_solve_reports_the_branch_end(solver):
     r = solver.try_solve(PAST_BRANCH_END)
-    assert r.status == tw.Status.NO_EQUILIBRIUM and not r.converged
-    assert r.last_solved_slip == pytest.approx(BRANCH_END, abs=2e-3)
-    assert math.isnan(r.td) and math.isnan(r.theta_f)
-    assert "NO_EQUILIBRIUM" in repr(r)
+    assert r.status == tw.Status.TRACTION_LIMIT and not r.converged and tw.no_equilibrium(r.status)
+    assert tw.status_text(r.status) == "traction limit" and "|Td| < W" in r.reason
+    assert r.last_solved_slip == pytest.approx(BRANCH_END, abs=1e-9)
+    theta_f, theta_r, td = r.end_state
+    assert td == pytest.approx(-solver.wheel.load, rel=1e-9)  # the end: Td reaches -W
+    assert 0.0 < theta_f < math.pi / 2 and abs(theta_r) < theta_f
+    assert all(math.isnan(getattr(r, name)) for name in FIELDS if name not in ("slip", "load", "peripheral_speed"))
+    assert repr(r) == f"Result(status=TRACTION_LIMIT, slip={PAST_BRANCH_END}, load=1520, peripheral_speed=0.0707, " \
+                      f"last_solved_slip={BRANCH_END})"
+    near = solver.solve(BRANCH_END - 1e-6)  # just before the end, Td is close to -W
+    assert near.converged and -solver.wheel.load < near.td < -0.99 * solver.wheel.load
+
+
+def test_no_equilibrium_is_true_for_the_ends_only():
+    ends = {tw.Status.FOLD, tw.Status.TRACTION_LIMIT, tw.Status.CONTACT_VANISHES, tw.Status.SINKS_PAST_RADIUS,
+            tw.Status.NO_REST_STATE}
+    assert {status for status in tw.Status if tw.no_equilibrium(status)} == ends
+    assert len({tw.status_text(status) for status in tw.Status}) == len(tw.Status)
 
 
 def test_sinks_past_radius(solver):
     with pytest.raises(tw.NoEquilibriumError) as info:
         solver.solve(0.1, load=1e5)
     assert info.value.reason == "sinks_past_radius"
-    assert solver.try_solve(0.1, load=1e5).status == tw.Status.SINKS_PAST_RADIUS
+    assert "sinks to its axle at rest" in str(info.value)
+    r = solver.try_solve(0.1, load=1e5)
+    assert r.status == tw.Status.SINKS_PAST_RADIUS and "sinks to its axle" in r.reason
+    assert math.isnan(r.last_solved_slip)  # at rest already: there is no branch
 
 
 def test_solver_error_has_flag_and_message(paper):
@@ -132,7 +161,8 @@ def test_bad_wheel_field_raises_naming_it(paper, field, bad):
 @pytest.mark.parametrize("bad", BAD_NUMBERS + [0.0])
 def test_bad_terrain_field_raises_naming_it(paper, field, bad):
     wheel, terrain = paper
-    values = terrain.to_dict()
+    values = {**terrain.to_dict(), **RATE_SPEED_RANGE}
+    terrain = tw.Terrain(**values)
     values[field] = bad
     if bad == 0.0 and field in ZERO_ALLOWED:
         assert tw.Terrain(**values).to_dict()[field] == 0.0
@@ -142,6 +172,18 @@ def test_bad_terrain_field_raises_naming_it(paper, field, bad):
     setattr(terrain, field, bad)
     with pytest.raises(ValueError, match=rf"^terrain\.{field} = "):
         tw.Solver(wheel, terrain)
+
+
+def test_rate_speed_range_is_unknown_or_a_range(paper):
+    values = paper[1].to_dict()
+    assert math.isnan(values["rate_speed_min"]) and math.isnan(values["rate_speed_max"])  # unknown by default
+    assert tw.Terrain(**{**values, **RATE_SPEED_RANGE}).rate_speed_max == 0.2
+    with pytest.raises(ValueError, match=r"^terrain\.rate_speed_max = nan is invalid: .* together with"):
+        tw.Terrain(**{**values, "rate_speed_min": 0.001})
+    with pytest.raises(ValueError, match=r"^terrain\.rate_speed_min = nan is invalid: .* together with"):
+        tw.Terrain(**{**values, "rate_speed_max": 0.2})
+    with pytest.raises(ValueError, match=r"^terrain\.rate_speed_max = 0\.25 is invalid: must be finite and > "):
+        tw.Terrain(**{**values, "rate_speed_min": 0.25, "rate_speed_max": 0.25})
 
 
 def test_terrain_must_resist_loading_and_unloading(paper):
@@ -167,6 +209,7 @@ def test_constructors_need_every_field_by_keyword(paper):
     [
         tw.presets.muro1993()[0],
         tw.presets.muro1993()[1],
+        tw.Terrain(**{**tw.presets.muro1993()[1].to_dict(), **RATE_SPEED_RANGE}),
         tw.ModelOptions(switch_point=tw.SwitchPoint.MAX_STRESS, slip_sinkage_steps=7),
         tw.NumericalOptions(quadrature_nodes=40, tolerance=1e-10),
     ],
@@ -177,7 +220,7 @@ def test_records_round_trip(record):
     assert pickle.loads(pickle.dumps(record)) == record
     assert copy.deepcopy(record) == record
     assert cls.from_dict(record.to_dict()) == record
-    assert eval(repr(record), vars(tw)) == record
+    assert eval(repr(record), {**vars(tw), "nan": math.nan}) == record  # unknown fields print as nan
     assert repr(record).startswith(cls.__name__ + "(")
     assert list(record.to_dict()) == list(cls.fields)
     with pytest.raises(TypeError):
@@ -247,14 +290,25 @@ def test_every_option_solves_at_10_percent(paper, field, member):
 # --- Solver
 
 
-def test_solver_properties_are_copies(paper):
+def test_solver_properties_are_read_only(paper):
     wheel, terrain = paper
     solver = tw.Solver(wheel, terrain, tw.ModelOptions(), tw.NumericalOptions())
     assert solver.wheel == wheel and solver.terrain == terrain
     assert solver.options == tw.ModelOptions() and solver.numerics == tw.NumericalOptions()
-    copy_ = solver.wheel
-    copy_.load = 1.0
-    assert solver.wheel.load == wheel.load
+    for name in ("wheel", "terrain", "options", "numerics"):
+        view = getattr(solver, name)
+        field = type(view.copy()).fields[0]
+        with pytest.raises(AttributeError, match=rf"^Solver\.{name} is read-only: build a new Solver"):
+            setattr(view, field, getattr(view, field))
+    with pytest.raises(AttributeError, match="can also be passed to solve"):
+        solver.wheel.load = 1.0
+    with pytest.raises(AttributeError):
+        solver.wheel = wheel
+    modified = solver.wheel.copy()  # a modifiable copy, detached from the solver
+    modified.load = 1.0
+    assert modified.load == 1.0 and solver.wheel.load == wheel.load == 1520.0
+    wheel.load = 2.0  # the solver copied its wheel too
+    assert solver.wheel.load == 1520.0 and solver.solve(0.1).load == 1520.0
     assert repr(solver).startswith("Solver(wheel=Wheel(load=1520.0")
 
 
@@ -333,10 +387,12 @@ def test_sweep_of_the_paper_case(paper_sweep):
     assert np.array_equal(sweep.slip, PAPER_SLIPS)
     assert sweep.residual.shape == (61, 3)
     assert sweep.converged[sweep.slip < BRANCH_END].all()
-    assert (sweep.status[sweep.slip > BRANCH_END] == tw.Status.NO_EQUILIBRIUM).all()
+    assert (sweep.status[sweep.slip > BRANCH_END] == tw.Status.TRACTION_LIMIT).all()
+    assert sweep.last_solved_slip[sweep.slip > BRANCH_END] == pytest.approx(BRANCH_END, abs=1e-9)
+    assert np.isnan(sweep.last_solved_slip[sweep.converged]).all()
     assert np.isnan(sweep.td[~sweep.converged]).all()
     assert np.isfinite(sweep.td[sweep.converged]).all()
-    assert sweep.status_text[-1] == "no equilibrium"
+    assert sweep.status_text[-1] == "traction limit"
     best = np.nanargmax(sweep.e4)
     assert abs(sweep.optimum.slip - sweep.slip[best]) <= 0.01
     assert sweep.optimum.e4 >= sweep.e4[best]
@@ -354,14 +410,15 @@ def test_sweep_matches_single_solves(paper_sweep, solver):
 
 
 def test_sweep_marks_invalid_slips_without_raising(solver):
-    slips = [-0.1, 0.05, 1.0, 0.1, 1.5, 0.6]
+    slips = [-0.1, 0.05, 1.0, 0.1, 1.5, PAST_BRANCH_END, math.nan, math.inf, -math.inf]
     sweep = solver.sweep(slips)
     S = tw.Status
-    expected = [S.INVALID_INPUT, S.CONVERGED, S.INVALID_INPUT, S.CONVERGED, S.INVALID_INPUT, S.NO_EQUILIBRIUM]
+    expected = [S.INVALID_INPUT, S.CONVERGED, S.INVALID_INPUT, S.CONVERGED, S.INVALID_INPUT, S.TRACTION_LIMIT,
+                S.INVALID_INPUT, S.INVALID_INPUT, S.INVALID_INPUT]
     assert sweep.status.tolist() == expected
-    assert sweep.converged.tolist() == [False, True, False, True, False, False]
-    assert np.array_equal(sweep.slip, slips)  # the slip of every point, valid or not
-    assert np.isnan(sweep.td[[0, 2, 4, 5]]).all()
+    assert sweep.converged.tolist() == [False, True, False, True, False, False, False, False, False]
+    assert nan_equal(sweep.slip, slips)  # the slip of every point, valid or not
+    assert np.isnan(sweep.td[~sweep.converged]).all()
     assert sweep.td[3] == pytest.approx(solver.solve(0.1).td, rel=1e-9)
     assert sweep.status_text[0] == "invalid input"
 
@@ -375,10 +432,8 @@ def test_serial_and_threaded_sweeps_are_identical(paper_sweep, solver):
 
 
 def test_sweep_input_validation(solver):
-    with pytest.raises(ValueError, match=r"slips\[1\] = nan is not finite"):
-        solver.sweep([0.1, math.nan])
-    with pytest.raises(ValueError, match=r"slips\[0\] = inf is not finite"):
-        solver.sweep(np.array([math.inf]))
+    with pytest.raises(TypeError, match="slips must be an array of numbers, not None"):
+        solver.sweep(None)
     with pytest.raises(ValueError, match=r"1-D array, got shape \(2, 2\)"):
         solver.sweep(np.zeros((2, 2)))
     with pytest.raises(ValueError, match=r"1-D array, got shape \(\)"):
@@ -408,7 +463,12 @@ def test_sweep_accepts_any_numeric_sequence(solver, paper_sweep):
 def test_progress_is_reported(solver):
     calls = []
     solver.sweep(np.linspace(0.0, 0.3, 301), threads=1, progress=lambda done, total: calls.append((done, total)))
-    assert calls[-1] == (301, 301)
+    assert calls == [(301, 301)]  # a sweep is solved in one call
+    calls.clear()
+    n = 3000  # more points than one chunk of a batch
+    solver.solve_batch(np.full(n, 0.1), np.linspace(1000.0, 2000.0, n), threads=1,
+                       progress=lambda done, total: calls.append((done, total)))
+    assert calls[-1] == (n, n)
     assert len(calls) > 1 and all(a[0] < b[0] for a, b in zip(calls, calls[1:]))
 
     def fail(done, total):
@@ -416,6 +476,8 @@ def test_progress_is_reported(solver):
 
     with pytest.raises(KeyError, match="stop"):
         solver.sweep(np.linspace(0.0, 0.3, 301), threads=1, progress=fail)
+    with pytest.raises(KeyError, match="stop"):
+        solver.solve_batch([0.1], [1520.0], threads=1, progress=fail)
 
 
 def test_solve_batch(solver):
@@ -429,10 +491,25 @@ def test_solve_batch(solver):
     for k in range(3):
         r = tw.Solver(solver.wheel, solver.terrain).solve(slips[k], load=loads[k])
         assert batch.td[k] == pytest.approx(r.td, rel=1e-8)
-    with pytest.raises(ValueError, match="differ in length: 2 and 1"):
+    with pytest.raises(ValueError, match="differ in length: 2, 1 and 2"):
         solver.solve_batch([0.1, 0.2], [1520.0])
-    with pytest.raises(ValueError, match=r"loads\[0\] = nan"):
-        solver.solve_batch([0.1], [math.nan])
+    with pytest.raises(ValueError, match="differ in length: 1, 1 and 2"):
+        solver.solve_batch([0.1], [1520.0], peripheral_speeds=[0.07, 0.08])
+    odd = solver.solve_batch([0.1, 0.1, 0.1, math.nan], [math.nan, math.inf, 1520.0, 1520.0],
+                             peripheral_speeds=[0.0707, 0.0707, math.nan, 0.0707])
+    assert (odd.status == S.INVALID_INPUT).all()  # each point alone, none raises
+
+
+def test_solve_batch_at_other_peripheral_speeds(solver):
+    speeds = np.array([0.0707, 0.2, 0.5])
+    batch = solver.solve_batch(np.full(3, 0.1), np.full(3, 1520.0), peripheral_speeds=speeds, threads=1)
+    assert batch.converged.all() and np.array_equal(batch.peripheral_speed, speeds)
+    for k, speed in enumerate(speeds):
+        r = solver.solve(0.1, peripheral_speed=speed)
+        assert batch.td[k] == pytest.approx(r.td, rel=1e-8)
+        assert r.speed == pytest.approx(speed * 0.9, rel=1e-14)  # eq. 2: V = (1 - i_d) R omega
+    # faster loading stiffens the soil (the velocity effect of eq. 16): less sinkage
+    assert np.all(np.diff(batch.s) < 0)
 
 
 # --- containers
