@@ -2,8 +2,8 @@
 """Adversarial input beyond test_api.py: wrong types, odd arrays, extreme magnitudes, mixed sweeps, the branch end.
 
 Every call either gives a clean error (TypeError for a wrong type, ValueError for an invalid value, the documented
-NoEquilibriumError / SolverError) or a clean status, never a crash, a hang or a NaN in a converged result; sweeps
-across the end of the equilibrium branch never jump to another root.
+NoEquilibriumError / SolverError) or a clean status, never a crash, a hang or a non-finite value in a converged
+result; sweeps across the end of the equilibrium branch never jump to another root.
 """
 
 import math
@@ -16,11 +16,25 @@ import pytest
 import terrawheel as tw
 from terrawheel.sweep import FIELDS
 
-#: The paper's case with the default options: the branch ends where Td reaches -W (docs/model.md, "Existence of an
-#: equilibrium"). The continuation that finds the end steps down to 1e-4 in slip, so the end it remembers is up to
-#: that much below the true one: slips in that window may be reported as past the end after a solve beyond it.
-BRANCH_END = 0.53572
-END_WINDOW = 2e-4
+
+def nan_equal(a, b, rel=0.0):
+    """Equal arrays to `rel`, NaN equal to NaN."""
+    return np.allclose(a, b, rtol=rel, atol=0.0, equal_nan=True)
+
+#: The paper's case with the default options: the branch ends where Td reaches -W (docs/model.md, "The equilibrium
+#: branch"), located to about 1e-10 in slip, whatever was solved before.
+BRANCH_END = 0.5357195094
+END_ACCURACY = 1e-9
+#: The reason of a NoEquilibriumError for each status that says no equilibrium exists.
+REASONS = {
+    tw.Status.FOLD: "fold",
+    tw.Status.TRACTION_LIMIT: "traction_limit",
+    tw.Status.CONTACT_VANISHES: "contact_vanishes",
+    tw.Status.SINKS_PAST_RADIUS: "sinks_past_radius",
+    tw.Status.NO_REST_STATE: "no_rest_state",
+}
+#: The inputs of a Result, given back whether or not it converged.
+INPUTS = ("slip", "load", "peripheral_speed")
 TOLERANCE = tw.NumericalOptions().tolerance
 
 #: Values that are not numbers, for any float or int argument.
@@ -37,34 +51,42 @@ def paper_dict(paper):
 
 
 def assert_clean(result, solver):
-    """A Result is either converged with every output finite and its equilibrium solved, or failed with NaN values."""
+    """A Result is either converged with every output finite, its warnings those of its values and its equilibrium
+    solved, or failed with a reason and NaN outputs."""
     assert isinstance(result.status, tw.Status)
     if not result.converged:
-        assert math.isnan(result.td) and math.isnan(result.theta_f)
+        assert result.reason and result.warnings == 0
+        assert all(math.isnan(getattr(result, name)) for name in FIELDS if name not in INPUTS)
         return
+    assert result.reason == ""
     for name in FIELDS:
-        value = getattr(result, name)
-        if (name, 0.0) in (("ld", result.lcd), ("efficiency", result.qd)):
-            assert math.isinf(value), name  # ld = W ed / Lcd, Ed = E4 / E1: infinite when Lcd or Qd is 0
-        else:
-            assert math.isfinite(value), name
+        assert math.isfinite(getattr(result, name)), name
+    # Ed = E4/E1 (eq. 43) and ld = W ed/Lcd (eq. 37) are undefined at Qd <= 0 and Lcd = 0: 0 and a warning
+    no_power, no_compaction = result.qd <= 0.0, result.lcd == 0.0
+    assert bool(result.warnings & tw.Warning.NO_INPUT_POWER) == no_power
+    assert bool(result.warnings & tw.Warning.NO_COMPACTION) == no_compaction
+    assert not no_power or result.efficiency == 0.0
+    assert not no_compaction or result.ld == 0.0
+    extrapolated = result.max_loading_speed > solver.terrain.rate_speed_max  # False while the range is unknown
+    assert bool(result.warnings & tw.Warning.RATE_LAW_EXTRAPOLATED) == extrapolated
     assert abs(result.td) < result.load
     assert max(abs(x) for x in result.residual) <= 10 * solver.numerics.tolerance
 
 
 def solve_or_documented_error(solver, slip, load=None):
     """solve(): a converged Result or a documented error, consistent with try_solve on a fresh solver."""
-    fresh = tw.Solver(solver.wheel, solver.terrain, solver.options, solver.numerics)
+    fresh = tw.Solver(solver.wheel.copy(), solver.terrain.copy(), solver.options.copy(), solver.numerics.copy())
     expected = fresh.try_solve(slip, load)
     try:
         result = solver.solve(slip, load)
     except tw.NoEquilibriumError as error:
-        assert error.reason in ("fold", "sinks_past_radius")
-        assert expected.status in (tw.Status.NO_EQUILIBRIUM, tw.Status.SINKS_PAST_RADIUS)
+        assert tw.no_equilibrium(expected.status) and error.reason == REASONS[expected.status]
+        assert error.slip == slip and expected.reason in str(error)
+        assert error.last_solved_slip == pytest.approx(expected.last_solved_slip, abs=END_ACCURACY, nan_ok=True)
         return None
     except tw.SolverError as error:
         assert isinstance(error.flag, int) and error.message
-        assert expected.status == tw.Status.SOLVER_FAILURE
+        assert expected.status in (tw.Status.SOLVER_FAILURE, tw.Status.WORK_LIMIT)
         return None
     assert_clean(result, solver)
     assert expected.converged and expected.td == pytest.approx(result.td, rel=1e-9, abs=1e-9 * result.load)
@@ -309,7 +331,6 @@ def test_evaluate_never_crashes(solver, slip, theta_f, theta_r, td, load):
         ([0.1, 0.2, 0.3], [1520.0, 1520.0], ValueError),
         ([[0.1], [0.2, 0.3]], [1.0, 1.0], TypeError),  # ragged
         (np.array([0.1, "a"], dtype=object), [1.0, 1.0], TypeError),
-        ([0.1, 0.2], np.array([1.0, None], dtype=object), ValueError),  # None becomes NaN
         ((x for x in [0.1]), [1.0], TypeError),
         ([0.1], b"\x00", TypeError),
     ],
@@ -317,6 +338,11 @@ def test_evaluate_never_crashes(solver, slip, theta_f, theta_r, td, load):
 def test_batch_rejects_bad_arrays(solver, slips, loads, error):
     with pytest.raises(error):
         solver.solve_batch(slips, loads)
+
+
+def test_none_in_an_object_array_is_an_invalid_point(solver):
+    batch = solver.solve_batch([0.1, 0.2], np.array([1520.0, None], dtype=object))  # None becomes NaN
+    assert batch.status.tolist() == [tw.Status.CONVERGED, tw.Status.INVALID_INPUT] and math.isnan(batch.load[1])
 
 
 @pytest.mark.parametrize("shape", [(0, 3), (3, 1), (1, 1, 1)])
@@ -404,11 +430,13 @@ def extreme_cases():
 @pytest.mark.parametrize("record,field,value", list(extreme_cases()))
 def test_extreme_parameter_gives_a_clean_error_or_status(paper_dict, record, field, value):
     wheel_values, terrain_values = paper_dict
+    if field.startswith("rate_speed_"):  # one end of a known range (both unknown is the default)
+        terrain_values = {**terrain_values, "rate_speed_min": 0.001, "rate_speed_max": 0.2}
     values = wheel_values if record == "wheel" else terrain_values
     try:
         obj = (tw.Wheel if record == "wheel" else tw.Terrain)(**{**values, field: value})
-    except ValueError as error:  # an exponent (or tan phi) beyond its valid range
-        assert f"{record}.{field} = " in str(error)
+    except ValueError as error:  # an exponent (or tan phi) beyond its valid range, or an empty rate-speed range
+        assert f"{record}.{'rate_speed_max' if field.startswith('rate_speed_') else field} = " in str(error)
         return
     wheel = obj if record == "wheel" else tw.Wheel(**wheel_values)
     terrain = obj if record == "terrain" else tw.Terrain(**terrain_values)
@@ -438,8 +466,9 @@ def test_extreme_slip(solver, slip):
     assert_clean(result, solver)
     if slip < 1e-6:  # the same state as at slip 0
         assert result.td == pytest.approx(solver.solve(0.0).td, rel=1e-6)
-    else:
-        assert result.status == tw.Status.NO_EQUILIBRIUM
+    else:  # far past the end of the branch
+        assert result.status == tw.Status.TRACTION_LIMIT
+        assert result.last_solved_slip == pytest.approx(BRANCH_END, abs=END_ACCURACY)
 
 
 @pytest.mark.parametrize(
@@ -476,7 +505,7 @@ def test_invalid_slips_are_marked_and_valid_ones_still_come_back(solver):
         assert (sweep.status[invalid] == tw.Status.INVALID_INPUT).all()
         assert (sweep.status[~invalid] == tw.Status.CONVERGED).all()
         for name in FIELDS:
-            if name not in ("slip", "load"):
+            if name not in INPUTS:
                 assert np.isnan(getattr(sweep, name)[invalid]).all(), name
         assert (sweep.iterations[invalid] == 0).all() and np.isnan(sweep.last_solved_slip[invalid]).all()
         assert np.isnan(sweep.residual[invalid]).all()
@@ -485,14 +514,23 @@ def test_invalid_slips_are_marked_and_valid_ones_still_come_back(solver):
         assert sweep.optimum is not None and 0.0 <= sweep.optimum.slip <= 0.3
 
 
-def test_a_nan_slip_rejects_the_whole_sweep_and_leaves_the_solver_usable(solver):
+def test_non_finite_points_are_marked_and_the_others_still_come_back(solver):
     before = solver.solve(0.1)
     for bad in ([0.1, math.nan, 0.2], [0.1, -1.0, math.inf], np.array([0.1, 2.0, -math.inf])):
-        with pytest.raises(ValueError, match="is not finite"):
-            solver.sweep(bad)
-        with pytest.raises(ValueError, match="is not finite"):
-            solver.solve_batch(bad, np.full(3, 1520.0))
-    assert solver.solve(0.1).td == before.td
+        for threads in (1, 2):
+            sweep = solver.sweep(bad, threads=threads)
+            assert sweep.status.tolist() == [tw.Status.CONVERGED, tw.Status.INVALID_INPUT,
+                                             tw.Status.INVALID_INPUT if bad[2] != 0.2 else tw.Status.CONVERGED]
+            assert sweep.td[0] == pytest.approx(before.td, rel=1e-9)
+            assert np.isnan(sweep.td[1]) and np.isnan(sweep.residual[1]).all() and sweep.iterations[1] == 0
+            batch = solver.solve_batch(bad, np.full(3, 1520.0), threads=threads)
+            assert batch.status.tolist() == sweep.status.tolist()
+            assert nan_equal(batch.td, sweep.td, rel=1e-8)
+    loads = np.array([1520.0, math.nan, math.inf, -math.inf, 1520.0])
+    batch = solver.solve_batch(np.full(5, 0.1), loads)
+    assert batch.status.tolist() == [tw.Status.CONVERGED] + [tw.Status.INVALID_INPUT] * 3 + [tw.Status.CONVERGED]
+    assert nan_equal(batch.load, loads) and batch.td[4] == pytest.approx(before.td, rel=1e-9)
+    assert solver.solve(0.1).td == pytest.approx(before.td, rel=1e-12)  # the solver is as before
 
 
 def test_batch_marks_invalid_loads_and_slips(solver):
@@ -513,7 +551,8 @@ def test_points_past_the_end_between_valid_ones(solver):
     slips = np.array([0.1, 0.7, 0.1, 0.9, 0.2, 0.55, 0.3])
     sweep = solver.sweep(slips, threads=1)
     past = slips > BRANCH_END
-    assert (sweep.status[past] == tw.Status.NO_EQUILIBRIUM).all()
+    assert (sweep.status[past] == tw.Status.TRACTION_LIMIT).all()
+    assert sweep.last_solved_slip[past] == pytest.approx(BRANCH_END, abs=END_ACCURACY)
     assert sweep.converged[~past].all()
     for s, td in zip(slips[~past], sweep.td[~past]):
         assert td == pytest.approx(tw.Solver(solver.wheel, solver.terrain).solve(s).td, rel=1e-8)
@@ -563,11 +602,11 @@ def test_no_jump_to_another_root_across_the_branch_end(cold_end, direction, how)
     W = 1520.0
     converged = status == tw.Status.CONVERGED
     # before the end every point converges, past it none, in both directions
-    assert converged[END_SLIPS < BRANCH_END - END_WINDOW].all()
-    assert not converged[END_SLIPS > BRANCH_END].any()
+    assert converged[END_SLIPS < BRANCH_END - END_ACCURACY].all()
+    assert not converged[END_SLIPS > BRANCH_END + END_ACCURACY].any()
     past = ~converged
-    assert (status[past] == tw.Status.NO_EQUILIBRIUM).all()
-    assert np.all(np.abs(last[past] - BRANCH_END) <= END_WINDOW)
+    assert (status[past] == tw.Status.TRACTION_LIMIT).all()
+    assert np.all(np.abs(last[past] - BRANCH_END) <= END_ACCURACY)
     # every converged point is the state a cold solve finds: the same branch
     for k in np.flatnonzero(converged):
         assert abs(td[k]) < W
@@ -582,18 +621,20 @@ def test_no_jump_to_another_root_across_the_branch_end(cold_end, direction, how)
 
 def test_cold_solves_past_the_end_find_no_root(paper):
     for slip in np.arange(0.55, 0.96, 0.05):
-        assert tw.Solver(*paper).try_solve(slip).status == tw.Status.NO_EQUILIBRIUM
+        r = tw.Solver(*paper).try_solve(slip)
+        assert r.status == tw.Status.TRACTION_LIMIT
+        assert r.last_solved_slip == pytest.approx(BRANCH_END, abs=END_ACCURACY)
 
 
 def test_warm_start_far_past_the_end(solver):
     solver.solve(0.52)
-    assert solver.try_solve(0.9).status == tw.Status.NO_EQUILIBRIUM
+    assert solver.try_solve(0.9).status == tw.Status.TRACTION_LIMIT
     assert solver.solve(0.52).converged  # back on the branch
 
 
 # --- bugs found (each test fails until the fix in docs/robustness.md is applied)
 
-#: Two light wheels on stiff soils (cases of tests/robustness_census.py): the branch from the rest state keeps a
+#: Two light wheels on stiff soils (found by a census of random cases): the branch from the rest state keeps a
 #: shallow contact (theta_f -> 0, Td/W ~ 0.25) up to high slip, while a second root with a deep contact
 #: (theta_f ~ 0.3, Td/W < 0) exists at the same slips.
 TWO_ROOTS = tw.Wheel(load=22.45241505398406, radius=0.050391385293086045, width=0.4512097424001194,
@@ -657,9 +698,13 @@ def test_equilibrium_where_adhesion_clamps_sigma_at_zero():
 def test_unloading_too_soft_for_a_rest_state_is_explained(paper_dict):
     wheel, terrain = paper_dict
     soft = tw.Terrain(**{**terrain, "kc2": terrain["kc2"] * 0.05, "kphi2": terrain["kphi2"] * 0.05})
-    with pytest.raises(tw.SolverError) as info:
-        tw.Solver(tw.Wheel(**wheel), soft).solve(0.1)
-    assert "rest state" in info.value.message and "KINSOL" not in info.value.message
+    solver = tw.Solver(tw.Wheel(**wheel), soft)
+    with pytest.raises(tw.NoEquilibriumError) as info:
+        solver.solve(0.1)
+    assert info.value.reason == "no_rest_state" and math.isnan(info.value.last_solved_slip)
+    assert "rest state" in str(info.value) and "KINSOL" not in str(info.value)
+    r = solver.try_solve(0.0)  # not even at rest
+    assert r.status == tw.Status.NO_REST_STATE and "rest state" in r.reason and math.isnan(r.last_solved_slip)
 
 
 def test_complex_slips_are_rejected(solver):
