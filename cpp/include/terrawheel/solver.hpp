@@ -718,28 +718,26 @@ class Solver {
     return e;
   }
 
-  /// Arclength in (0, hi] from y along t where the end condition `kind` is met (regula falsi; an arc point the
-  /// corrector cannot reach counts as beyond it), with the state there in ye; NaN if it is not crossed by hi.
+  /// Arclength in (0, hi] from y along t where the end condition `kind` is met, by bisection (an arc point the
+  /// corrector cannot reach counts as beyond it: past the condition the state leaves the domain), with the state
+  /// there in ye; NaN if it is not crossed by hi.
   double locate_arc_event(const Vec4& y, const Vec4& t, double hi, Status kind, Vec4& ye) noexcept {
     const bool upper = kind == Status::TractionLimit && y[2] > 0.0;
-    double best = INFINITY;  // the smallest g >= 0 met, whose state is ye
-    auto g = [&](double sigma) -> double {
-      Vec4 yc, tc;
+    auto inside = [&](double sigma, Vec4& yc) {
+      Vec4 tc;
       detail::BranchPoint pc;
-      if (!arc_correct(y, t, sigma, yc) || !arc_tangent(yc, t, tc, pc)) return -1.0;
-      const double v = event_value(kind, pc, upper);
-      if (v >= 0.0 && v < best) best = v, ye = yc;
-      return v;
+      return arc_correct(y, t, sigma, yc) && arc_tangent(yc, t, tc, pc) && event_value(kind, pc, upper) >= 0.0;
     };
-    detail::BranchPoint p0;
-    p0.x = {y[0], y[1], y[2]};
-    p0.depth = NAN;
-    const double g_hi = g(hi);
-    if (g_hi >= 0.0) return NAN;
+    Vec4 yc;
+    if (inside(hi, yc)) return NAN;
+    double lo = 0.0;
     ye = y;
-    const double g0 = kind == Status::SinksPastRadius ? g(0.0) : event_value(kind, p0, upper);
-    detail::illinois(g, 0.0, hi, g0, g_hi, 1e-14, 100);
-    return 1.0;
+    for (int it = 0; it < 60 && hi - lo > 1e-15 * (1.0 + hi) && !out_of_work(); ++it) {
+      const double mid = 0.5 * (lo + hi);
+      if (inside(mid, yc)) lo = mid, ye = yc;
+      else hi = mid;
+    }
+    return lo;
   }
 
   /// The turning point between y (tangent slip component > 0) and the arc point at distance ds (< 0).
