@@ -5,6 +5,7 @@ import csv
 import io
 import json
 import math
+import os
 import re
 import shutil
 import subprocess
@@ -41,14 +42,14 @@ def test_default_sweep_prints_61_rows(capsys):
     assert len(rows) == 61
     assert rows[0].split()[0] == "0" and rows[-1].split()[0] == "0.6"
     assert len(rows[10].split()) == len(TABLE_COLUMNS)  # 10 %: converged, every column
-    assert rows[-1].split()[1:] == ["no", "equilibrium"]  # 60 %: past the end of the branch
-    widths = {len(row) for row in rows if "equilibrium" not in row}
+    assert rows[-1].split()[1:] == ["traction", "limit"]  # 60 %: past the end of the branch, where Td = -W
+    widths = {len(row) for row in rows if "limit" not in row}
     assert len(widths) == 1  # aligned
     assert re.search(r"^optimum slip \(max E4\): 0\.\d+   Td_opt = [\d.]+ N   E4max = [\d.]+ W$", out, re.M)
     assert re.search(r"^Td_max = [\d.]+ N at slip 0\.\d+$", out, re.M)
     converged = sum(len(row.split()) > 3 for row in rows)
-    assert f"{converged} of 61 points converged; {61 - converged} no equilibrium" in out
-    assert re.search(r"^the equilibrium branch ends at slip 0\.53\d+$", out, re.M)
+    assert f"{converged} of 61 points converged; {61 - converged} traction limit" in out
+    assert re.search(r"^the equilibrium branch ends at slip 0\.53572$", out, re.M)
 
 
 def test_paper_units(capsys):
@@ -75,7 +76,7 @@ def test_csv_output(capsys, tmp_path):
     assert rows[10]["status"] == "converged" and float(rows[10]["slip [-]"]) == 0.1
     expected = tw.Solver(*tw.presets.muro1993()).solve(0.1)
     assert float(rows[10]["td [N]"]) == pytest.approx(expected.td, rel=1e-8)
-    assert rows[-1]["status"] == "no equilibrium" and rows[-1]["td [N]"] == "" and rows[-1]["slip [-]"] == "0.6"
+    assert rows[-1]["status"] == "traction limit" and rows[-1]["td [N]"] == "" and rows[-1]["slip [-]"] == "0.6"
 
 
 def test_csv_to_stdout_replaces_the_table(capsys):
@@ -94,7 +95,7 @@ def test_json_output(capsys, tmp_path):
     points = document["points"]
     assert len(points) == 61 and set(points[0]) == {"status", *FIELDS}
     assert points[10]["status"] == "converged" and points[10]["slip"] == 0.1
-    assert points[-1]["status"] == "no equilibrium" and points[-1]["td"] is None and points[-1]["slip"] == 0.6
+    assert points[-1]["status"] == "traction limit" and points[-1]["td"] is None and points[-1]["slip"] == 0.6
     assert 0.05 < document["optimum"]["slip"] < 0.15 and document["optimum"]["td"] > 0
     assert document["td_max"]["td"] >= max(p["td"] for p in points if p["td"] is not None)
 
@@ -128,7 +129,7 @@ def test_solve_json(capsys):
 def test_solve_without_equilibrium_exits_1(capsys):
     status, out, err = run(capsys, "solve", "--slip", "0.6")
     assert status == 1 and out == ""
-    assert "no equilibrium at slip 0.6" in err and "Traceback" not in err
+    assert "no equilibrium at slip 0.6" in err and "Td reaches the bound" in err and "Traceback" not in err
 
 
 def test_wheel_options_and_files(capsys, tmp_path):
@@ -151,9 +152,9 @@ def test_failed_points_show_their_status(capsys):
     assert status == 0
     rows = table_rows(out)
     assert [row.split()[0] for row in rows] == ["0.9", "1", "1.1"]
-    assert rows[0].split()[1:] == ["no", "equilibrium"]
+    assert rows[0].split()[1:] == ["traction", "limit"]
     assert rows[1].split()[1:] == ["invalid", "input"] == rows[2].split()[1:]
-    assert "0 of 3 points converged; 1 no equilibrium; 2 invalid input" in out
+    assert "0 of 3 points converged; 1 traction limit; 2 invalid input" in out
 
 
 @pytest.mark.parametrize(
@@ -208,8 +209,8 @@ def test_progress_bar_on_a_terminal(capsys, monkeypatch):
     status, out, _ = run(capsys, "sweep", "--slip-max", "0.3", "--slip-step", "0.001", "--threads", "1")
     assert status == 0 and len(table_rows(out)) == 301
     bar = terminal.getvalue()
-    assert "\r[" in bar and "] 301/301" in bar and bar.endswith("\r")  # drawn per chunk, then erased
-    assert bar.count("/301") > 1
+    assert bar.startswith("\r[" + "#" * 40 + "] 301/301") and bar.endswith("\r")  # a sweep is one call: drawn, erased
+    assert bar.count("/301") == 1
 
 
 def test_help_and_version(capsys):
@@ -230,9 +231,10 @@ def test_python_dash_m():
 
 
 def test_console_script():
-    script = shutil.which("terrawheel")
-    if script is None:
-        pytest.skip("the terrawheel console script is not on PATH")
+    # installed next to the interpreter (the environment's bin directory need not be on PATH)
+    script = shutil.which("terrawheel", path=os.pathsep.join([os.path.dirname(sys.executable),
+                                                              os.environ.get("PATH", "")]))
+    assert script is not None, "the terrawheel console script is not installed"
     done = subprocess.run([script, "solve", "--slip", "0.1"], capture_output=True, text=True, timeout=120,
                           check=False)
     assert done.returncode == 0 and "converged" in done.stdout
