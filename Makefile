@@ -35,10 +35,10 @@ $(BUILD)/build.ninja: deps
 	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DTERRAWHEEL_BUILD_TESTS=ON \
 	  -DTERRAWHEEL_BUILD_EXAMPLES=ON
 
-examples: $(BUILD)/build.ninja install  ## the vehicle simulation, C++ and Python
-	cmake --build $(BUILD) -j $(JOBS) --target vehicle_on_sand
-	$(BUILD)/examples/cpp/vehicle_on_sand vehicle_on_sand.csv
-	$(PY) examples/python/vehicle_on_sand.py
+examples: $(BUILD)/build.ninja install  ## the rover simulation, C++ and Python
+	cmake --build $(BUILD) -j $(JOBS) --target rover_on_sand
+	$(BUILD)/examples/cpp/rover_on_sand rover_on_sand.csv
+	$(PY) examples/python/rover_on_sand.py
 
 test-cpp: $(BUILD)/build.ninja  ## C++ tests, example smoke runs, and a consumer of the installed package
 	cmake --build $(BUILD) -j $(JOBS)

@@ -10,16 +10,17 @@ if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   find_package(terrawheel CONFIG REQUIRED)
 endif()
 
-# A four-wheel vehicle driving off from rest on the paper's sand, one Solver per wheel, 1 kHz for 10 s.
-add_executable(vehicle_on_sand vehicle_on_sand.cpp)
-target_link_libraries(vehicle_on_sand PRIVATE terrawheel::terrawheel)
-target_compile_options(vehicle_on_sand PRIVATE -Wall -Wextra -Wpedantic)
+# A four-wheel rover climbing a slope of the paper's sand, one Solver per wheel, 1 kHz for 10 s.
+add_executable(rover_on_sand rover_on_sand.cpp)
+target_link_libraries(rover_on_sand PRIVATE terrawheel::terrawheel)
+target_compile_options(rover_on_sand PRIVATE -Wall -Wextra -Wpedantic)
 
-# Smoke tests under ctest when the project's tests are enabled: a short moderate run and a short spin-up run
-# (the example exits non-zero if its state becomes non-finite or a wheel cannot be solved at rest).
+# Smoke tests under ctest when the project's tests are enabled: a short climb, and a slope too steep for the wheels,
+# which dig to the end of their equilibrium branch (the example exits non-zero if its state becomes non-finite or a
+# wheel cannot be solved at rest).
 if(TERRAWHEEL_BUILD_TESTS)
-  add_test(NAME example_vehicle_on_sand_moderate
-    COMMAND vehicle_on_sand --duration 3 ${CMAKE_CURRENT_BINARY_DIR}/vehicle_on_sand_moderate.csv)
-  add_test(NAME example_vehicle_on_sand_spin_up
-    COMMAND vehicle_on_sand --torque 110 --ramp 1 --duration 3 ${CMAKE_CURRENT_BINARY_DIR}/vehicle_on_sand_spin_up.csv)
+  add_test(NAME example_rover_on_sand_climb
+    COMMAND rover_on_sand --duration 3 ${CMAKE_CURRENT_BINARY_DIR}/rover_on_sand_climb.csv)
+  add_test(NAME example_rover_on_sand_too_steep
+    COMMAND rover_on_sand --slope 25 --ramp 1 --duration 3 ${CMAKE_CURRENT_BINARY_DIR}/rover_on_sand_too_steep.csv)
 endif()
