@@ -51,10 +51,6 @@ void check_clean(const Result& r, const NumericalOptions& numerics = {}) {
   if (r.converged()) {
     for (const ResultField& f : result_fields) {
       INFO(std::string(f.name) << " = " << r.*f.member);
-      if (f.member == &Result::ld && std::isinf(r.ld) && r.lcd == 0.0) continue;
-      // Ed = Td R (1 - i_d) / Qd (eq. 43) overflows when the wheel transmits (next to) no torque (tan_phi, ca or
-      // a ~ 0): it is then -inf, the limit as Qd -> 0+ with Td = -Lcd < 0
-      if (f.member == &Result::efficiency && r.qd < 1e-290 && r.td < 0.0 && r.efficiency == -inf) continue;
       CHECK(std::isfinite(r.*f.member));
     }
     for (double v : r.residual) CHECK(std::abs(v) <= 10.0 * numerics.tolerance);
@@ -63,7 +59,7 @@ void check_clean(const Result& r, const NumericalOptions& numerics = {}) {
     CHECK(std::abs(r.td) < r.load);
   } else {
     for (const ResultField& f : result_fields) {
-      if (f.member == &Result::slip || f.member == &Result::load) continue;
+      if (f.member == &Result::slip || f.member == &Result::load || f.member == &Result::peripheral_speed) continue;
       INFO(std::string(f.name) << " = " << r.*f.member);
       CHECK(std::isnan(r.*f.member));
     }
@@ -295,7 +291,7 @@ TEST_CASE("absurd loads: 1e7 N sinks past the radius, 1e-6 N ends cleanly") {
       FAIL("solve() returned under an absurd load");
     } catch (const NoEquilibriumError& e) {
       CHECK(e.reason() == NoEquilibriumReason::SinksPastRadius);
-      CHECK(contains(e.what(), "sinks past its radius"));
+      CHECK(contains(e.what(), "sinks to its axle"));
     }
   }
   for (double load : {1e-6, 1e-12, 1e-300}) {

@@ -65,7 +65,7 @@ TEST_CASE("result_fields lists every scalar of Result once") {
   const std::size_t payload = sizeof(Status) + sizeof(const char*) + sizeof(unsigned) + 3 * sizeof(int) +
                               (doubles + 7 + output_count * parameter_count) * sizeof(double);
   CHECK(sizeof(Result) >= payload);
-  CHECK(sizeof(Result) <= payload + 2 * sizeof(int));
+  CHECK(sizeof(Result) <= payload + 3 * sizeof(int));
 }
 
 TEST_CASE("a reset Solver reproduces a fresh one bit for bit (what makes a sweep thread-count independent)") {

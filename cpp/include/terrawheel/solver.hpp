@@ -831,7 +831,11 @@ class Solver {
         return out;
       }
       status = out_of_work() ? Status::WorkLimit : Status::SolverFailure;
-      work_.reason = "the Jacobian is singular at the solution";
+      work_.reason = "the Jacobian is singular or an output is not finite at the solution";
+      const Result counts = out;
+      out = Result{};  // no partly filled outputs in a failed Result
+      out.slip = op.slip, out.load = op.load, out.peripheral_speed = op.speed;
+      out.iterations = counts.iterations, out.evaluations = counts.evaluations, out.kinsol_flag = counts.kinsol_flag;
     }
     out.status = status;
     out.reason = reason_of(status);
