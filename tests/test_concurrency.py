@@ -1,11 +1,10 @@
 # SPDX-License-Identifier: MIT
 """Python threads: own solvers, sweeps beside solves, one solver shared by threads, the GIL.
 
-`Solver.solve` and `try_solve` (like `distribution` and `evaluate`) keep the GIL (python/src/solver.cpp has no
-``gil_scoped_release`` there): Python threads calling them run one at a time, so threads over distinct solvers give
-no speed-up; `sweep` and `solve_batch` release it while their worker threads solve, so they run beside other Python
-threads. Calls on one Solver are serialised by its mutex (cpp/include/terrawheel/solver.hpp), so sharing one is safe
-but each call starts from whichever state the last call left.
+`Solver.solve` and `try_solve` release the GIL while they solve (python/src/solver.cpp), like `sweep` and
+`solve_batch` while their worker threads solve, so they run beside other Python threads. Calls on one Solver are
+serialised by its mutex (cpp/include/terrawheel/solver.hpp), so sharing one is safe, and every call returns the
+state of the branch at its operating point whichever state the last call left.
 """
 
 import threading
@@ -76,7 +75,7 @@ def own_solver_work(k):
     slip = 0.6 + 0.01 * k
     with pytest.raises(tw.NoEquilibriumError) as info:
         solver.solve(slip)
-    assert info.value.slip == slip and info.value.reason == "fold"  # this thread's error, not another's
+    assert info.value.slip == slip and info.value.reason == "traction_limit"  # this thread's error, not another's
     out.append(info.value.last_solved_slip)
     return out
 
@@ -151,7 +150,7 @@ def test_one_solver_shared_by_threads(paper, cold):
         for slip, result in sequence:
             reference = cold[slip]
             if result is None:
-                assert reference.status == tw.Status.NO_EQUILIBRIUM, slip
+                assert reference.status == tw.Status.TRACTION_LIMIT, slip
                 continue
             # valid whichever state the call started from: the state a cold solve finds
             assert reference.converged, slip
@@ -195,14 +194,14 @@ def longest_pause(call):
     return float(np.diff(inside).max()), end - begin
 
 
-def test_solve_keeps_the_gil(paper):
+def test_solve_releases_the_gil(paper):
     slow = tw.NumericalOptions(quadrature_nodes=256)
     for call in (
-        lambda: tw.Solver(*paper, numerics=slow).try_solve(0.56),  # a cold solve past the end: ~0.15 s
+        lambda: tw.Solver(*paper, numerics=slow).try_solve(0.56),  # a cold solve past the end, along the branch
         lambda: tw.Solver(*paper, numerics=slow).solve(0.52),
     ):
         pause, duration = longest_pause(call)
-        assert pause >= 0.5 * duration, f"the GIL was released: longest pause {pause:.3f} s of {duration:.3f} s"
+        assert pause < 0.5 * duration, f"the GIL was kept: longest pause {pause:.3f} s of {duration:.3f} s"
 
 
 def test_sweep_and_batch_release_the_gil(paper):
@@ -216,9 +215,9 @@ def test_sweep_and_batch_release_the_gil(paper):
         assert pause < 0.5 * duration, f"the GIL was kept: longest pause {pause:.3f} s of {duration:.3f} s"
 
 
-def test_two_threads_on_two_solvers_are_correct_but_not_parallel(paper):
-    """Solves on two threads give each thread's serial results; their wall time is that of running them one after
-    the other, since solve keeps the GIL (measured, not asserted: the machine's load decides the times)."""
+def test_two_threads_on_two_solvers_give_the_serial_results(paper):
+    """Solves on two threads give each thread's serial results; since solve releases the GIL they may run in
+    parallel (the wall times are measured, not asserted: the machine's load decides them)."""
     slips = np.tile(SLIPS[:30], 20)
 
     def work():
