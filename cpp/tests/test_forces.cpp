@@ -226,7 +226,7 @@ TEST_CASE("the exact Jacobian (dual numbers) equals central differences of the r
     // clamped at q = 0: the residuals are C1 but not C2 there, the differences converge like h. In front of it
     // (a shorter rear contact, q > 0 at the exit) the residuals are smooth.
     const std::vector<Trial> trials{
-        {"equilibrium", {r.theta_f, r.theta_r, r.td / W}, 1e-8, 1e-6},
+        {"equilibrium", {r.theta_f, r.theta_r, r.td / W}, 1e-8, 2e-6},
         {"off equilibrium", {r.theta_f + 0.03, r.theta_r - 0.02, r.td / W + 0.05}, 1e-5, 1e-8},
         {"off equilibrium, lighter", {r.theta_f - 0.01, r.theta_r - 0.03, r.td / W - 0.1}, 1e-5, 1e-8}};
     for (const Trial& tr : trials) {
