@@ -116,14 +116,16 @@ def test_the_defaults_score_better_than_every_one_at_a_time_alternative(report):
 
 def test_branch_end_is_where_td_reaches_minus_w(report):
     case = report.baseline
-    assert case.branch_end_reason.startswith("no equilibrium beyond; Td = -1.5")
+    assert case.branch_end_reason == "traction limit beyond; Td = -1.520 kN there (W = 1.520 kN)"
     wheel, terrain = tw.presets.muro1993()
     solver = tw.Solver(wheel, terrain)
     solver.solve(case.branch_end - 0.01)
-    r = solver.solve(case.branch_end)
-    assert r.td < -0.95 * wheel.load  # the resultant tilts back 45 degrees: the wheel must be pushed
-    with pytest.raises(tw.NoEquilibriumError):
-        solver.solve(case.branch_end + 2 * validation.cases.BRANCH_END_RESOLUTION)
+    r = solver.solve(case.branch_end - 1e-9)
+    assert -wheel.load < r.td < -0.999 * wheel.load  # the resultant tilts back 45 degrees: the wheel must be pushed
+    with pytest.raises(tw.NoEquilibriumError) as info:
+        solver.solve(case.branch_end + 1e-9)
+    assert info.value.reason == "traction_limit"
+    assert info.value.last_solved_slip == pytest.approx(case.branch_end, abs=1e-10)  # the same end, either way
 
 
 def test_td_and_ed_roots_agree(report):

@@ -8,8 +8,8 @@ branch by local sweeps (which release the GIL, so cases run in parallel threads)
   through the best of them and its neighbours (Td_max and the optimum come refined from the sweep itself);
 - a root (Td = 0, Ed = 0): 11 points across the grid step where the sign changes, then inverse quadratic
   interpolation;
-- the end of the branch: 16 points across the grid step where the sweep stops converging, twice, to 1/256 of a
-  step (`BRANCH_END_RESOLUTION`), continuing from point to point as the sweep does;
+- the end of the branch: where the solver locates it (to about 1e-10 in slip, `Result.last_solved_slip`), with Td
+  there (`Result.end_state`);
 - a *rapid rise* (Qd/R, s, E1, E3): the first slip past `RAPID_REFERENCE` where the slope over a grid step exceeds
   `RAPID_FACTOR` times the mean slope over `RAPID_REFERENCE` (the chord), interpolated between step midpoints;
 - eq. 5: theta_N/theta_f = a + b i_d (i_d in %), least squares over the converged grid slips of `EQ5_RANGE`, and
@@ -23,7 +23,7 @@ from typing import Dict, List, Optional, Tuple
 import numpy as np
 
 from .. import presets
-from .._core import ModelOptions, NumericalOptions, PaperSpeed, Status, status_text
+from .._core import ModelOptions, NumericalOptions, PaperSpeed, status_text
 from ..solver import Solver
 from ..units import cm, kN, kPa
 from .paper import QUANTITIES, QUANTITY, Quantity
@@ -43,10 +43,6 @@ EQ5_TRIM = 5.0
 FIG16_SLIP = 0.10
 #: Points of the local sweep that refines an extremum or a root.
 REFINE_POINTS = 11
-#: Points of each of the two local sweeps that locate the end of the branch (one sweep block).
-BRANCH_END_POINTS = 16
-#: Resolution of the end of the branch (slip fraction): a grid step / BRANCH_END_POINTS^2.
-BRANCH_END_RESOLUTION = 0.01 / BRANCH_END_POINTS**2
 
 KN_CM_S = kN * cm  # 1 kN cm/s in W
 
@@ -242,33 +238,21 @@ def _root(problem, slips, values, name):
 
 
 def _branch_end(problem, slips, sweep):
-    """The largest slip with an equilibrium, located by two local sweeps across the first failed grid step.
+    """The end of the equilibrium branch where the solver locates it, past the grid's last converged slip.
 
-    Returns (slip or None, reason: the status past the end and Td at the end).
+    Returns (slip or None, reason: how the branch ends and Td there). Without a branch the end is 0; where a solve
+    failed rather than found an end, the last converged grid slip.
     """
     failed = np.flatnonzero(~np.asarray(sweep.converged))
     if failed.size == 0:
         return None, ""
-    if failed[0] == 0:
-        return 0.0, "no equilibrium at 0 %"
-    lo, hi = float(slips[failed[0] - 1]), float(slips[failed[0]])
-    reason, td_end = status_text(Status(int(sweep.status[failed[0]]))), float(sweep.td[failed[0] - 1])
-    for _ in range(2):
-        x = lo + (hi - lo) * np.arange(BRANCH_END_POINTS) / BRANCH_END_POINTS
-        local = Solver(*problem).sweep(x, threads=1)
-        ok = np.asarray(local.converged)
-        last = len(x) - 1 if ok.all() else int(np.argmin(ok)) - 1
-        if last < 0:  # lo converged on the grid but not here: keep it
-            break
-        td_end = float(local.td[last])
-        if last + 1 < len(x):
-            reason = status_text(Status(int(local.status[last + 1])))
-            hi = float(x[last + 1])
-        lo = float(x[last])
+    past = Solver(*problem).try_solve(float(slips[failed[0]]))
+    reason = status_text(past.status)
+    if math.isnan(past.last_solved_slip):  # no branch at all, or no answer at that slip
+        return (0.0, f"{reason} at 0 %") if failed[0] == 0 else (float(slips[failed[0] - 1]), f"{reason} beyond")
     wheel = problem[0]
-    if math.isfinite(td_end):
-        reason += f" beyond; Td = {td_end / kN:.3f} kN there (W = {wheel.load / kN:.3f} kN)"
-    return lo, reason
+    return past.last_solved_slip, (f"{reason} beyond; Td = {past.end_state[2] / kN:.3f} kN there "
+                                   f"(W = {wheel.load / kN:.3f} kN)")
 
 
 def _rapid_onset(slips, values, branch_end):
@@ -449,5 +433,5 @@ def solve_case(name="default", options=None, peripheral_speed=PaperSpeed.PRINTED
                 fits, distribution, reference)
 
 
-__all__ = ["BRANCH_END_RESOLUTION", "Case", "EQ5_RANGE", "EQ5_TRIM", "FIG16_SLIP", "KN_CM_S", "RAPID_FACTOR",
+__all__ = ["Case", "EQ5_RANGE", "EQ5_TRIM", "FIG16_SLIP", "KN_CM_S", "RAPID_FACTOR",
            "RAPID_REFERENCE", "Row", "SLIPS", "peripheral_speed_of", "solve_case"]

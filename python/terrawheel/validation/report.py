@@ -10,7 +10,7 @@ from typing import Dict, List, Optional
 
 from .._core import ModelOptions, PaperSpeed
 from ..units import cm
-from .cases import BRANCH_END_RESOLUTION, EQ5_RANGE, EQ5_TRIM, RAPID_FACTOR, RAPID_REFERENCE, Case, solve_case
+from .cases import EQ5_RANGE, EQ5_TRIM, RAPID_FACTOR, RAPID_REFERENCE, Case, solve_case
 from .paper import GROUP_LABELS, GROUPS, QUANTITIES, QUANTITY, arithmetic_markdown
 from .ranking import CHECK_NUMERICS, RANKING_NUMERICS, Ranking, rank_grid, ranking_markdown, write_ranking_csv
 from .readings import STAGE2_TOP, alternative_readings, reading_name, short_name
@@ -224,7 +224,7 @@ def definitions_markdown():
         f"mean slope over {100 * RAPID_REFERENCE[0]:.0f}-{100 * RAPID_REFERENCE[1]:.0f} %. eq. 5: least squares of "
         f"θN/θf = a + b i_d (i_d in %) over the converged slips {100 * EQ5_RANGE[0]:.0f}-{100 * EQ5_RANGE[1]:.0f} % "
         f"(and without the last {EQ5_TRIM:g} pp before the end of the branch). End of branch: the largest slip with "
-        f"an equilibrium (to {BRANCH_END_RESOLUTION:.1e}). A change is noticeable above "
+        f"an equilibrium, as the solver locates it (to about 1e-10). A change is noticeable above "
         f"{100 * NOTICEABLE_RELATIVE:g} % of the baseline value (a slip: above {NOTICEABLE_SLIP:g} percentage "
         f"point), or where a number exists under only one reading.\n"
     )
