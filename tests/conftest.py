@@ -26,3 +26,14 @@ def solver(paper):
 def paper_sweep():
     """The paper's case swept from 0 to 60 % slip, serially."""
     return tw.Solver(*tw.presets.muro1993()).sweep(PAPER_SLIPS, threads=1)
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    """A skipped test fails: every test here must run (the test extras install all it needs)."""
+    outcome = yield
+    report = outcome.get_result()
+    if report.skipped and not hasattr(report, "wasxfail"):
+        reason = report.longrepr[2] if isinstance(report.longrepr, tuple) else report.longrepr
+        report.outcome = "failed"
+        report.longrepr = f"skipped ({reason}), and no test may be skipped"
