@@ -542,3 +542,33 @@ def test_to_dataframe_without_pandas(paper_sweep, monkeypatch):
 
 def test_version():
     assert tw.__version__ == "0.1.0"
+
+
+# --- type stubs
+
+
+def stub_classes():
+    """Class name -> (base names, annotated and assigned names) of terrawheel/_core.pyi."""
+    import ast
+    import pathlib
+
+    tree = ast.parse((pathlib.Path(tw.__file__).parent / "_core.pyi").read_text(encoding="utf-8"))
+    classes = {}
+    for node in tree.body:
+        if isinstance(node, ast.ClassDef):
+            names = {target.id for item in node.body if isinstance(item, ast.Assign) for target in item.targets}
+            names |= {item.target.id for item in node.body if isinstance(item, ast.AnnAssign)}
+            names |= {item.name for item in node.body if isinstance(item, ast.FunctionDef)}
+            classes[node.name] = ({ast.unparse(base) for base in node.bases}, names)
+    return classes
+
+
+def test_type_stubs_match_the_module():
+    classes = stub_classes()
+    for enum in (tw.Status, tw.Warning, tw.Sensitivities, tw.Domain, tw.SwitchPoint, tw.CompactionSpeed):
+        assert classes[enum.__name__][1] == set(enum.__members__), enum.__name__
+    for record in (tw.Wheel, tw.Terrain, tw.ModelOptions, tw.NumericalOptions):
+        assert set(record.fields) <= classes[record.__name__][1], record.__name__
+    result = classes["Result"][1]
+    assert set(FIELDS) | {"status", "reason", "warnings", "end_state", "sensitivity", "derivative"} <= result
+    assert {"solve", "try_solve", "sweep", "solve_batch", "distribution", "evaluate"} <= classes["Solver"][1]

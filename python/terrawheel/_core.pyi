@@ -73,6 +73,8 @@ class Terrain:
     c0: float
     c1: float
     c2: float
+    rate_speed_min: float  # NaN: unknown
+    rate_speed_max: float  # NaN: unknown
     def __init__(
         self,
         *,
@@ -91,6 +93,8 @@ class Terrain:
         c0: float,
         c1: float,
         c2: float,
+        rate_speed_min: float = ...,
+        rate_speed_max: float = ...,
     ) -> None: ...
     def to_dict(self) -> Dict[str, float]: ...
     @staticmethod
@@ -184,10 +188,24 @@ class PaperSpeed(enum.Enum):
 
 class Status(enum.IntEnum):
     CONVERGED = 0
-    NO_EQUILIBRIUM = 1
-    SINKS_PAST_RADIUS = 2
-    SOLVER_FAILURE = 3
-    INVALID_INPUT = 4
+    FOLD = 1
+    TRACTION_LIMIT = 2
+    CONTACT_VANISHES = 3
+    SINKS_PAST_RADIUS = 4
+    NO_REST_STATE = 5
+    WORK_LIMIT = 6
+    SOLVER_FAILURE = 7
+    INVALID_INPUT = 8
+
+class Warning(enum.IntFlag):
+    RATE_LAW_EXTRAPOLATED = 1
+    NO_INPUT_POWER = 2
+    NO_COMPACTION = 4
+
+class Sensitivities(enum.Enum):
+    NONE = 0
+    OPERATING_POINT = 1
+    ALL = 2
 
 class Domain(enum.Enum):
     INSIDE = 0
@@ -195,24 +213,34 @@ class Domain(enum.Enum):
     OUTSIDE = 2
 
 def status_text(status: Status) -> str: ...
+def no_equilibrium(status: Status) -> bool: ...
+
+min_entry_angle: float
 
 default_slip_speed: float
 
 def slip_ratio(vehicle_speed: float, peripheral_speed: float, v_eps: float = ...) -> float: ...
 
 result_fields: Tuple[Tuple[str, str], ...]
+sensitivity_outputs: Tuple[str, ...]
+sensitivity_parameters: Tuple[str, ...]
 
 class Result:
     status: Status
+    reason: str
+    warnings: Warning
     residual: Tuple[float, float, float]
     iterations: int
     evaluations: int
     kinsol_flag: int
     last_solved_slip: float
+    end_state: Tuple[float, float, float]
+    sensitivity: npt.NDArray[np.float64]
     converged: bool
     # one float per entry of result_fields
     slip: float
     load: float
+    peripheral_speed: float
     theta_f: float
     theta_r: float
     theta_switch: float
@@ -239,6 +267,8 @@ class Result:
     efficiency: float
     speed: float
     contact_length: float
+    max_loading_speed: float
+    def derivative(self, output: str, wrt: str) -> float: ...
     def to_dict(self) -> Dict[str, Any]: ...
 
 _Progress = Optional[Callable[[int, int], object]]
@@ -259,18 +289,44 @@ class Solver:
     def options(self) -> ModelOptions: ...
     @property
     def numerics(self) -> NumericalOptions: ...
-    def solve(self, slip: float, load: Optional[float] = None) -> Result: ...
-    def try_solve(self, slip: float, load: Optional[float] = None) -> Result: ...
+    def solve(
+        self,
+        slip: float,
+        load: Optional[float] = None,
+        peripheral_speed: Optional[float] = None,
+        sensitivities: Sensitivities = ...,
+    ) -> Result: ...
+    def try_solve(
+        self,
+        slip: float,
+        load: Optional[float] = None,
+        peripheral_speed: Optional[float] = None,
+        sensitivities: Sensitivities = ...,
+    ) -> Result: ...
     def reset(self) -> None: ...
     def distribution(self, result: Result, points: int = 101) -> Dict[str, npt.NDArray[np.float64]]: ...
     def evaluate(
-        self, slip: float, theta_f: float, theta_r: float, td: float, load: Optional[float] = None
+        self,
+        slip: float,
+        theta_f: float,
+        theta_r: float,
+        td: float,
+        load: Optional[float] = None,
+        peripheral_speed: Optional[float] = None,
     ) -> Dict[str, Any]: ...
-    def sweep(self, slips: npt.ArrayLike, threads: Optional[int] = None, progress: _Progress = None) -> Any: ...
+    def sweep(
+        self,
+        slips: npt.ArrayLike,
+        threads: Optional[int] = None,
+        sensitivities: Sensitivities = ...,
+        progress: _Progress = None,
+    ) -> Dict[str, Any]: ...
     def solve_batch(
         self,
         slips: npt.ArrayLike,
         loads: npt.ArrayLike,
+        peripheral_speeds: Optional[npt.ArrayLike] = None,
         threads: Optional[int] = None,
+        sensitivities: Sensitivities = ...,
         progress: _Progress = None,
-    ) -> Any: ...
+    ) -> Dict[str, Any]: ...
