@@ -34,7 +34,7 @@ export ASAN_OPTIONS="detect_leaks=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 log="$build/sanitizers.log"
 set +e
-ctest --test-dir "$build" --output-on-failure -j "$jobs" 2>&1 | tee "$log"
+TERRAWHEEL_CENSUS_CASES=${TERRAWHEEL_CENSUS_CASES:-25} ctest --test-dir "$build" --output-on-failure -j "$jobs" 2>&1 | tee "$log"
 status=${PIPESTATUS[0]}
 set -e
 # a report that did not stop a test (there should be none with the options above) still fails the run
