@@ -72,8 +72,8 @@ def test_csv_output(capsys, tmp_path):
     with open(path, newline="", encoding="utf-8") as stream:
         rows = list(csv.DictReader(stream))
     assert len(rows) == 61
-    assert list(rows[0]) == [f"{name} [{unit}]" for name, unit in tw.result_fields] + ["status"]
-    assert rows[10]["status"] == "converged" and float(rows[10]["slip [-]"]) == 0.1
+    assert list(rows[0]) == [f"{name} [{unit}]" for name, unit in tw.result_fields] + ["status", "warnings"]
+    assert rows[10]["status"] == "converged" and float(rows[10]["slip [-]"]) == 0.1 and rows[10]["warnings"] == ""
     expected = tw.Solver(*tw.presets.muro1993()).solve(0.1)
     assert float(rows[10]["td [N]"]) == pytest.approx(expected.td, rel=1e-8)
     assert rows[-1]["status"] == "traction limit" and rows[-1]["td [N]"] == "" and rows[-1]["slip [-]"] == "0.6"
@@ -93,7 +93,7 @@ def test_json_output(capsys, tmp_path):
     document = json.loads(path.read_text(encoding="utf-8"))
     assert document["units"] == "si" and document["fields"]["td"] == "N"
     points = document["points"]
-    assert len(points) == 61 and set(points[0]) == {"status", *FIELDS}
+    assert len(points) == 61 and set(points[0]) == {"status", "warnings", *FIELDS} and points[0]["warnings"] == []
     assert points[10]["status"] == "converged" and points[10]["slip"] == 0.1
     assert points[-1]["status"] == "traction limit" and points[-1]["td"] is None and points[-1]["slip"] == 0.6
     assert 0.05 < document["optimum"]["slip"] < 0.15 and document["optimum"]["td"] > 0
@@ -145,6 +145,24 @@ def test_wheel_options_and_files(capsys, tmp_path):
     status, out, _ = run(capsys, "sweep", "--load", "1000", "--width", "0.1", "--speed", "0.1", "--slip-max",
                          "0.02", "--json", "-", "--threads", "1")
     assert status == 0 and json.loads(out)["points"][0]["load"] == 1000.0
+
+
+def test_warnings_are_shown(capsys, tmp_path):
+    """A terrain whose rate law was measured up to 1 cm/s only: the entry loads the soil faster (3.9 cm/s)."""
+    terrain = tw.Terrain.from_dict({**tw.presets.muro1993_terrain().to_dict(), "rate_speed_min": 0.001,
+                                    "rate_speed_max": 0.01})
+    path = tmp_path / "terrain.toml"
+    tw.save_parameters(path, terrain=terrain)
+    status, out, _ = run(capsys, "sweep", "--terrain", str(path), "--slip-max", "0.6", "--threads", "1")
+    converged = int(re.search(r"^(\d+) of 61 points converged", out, re.M).group(1))
+    assert status == 0 and re.search(rf"^warnings: {converged} rate law extrapolated$", out, re.M)
+    status, out, _ = run(capsys, "solve", "--terrain", str(path), "--slip", "0.1")
+    assert status == 0 and "\nwarnings" in out and out.splitlines()[1].split(None, 1) == ["warnings",
+                                                                                          "rate law extrapolated"]
+    status, out, _ = run(capsys, "solve", "--terrain", str(path), "--slip", "0.1", "--json", "-")
+    assert json.loads(out)["points"][0]["warnings"] == ["rate law extrapolated"]
+    status, out, _ = run(capsys, "solve", "--slip", "0.1")  # the paper's terrain: the range is unknown
+    assert "warnings" not in out
 
 
 def test_failed_points_show_their_status(capsys):

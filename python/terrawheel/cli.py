@@ -16,7 +16,7 @@ import numpy as np
 
 from . import __version__, presets, validation
 from .identify import command as fit_command
-from ._core import NoEquilibriumError, SolverError, Status, result_fields, status_text
+from ._core import NoEquilibriumError, SolverError, Status, Warning, result_fields, status_text
 from .params import ParameterFileError, load_terrain, load_wheel
 from .solver import Solver
 from .units import paper_display
@@ -139,13 +139,24 @@ def _units(paper):
     return {name: paper_display(unit) if paper else (unit, 1.0) for name, unit in result_fields}
 
 
+def _warning_name(member):
+    """A Warning as text, e.g. 'no input power'."""
+    return member.name.lower().replace("_", " ")
+
+
+def _warning_names(flags):
+    """The Warning flags set in `flags`, as text."""
+    return [_warning_name(member) for member in Warning if int(flags) & member]
+
+
 def _records(points, paper):
-    """One dict per point of a list of `Result.to_dict()`-like dicts: 'status' as text and every result field,
-    in the chosen units (NaN where the point failed)."""
+    """One dict per point of a list of `Result.to_dict()`-like dicts: 'status' as text, 'warnings' as a list of
+    names and every result field, in the chosen units (NaN where the point failed)."""
     units = _units(paper)
     return [
         {
             "status": status_text(Status(int(point["status"]))),
+            "warnings": _warning_names(point["warnings"]),
             **{name: float(point[name]) * units[name][1] for name in UNITS},
         }
         for point in points
@@ -155,7 +166,7 @@ def _records(points, paper):
 def _sweep_points(sweep):
     """The points of a SweepResult as dicts of SI values."""
     arrays = sweep.to_dict()
-    names = (*UNITS, "status")
+    names = (*UNITS, "status", "warnings")
     return [{name: arrays[name][k] for name in names} for k in range(len(sweep))]
 
 
@@ -170,22 +181,24 @@ def _open(target):
 
 
 def _write_csv(target, records, paper):
-    """CSV: a header 'name [unit]' per field and 'status', then one row per point (empty where it failed)."""
+    """CSV: a header 'name [unit]' per field, 'status' and 'warnings', then one row per point (empty where it
+    failed; the warnings joined by '; ')."""
     units = _units(paper)
     stream, close = _open(target)
     try:
         writer = csv.writer(stream)
-        writer.writerow([f"{name} [{units[name][0]}]" for name in UNITS] + ["status"])
+        writer.writerow([f"{name} [{units[name][0]}]" for name in UNITS] + ["status", "warnings"])
         for record in records:
             writer.writerow(["" if math.isnan(record[name]) else repr(record[name]) for name in UNITS]
-                            + [record["status"]])
+                            + [record["status"], "; ".join(record["warnings"])])
     finally:
         if close:
             stream.close()
 
 
 def _write_json(target, records, paper, optimum=None, td_max=None):
-    """JSON: the unit system, each field's unit, the points (null where failed), the optimum and Td_max."""
+    """JSON: the unit system, each field's unit, the points (null where failed, with their status and warnings), the
+    optimum and Td_max."""
     units = _units(paper)
 
     def number(x):
@@ -199,7 +212,8 @@ def _write_json(target, records, paper, optimum=None, td_max=None):
     document = {
         "units": "paper" if paper else "si",
         "fields": {name: units[name][0] for name in UNITS},
-        "points": [{"status": r["status"], **{name: number(r[name]) for name in UNITS}} for r in records],
+        "points": [{"status": r["status"], "warnings": r["warnings"], **{name: number(r[name]) for name in UNITS}}
+                   for r in records],
         "optimum": maximum(optimum),
         "td_max": maximum(td_max),
     }
@@ -261,6 +275,9 @@ def _print_summary(sweep, paper):
             failed[text] = failed.get(text, 0) + 1
     line = f"{int(np.count_nonzero(sweep.converged))} of {len(sweep)} points converged"
     print(line + "".join(f"; {count} {text}" for text, count in failed.items()))
+    warned = {_warning_name(member): int(np.count_nonzero(sweep.warnings & member)) for member in Warning}
+    if any(warned.values()):
+        print("warnings: " + "; ".join(f"{count} {name}" for name, count in warned.items() if count))
     ends = np.unique(sweep.last_solved_slip[~np.isnan(sweep.last_solved_slip)])
     if ends.size:
         print("the equilibrium branch ends at slip " + ", ".join(show("slip", end) for end in ends))
@@ -306,6 +323,8 @@ def _run_solve(args):
         units = _units(args.paper_units)
         width = max(len(name) for name in UNITS)
         print(f"{'status'.ljust(width)}  {records[0]['status']}")
+        if records[0]["warnings"]:
+            print(f"{'warnings'.ljust(width)}  {'; '.join(records[0]['warnings'])}")
         for name in UNITS:
             print(f"{name.ljust(width)}  {_format(records[0][name]):>12}  {units[name][0]}")
     return 0

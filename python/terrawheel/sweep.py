@@ -117,7 +117,7 @@ class SweepResult:
 
     @property
     def status_text(self):
-        """list of str: a short description of each point's status (e.g. 'no equilibrium')."""
+        """list of str: a short description of each point's status (e.g. 'traction limit')."""
         return [status_text(Status(int(code))) for code in self.status]
 
     def to_dict(self):
