@@ -707,6 +707,61 @@ def test_unloading_too_soft_for_a_rest_state_is_explained(paper_dict):
     assert r.status == tw.Status.NO_REST_STATE and "rest state" in r.reason and math.isnan(r.last_solved_slip)
 
 
+# Open bugs of the branch-following solver: the promise of cpp/include/terrawheel/solver.hpp is that every call
+# returns the state of the branch at its operating point, whatever was solved before, and that the end it reports
+# (last_solved_slip, end_state) is where the branch ends.
+
+#: A light wheel whose branch ends where Td reaches +W at a slip of about 7 %, steeply (dTd/di_d = 32 W).
+STEEP_TRACTION_LIMIT = tw.Wheel(load=43.62829092552899, radius=0.5230132529566255, width=0.755519696152498,
+                                peripheral_speed=0.0015309059120638666), tw.Terrain(
+    kc1=19836.72374089252, kphi1=679057.9703832502, n1=1.15, kc2=4261.943261127718, kphi2=716663.514375485,
+    n2=0.38498258598273616, lam=1.4993421056130785, kappa=0.1, v0=3.5000000000000004e-05, ca=5154.263871712647,
+    tan_phi=0.1387102287601854, a=57.06909279486176, c0=2.5700812036108466e-15, c1=2.5500000000000003, c2=0.1)
+#: A heavy narrow wheel on stiff soil whose branch folds back at a slip of about 11.6 %.
+EARLY_FOLD = tw.Wheel(load=18989.307040366082, radius=0.13415222482453243, width=0.9999608805351321,
+                      peripheral_speed=0.001), tw.Terrain(
+    kc1=4067174.5550669567, kphi1=328449725.98623073, n1=1.9068107806899008, kc2=2236005.9523975034,
+    kphi2=5120196188.8229475, n2=1.829541621424194, lam=1861.9014009963998, kappa=3.0, v0=0.0003799994301786448,
+    ca=0.0, tan_phi=1.149670715165895, a=323.35570429826095, c0=7.880866237490586e-22, c1=5.0,
+    c2=3.8890520930234693)
+
+
+@pytest.mark.parametrize("case", [STEEP_TRACTION_LIMIT, EARLY_FOLD], ids=["traction_limit", "fold"])
+def test_the_branch_reaches_its_located_end(case):
+    """Every slip before the located end has an equilibrium, and the end state is the end condition."""
+    wheel, terrain = case
+    past = tw.Solver(wheel, terrain).try_solve(0.5)
+    assert tw.no_equilibrium(past.status)
+    end = past.last_solved_slip
+    for before in (end - 1e-4, end - 1e-6, end - END_ACCURACY):
+        r = tw.Solver(wheel, terrain).try_solve(before)
+        assert r.converged, f"{r.status.name} at slip {before!r}, before the end at {end!r}"
+    if past.status == tw.Status.TRACTION_LIMIT:
+        assert abs(past.end_state[2]) == pytest.approx(wheel.load, rel=1e-6)
+
+
+#: A 10 N wheel on a soil of low unloading exponent: cold solves converge at 5 % and 10 % slip.
+ORDER_DEPENDENT = tw.Wheel(load=10.0, radius=0.05, width=0.08450125452829088, peripheral_speed=1.9667579574639127),\
+    tw.Terrain(kc1=30405.94947571391, kphi1=144725.18073136036, n1=0.7091489128251078, kc2=358832.35245135485,
+               kphi2=9135790.117145803, n2=0.3630328147864418, lam=25.295369289240234, kappa=1.6941646391565277,
+               v0=0.0035000000000000005, ca=42.68565470130581, tan_phi=0.3931084792400347, a=175.948493960812,
+               c0=5.580720321511658e-15, c1=4.274715814947421, c2=5.0)
+
+
+def test_the_answer_does_not_depend_on_the_order_of_calls():
+    wheel, terrain = ORDER_DEPENDENT
+    slips = (0.0, 0.05, 0.1, 0.15)
+    cold = [tw.Solver(wheel, terrain).try_solve(slip) for slip in slips]
+    assert all(r.converged for r in cold)
+    warm = tw.Solver(wheel, terrain)
+    for slip, reference in zip(slips, cold):
+        r = warm.try_solve(slip)
+        assert r.status == reference.status, f"{r.status.name} at slip {slip} after the smaller slips: {r.reason}"
+        assert r.td == pytest.approx(reference.td, abs=1e-8 * wheel.load)
+    sweep = tw.Solver(wheel, terrain).sweep(slips, threads=1)
+    assert sweep.status.tolist() == [r.status for r in cold]
+
+
 def test_complex_slips_are_rejected(solver):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # numpy's ComplexWarning is not an error for a user
