@@ -2,10 +2,11 @@
 """Properties over random wheels, terrains and slips (hypothesis).
 
 Every solve either returns a converged Result that satisfies its own equilibrium, checked independently of the
-engine's quadrature by integrating the returned stress distribution, with every output finite; or it raises one of
-the documented errors (NoEquilibriumError with reason 'fold' or 'sinks_past_radius', or SolverError).
+engine's quadrature by integrating the returned stress distribution, with every output finite and its warnings
+those of its values; or it raises one of the documented errors (NoEquilibriumError with the reason of an end of the
+equilibrium branch, or SolverError). A sweep returns the state of the branch that cold solves return.
 
-The random cases (`make_case`, shared with tests/robustness_census.py) span:
+The random cases (`make_case`) span:
 
 - wheel: W 10 N - 50 kN, R 0.05 - 1 m, B 0.02 - 1 m, R omega 0.001 - 5 m/s (log-uniform);
 - terrain: each constant a log-uniform factor 0.1 - 10 around the paper's preset (Table 1 in SI); adhesion ca is
@@ -20,6 +21,7 @@ import math
 import warnings
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, Phase, given, note, settings
 from hypothesis import strategies as st
 
@@ -100,8 +102,8 @@ def make_case(units):
 CASES = st.tuples(*(st.floats(0.0, 1.0) for _ in SPACE)).map(make_case)
 
 #: The engine's own discretisation error (24 Gauss-Legendre nodes per smooth piece), relative to W for the
-#: vertical force and to W R for the torque: below 3e-8 over 1000 random cases of `make_case` (against 256 nodes,
-#: tests/robustness_census.py), except where adhesion clamps sigma at 0 inside a piece (up to 7e-5, a bug:
+#: vertical force and to W R for the torque: below 3e-8 over 1000 random cases of `make_case` (against 256 nodes),
+#: except where adhesion clamps sigma at 0 inside a piece (up to 7e-5, a bug:
 #: docs/robustness.md). The nonlinear tolerance alone (1e-11) is out of reach of any quadrature of the returned
 #: distribution: the check is this accuracy plus the solver's acceptance 10 * tolerance.
 ENGINE_ACCURACY = 1e-6
@@ -176,17 +178,41 @@ def equilibrium_errors(solver, result):
     }
 
 
+#: The reason of a NoEquilibriumError for each status that says no equilibrium exists.
+REASONS = {
+    tw.Status.FOLD: "fold",
+    tw.Status.TRACTION_LIMIT: "traction_limit",
+    tw.Status.CONTACT_VANISHES: "contact_vanishes",
+    tw.Status.SINKS_PAST_RADIUS: "sinks_past_radius",
+    tw.Status.NO_REST_STATE: "no_rest_state",
+}
+
+#: Accuracy in slip of a located end of the branch (about 1e-10), with a margin.
+END_ACCURACY = 1e-8
+#: The statuses of a solve that found no answer (neither an equilibrium nor an end of the branch).
+FAILURES = (tw.Status.SOLVER_FAILURE, tw.Status.WORK_LIMIT)
+
+
+def check_outputs(result, terrain):
+    """Asserts that a converged Result has every output finite, no reason, and the warnings of its values."""
+    assert result.converged and result.status == tw.Status.CONVERGED and result.reason == ""
+    for name in FIELDS:
+        assert math.isfinite(getattr(result, name)), name
+    # Ed = E4/E1 (eq. 43) and ld = W ed/Lcd (eq. 37) are undefined at Qd <= 0 and Lcd = 0: 0 and a warning
+    no_power, no_compaction = result.qd <= 0.0, result.lcd == 0.0
+    assert bool(result.warnings & tw.Warning.NO_INPUT_POWER) == no_power
+    assert bool(result.warnings & tw.Warning.NO_COMPACTION) == no_compaction
+    assert not no_power or result.efficiency == 0.0
+    assert not no_compaction or result.ld == 0.0
+    extrapolated = result.max_loading_speed > terrain.rate_speed_max  # False while the range is unknown
+    assert bool(result.warnings & tw.Warning.RATE_LAW_EXTRAPOLATED) == extrapolated
+
+
 def check_result(solver, result):
     """Asserts everything a converged Result promises (see the module docstring)."""
     W, R = result.load, solver.wheel.radius
     tol = solver.numerics.tolerance
-    assert result.converged and result.status == tw.Status.CONVERGED
-    for name in FIELDS:
-        value = getattr(result, name)
-        if (name, 0.0) in (("ld", result.lcd), ("efficiency", result.qd)):
-            assert math.isinf(value), name  # ld = W ed / Lcd, Ed = E4 / E1: infinite when Lcd or Qd is 0
-        else:
-            assert math.isfinite(value), name
+    check_outputs(result, solver.terrain)
     assert abs(result.td) < W
     assert 0.0 < result.theta_f < math.pi / 2
     assert -result.theta_f < result.theta_r < math.pi / 2
@@ -231,41 +257,56 @@ def test_random_case_is_an_equilibrium_or_a_documented_error(case):
     try:
         result = solver.solve(slip)
     except tw.NoEquilibriumError as error:
-        assert error.reason in ("fold", "sinks_past_radius")
-        assert error.slip == slip
-        assert math.isnan(error.last_solved_slip) or 0.0 <= error.last_solved_slip <= slip
-        status = tw.Status.NO_EQUILIBRIUM if error.reason == "fold" else tw.Status.SINKS_PAST_RADIUS
-        assert tw.Solver(wheel, terrain).try_solve(slip).status == status
+        same = tw.Solver(wheel, terrain).try_solve(slip)
+        assert tw.no_equilibrium(same.status) and error.reason == REASONS[same.status]
+        assert error.slip == slip and same.reason in str(error)
+        if math.isnan(same.last_solved_slip):  # no branch at all: no rest state, or the wheel sinks at rest
+            assert same.status in (tw.Status.NO_REST_STATE, tw.Status.SINKS_PAST_RADIUS)
+            assert math.isnan(error.last_solved_slip)
+        else:  # the end of the branch, before the slip asked for, with the branch up to it
+            assert 0.0 <= error.last_solved_slip <= slip
+            assert error.last_solved_slip == same.last_solved_slip
+            assert all(math.isfinite(x) for x in same.end_state)
+            before = tw.Solver(wheel, terrain).try_solve(max(0.0, error.last_solved_slip - END_ACCURACY))
+            assert before.converged, f"{before.status.name} before the end at {error.last_solved_slip!r}"
+            if same.status == tw.Status.TRACTION_LIMIT:
+                assert abs(same.end_state[2]) == pytest.approx(wheel.load, rel=1e-6)
+            if same.status == tw.Status.CONTACT_VANISHES:
+                assert same.end_state[0] == pytest.approx(tw.min_entry_angle, rel=1e-6)
         return
     except tw.SolverError as error:
         assert isinstance(error.flag, int) and error.flag <= 0
         assert error.message == str(error) and error.message
-        assert tw.Solver(wheel, terrain).try_solve(slip).status == tw.Status.SOLVER_FAILURE
+        assert tw.Solver(wheel, terrain).try_solve(slip).status in (tw.Status.SOLVER_FAILURE, tw.Status.WORK_LIMIT)
         return
     check_result(solver, result)
     same = tw.Solver(wheel, terrain).try_solve(slip)  # try_solve reports the same state
     assert same.converged and same.td == result.td and same.theta_f == result.theta_f
 
 
-#: Td of two solves of the same slip that find the same branch. Where exponents are extreme the discrete equations
-#: have distinct roots close together (Td within 4e-4 W in the census' cases: the 24-node discretisation is rugged
-#: there); a jump to another branch moved Td by 0.05 W to 0.4 W in every case seen.
-SAME_BRANCH = 1e-2
+#: Td of two solves of the same slip on the same branch, relative to W: both are solved to the solver tolerance
+#: (1e-11 in the scaled residuals), so they agree to far better; a jump to another root moves Td by 0.05 W to 0.4 W.
+SAME_BRANCH = 1e-6
 
 
 @settings(max_examples=40, deadline=None, derandomize=True, database=None, phases=PHASES)
 @given(case=CASES)
 def test_sweep_stays_on_the_branch_of_cold_solves(case):
-    """Where a sweep's continuation and a cold solve at the same slip both converge, they find the same state: no
-    jump to another root. (Their statuses may differ where the branch runs along the edge of the physical domain
-    and Newton converges from some starts only; tests/robustness_census.py counts these.)"""
+    """A sweep and cold solves at the same slips return the same thing: the same status, the same end of the
+    branch past it, and where they converge the same state (no jump to another root). The census of
+    cpp/tests/test_branch.cpp checks every other way of asking on more cases."""
     wheel, terrain, _ = case
     note(f"wheel = {wheel!r}\nterrain = {terrain!r}")
     slips = np.linspace(0.0, 0.95, 20)
     sweep = tw.Solver(wheel, terrain).sweep(slips, threads=1)
     for k, slip in enumerate(slips):
         cold = tw.Solver(wheel, terrain).try_solve(slip)
-        if cold.converged and sweep.status[k] == tw.Status.CONVERGED:
+        if cold.status in FAILURES:  # no answer either way: which failure may depend on the path
+            assert sweep.status[k] in FAILURES, slip
+            continue
+        assert sweep.status[k] == cold.status, slip
+        assert sweep.last_solved_slip[k] == pytest.approx(cold.last_solved_slip, abs=1e-9, nan_ok=True), slip
+        if cold.converged:
             assert abs(sweep.td[k] - cold.td) <= SAME_BRANCH * wheel.load, slip
             assert abs(sweep.td[k]) < wheel.load
             assert np.all(np.abs(sweep.residual[k]) <= 10 * tw.NumericalOptions().tolerance)
