@@ -6,6 +6,7 @@ import os
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 import terrawheel as tw
@@ -38,6 +39,10 @@ def test_example_goes_from_csv_files_to_a_terrain_file_to_a_sweep(tmp_path):
         kc1=8.0, kphi1=7.5, n1=0.95, kc2=30.0, kphi2=55.0, n2=0.62, lam=0.35, kappa=0.9, v0=0.05,
         ca=1.5, tan_phi=0.62, a=1.1, c0=2e-4, c1=1.6, c2=0.9))
     for name in tw.Terrain.fields:
-        assert getattr(terrain, name) == pytest.approx(getattr(made_up, name), rel=0.15), name
+        if not name.startswith("rate_speed_"):
+            assert getattr(terrain, name) == pytest.approx(getattr(made_up, name), rel=0.15), name
+    speeds = np.loadtxt(os.path.join(DATA, "plate_dynamic.csv"), delimiter=",", comments="#", skiprows=4, usecols=2)
+    assert (terrain.rate_speed_min, terrain.rate_speed_max) == pytest.approx(  # the dynamic test's, in cm/s
+        (speeds.min() * tw.units.cm, speeds.max() * tw.units.cm), rel=1e-12)
     report = tmp_path / "out" / "report"
     assert {p.name for p in report.iterdir()} >= {"report.md", "fit.json", "plate.png", "dynamic.png"}

@@ -23,7 +23,7 @@ from terrawheel.identify import (
     parse_quantity,
     synthetic,
 )
-from terrawheel.params import ParameterFileError, load_terrain, load_terrain_metadata, save_parameters
+from terrawheel.params import ParameterFileError, load_terrain, save_parameters
 
 #: A soil other than Table 1 (a loam, in the paper's units), with adhesion, converted to SI.
 LOAM = tw.units.terrain_from_paper(tw.Terrain(
@@ -115,6 +115,9 @@ def test_table1_regenerated_into_plate_tests_is_fitted_back():
     assert traction.at_bound == ("ca",) and traction["ca"] == 0.0
     terrain = assemble_terrain(*fits).terrain
     for name in tw.Terrain.fields:
+        if name.startswith("rate_speed_"):  # Table 1 does not say; the synthetic dynamic test loads at these
+            assert getattr(terrain, name) == getattr(fits[1], name), name
+            continue
         assert getattr(terrain, name) == pytest.approx(getattr(table1, name), rel=1e-9, abs=1e-12), name
     wheel = tw.presets.muro1993_wheel()
     fitted, paper = tw.Solver(wheel, terrain).solve(0.1), tw.Solver(wheel, table1).solve(0.1)
@@ -303,7 +306,7 @@ def test_complete_terrain_file_with_provenance_and_joint_covariance(tmp_path):
     assert "# fitted by terrawheel.identify on" in text and "# plate test: table: 300 points" in text
     assert "#   kc1 = " in text and "95% interval" in text
     assert load_terrain(path) == result.terrain
-    assert load_terrain_metadata(path) == {"rate_speed_min": 0.01, "rate_speed_max": 0.3}
+    assert (result.terrain.rate_speed_min, result.terrain.rate_speed_max) == (0.01, 0.3)  # the dynamic test's
     names = list(tw.Terrain.fields)
     cov = result.covariance
     np.testing.assert_array_equal(cov, cov.T)
@@ -322,8 +325,8 @@ def test_merge_into_a_base_terrain_file(tmp_path):
     paper = tw.presets.muro1993_terrain()
     for name in tw.Terrain.fields:
         expected = traction[name] if name in traction.names else getattr(paper, name)
-        assert getattr(merged.terrain, name) == pytest.approx(expected, rel=1e-12), name
-    assert merged.base == "muro1993.toml" and merged.rate_speed_min is None
+        assert getattr(merged.terrain, name) == pytest.approx(expected, rel=1e-12, nan_ok=True), name
+    assert merged.base == "muro1993.toml" and math.isnan(merged.terrain.rate_speed_min)  # the base's: unknown
     with pytest.raises(IdentificationError, match=r"complete terrain needs all four tests; missing: plate, dynamic"):
         assemble_terrain(traction=traction)
     # the dynamic fit must use the terrain's quasi-static constants
@@ -332,17 +335,18 @@ def test_merge_into_a_base_terrain_file(tmp_path):
         assemble_terrain(dynamic=dynamic, base=base)
 
 
-def test_terrain_metadata_keys_in_parameter_files(tmp_path):
+def test_notes_and_the_rate_speed_range_in_parameter_files(tmp_path):
     path = tmp_path / "t.toml"
-    terrain = tw.presets.muro1993_terrain()
-    save_parameters(path, terrain=terrain, units="paper", notes=["a note"],
-                    terrain_metadata={"rate_speed_min": 0.01, "rate_speed_max": 0.2})
+    terrain = tw.Terrain.from_dict({**tw.presets.muro1993_terrain().to_dict(), "rate_speed_min": 0.01,
+                                    "rate_speed_max": 0.2})
+    save_parameters(path, terrain=terrain, units="paper", notes=["a note"])
     text = path.read_text()
     assert "# a note" in text and "rate_speed_max = 20.0" in text
-    assert load_terrain(path).kc1 == pytest.approx(terrain.kc1, rel=1e-12)
-    assert load_terrain_metadata(path) == pytest.approx({"rate_speed_min": 0.01, "rate_speed_max": 0.2}, rel=1e-12)
+    back = load_terrain(path)
+    assert back.kc1 == pytest.approx(terrain.kc1, rel=1e-12)
+    assert (back.rate_speed_min, back.rate_speed_max) == pytest.approx((0.01, 0.2), rel=1e-12)
     path.write_text(text.replace("rate_speed_max = 20.0", "rate_speed_max = -1.0"))
-    with pytest.raises(ParameterFileError, match=r"rate_speed_max = -1.0: expected a number > 0 \[cm/s\]"):
+    with pytest.raises(ParameterFileError, match=r"terrain\.rate_speed_max = -1 is invalid: .* \(paper units\)"):
         load_terrain(path)
 
 

@@ -40,12 +40,6 @@ _TABLES = {
 _UNIT_SYSTEMS = ("si", "paper")
 _MISSING_FIELD = re.compile(r"missing field '(\w+)'")
 _TOP_LEVEL = ("units",) + tuple(_TABLES)
-#: Optional keys of the ``[terrain]`` table that are not fields of `Terrain`: the range of plate loading speeds
-#: that lam and kappa were fitted over (`terrawheel.identify`). Key -> (SI unit, paper unit, paper -> SI factor).
-TERRAIN_METADATA = {
-    "rate_speed_min": ("m/s", "cm/s", _units.cm),
-    "rate_speed_max": ("m/s", "cm/s", _units.cm),
-}
 
 
 class ParameterFileError(ValueError):
@@ -104,19 +98,12 @@ def _read_table(path, document, name, unit_system):
     if not isinstance(table, dict):
         raise ParameterFileError(path, f"{name} = {table!r}: expected a table [{name}]", name, table)
     units = cls.paper_units if unit_system == "paper" else cls.units
-    metadata = {key: value for key, value in table.items() if name == "terrain" and key in TERRAIN_METADATA
-                and key not in cls.fields}
-    for key, value in metadata.items():
-        unit = TERRAIN_METADATA[key][1 if unit_system == "paper" else 0]
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value) and value > 0):
-            raise ParameterFileError(path, f"[{name}] {key} = {value!r}: expected a number > 0 [{unit}]", key, value)
-    table = {key: value for key, value in table.items() if key not in metadata}
     for key, value in table.items():
         if key not in cls.fields:
             raise ParameterFileError(
                 path,
                 f"[{name}] unknown key {key!r} = {value!r}{_suggestion(key, cls.fields)} "
-                f"(expected keys: {', '.join(cls.fields + (tuple(TERRAIN_METADATA) if name == 'terrain' else ()))})",
+                f"(expected keys: {', '.join(cls.fields)})",
                 key,
                 value,
             )
@@ -233,32 +220,7 @@ def load_terrain(path):
     return terrain
 
 
-def load_terrain_metadata(path):
-    """Read the optional keys of a ``[terrain]`` table that are not fields of `Terrain` (`TERRAIN_METADATA`).
-
-    Parameters
-    ----------
-    path : str or os.PathLike
-
-    Returns
-    -------
-    dict of str to float
-        The keys the file has, in SI (e.g. ``rate_speed_min`` [m/s]).
-
-    Raises
-    ------
-    ParameterFileError
-        As `load_terrain`.
-    """
-    load_terrain(path)  # validates the file
-    with open(os.fspath(path), "rb") as stream:
-        document = tomllib.load(stream)
-    paper = document.get("units", "si") == "paper"
-    return {key: float(value) * (TERRAIN_METADATA[key][2] if paper else 1.0)
-            for key, value in document["terrain"].items() if key in TERRAIN_METADATA and key not in Terrain.fields}
-
-
-def save_parameters(path, wheel=None, terrain=None, units="si", notes=(), terrain_metadata=None):
+def save_parameters(path, wheel=None, terrain=None, units="si", notes=()):
     """Write a wheel and/or a terrain to a TOML parameter file that `load_parameters` reads back.
 
     Parameters
@@ -273,8 +235,6 @@ def save_parameters(path, wheel=None, terrain=None, units="si", notes=(), terrai
         The units written in the file; SI values read back exactly. A NaN (unknown) optional field is left out.
     notes : sequence of str, optional
         Comment lines written under the title (e.g. where the constants come from).
-    terrain_metadata : dict of str to float, optional
-        Optional keys of the ``[terrain]`` table (`TERRAIN_METADATA`), in SI; written after the fields.
 
     Raises
     ------
@@ -287,10 +247,6 @@ def save_parameters(path, wheel=None, terrain=None, units="si", notes=(), terrai
     if not records:
         raise ValueError("save_parameters needs a wheel or a terrain")
     title = "SI units" if units == "si" else "the paper's units (kN, cm, kPa, cm/s)"
-    unknown = [key for key in terrain_metadata or {} if key not in TERRAIN_METADATA]
-    if unknown or (terrain_metadata and terrain is None):
-        raise ValueError(f"terrain_metadata: {unknown[0]!r} is not one of {', '.join(TERRAIN_METADATA)}" if unknown
-                         else "terrain_metadata needs a terrain")
     lines = [f"# terrawheel parameters, in {title}"] + [f"# {note}".rstrip() for note in notes] + [f'units = "{units}"']
     for name, record in records.items():
         cls, _, to_paper = _TABLES[name]
@@ -302,21 +258,8 @@ def save_parameters(path, wheel=None, terrain=None, units="si", notes=(), terrai
             if math.isnan(value):  # an unknown optional field: left out, read back as NaN
                 continue
             lines.append(f"{key + ' = ' + repr(float(value)):<30} # [{unit_of[key]}]")
-        if name == "terrain":
-            for key, value in (terrain_metadata or {}).items():
-                si_unit, paper_unit, factor = TERRAIN_METADATA[key]
-                value = float(value) / factor if units == "paper" else float(value)
-                lines.append(f"{key + ' = ' + repr(value):<30} # [{paper_unit if units == 'paper' else si_unit}]")
     with open(os.fspath(path), "w", encoding="utf-8") as stream:
         stream.write("\n".join(lines) + "\n")
 
 
-__all__ = [
-    "TERRAIN_METADATA",
-    "ParameterFileError",
-    "load_parameters",
-    "load_terrain",
-    "load_terrain_metadata",
-    "load_wheel",
-    "save_parameters",
-]
+__all__ = ["ParameterFileError", "load_parameters", "load_terrain", "load_wheel", "save_parameters"]

@@ -15,7 +15,7 @@ from typing import Dict, Optional
 import numpy as np
 
 from .._core import Terrain
-from ..params import load_terrain, load_terrain_metadata, save_parameters
+from ..params import load_terrain, save_parameters
 from .dynamic import QUASI_STATIC, DynamicFit
 from .errors import IdentificationError
 from .fit import FitResult
@@ -34,15 +34,14 @@ class TerrainFit:
     Attributes
     ----------
     terrain : Terrain
-        In SI.
+        In SI, with the range of loading speeds of the dynamic test (``rate_speed_min``, ``rate_speed_max``; those
+        of the base terrain without a dynamic fit).
     covariance : numpy.ndarray
         Joint covariance over `Terrain.fields` (SI); zero rows for constants not fitted.
     fits : dict of str to FitResult
         Test -> its fit.
     base : str or None
         The base terrain the fits were merged into (a file name, or ``"Terrain"``).
-    rate_speed_min, rate_speed_max : float or None
-        Range of loading speeds of the dynamic test [m/s] (None if unknown).
     date : str
         ISO date of the assembly.
     """
@@ -51,8 +50,6 @@ class TerrainFit:
     covariance: np.ndarray
     fits: Dict[str, FitResult]
     base: Optional[str] = None
-    rate_speed_min: Optional[float] = None
-    rate_speed_max: Optional[float] = None
     date: str = field(default_factory=lambda: datetime.date.today().isoformat())
 
     @property
@@ -95,7 +92,7 @@ class TerrainFit:
         return lines
 
     def write(self, path, level=0.95):
-        """Write the terrain file: SI units, the provenance note as comments, the range of loading speeds.
+        """Write the terrain file: SI units, the provenance note as comments.
 
         Parameters
         ----------
@@ -103,10 +100,7 @@ class TerrainFit:
         level : float, default 0.95
             Level of the intervals in the note.
         """
-        metadata = {k: v for k, v in (("rate_speed_min", self.rate_speed_min),
-                                      ("rate_speed_max", self.rate_speed_max)) if v is not None}
-        save_parameters(path, terrain=self.terrain, units="si", notes=self.provenance(level),
-                        terrain_metadata=metadata)
+        save_parameters(path, terrain=self.terrain, units="si", notes=self.provenance(level))
 
     def to_dict(self):
         """Plain data (JSON-serialisable): the terrain, the joint covariance and each fit's `FitResult.to_dict`.
@@ -119,22 +113,21 @@ class TerrainFit:
             "date": self.date,
             "base": self.base,
             "names": list(self.names),
-            "values": [float(getattr(self.terrain, n)) for n in self.names],
+            "values": [None if math.isnan(getattr(self.terrain, n)) else float(getattr(self.terrain, n))
+                       for n in self.names],  # None: an unknown rate-law speed
             "covariance": self.covariance.tolist(),
             "fitted": list(self.fitted),
-            "rate_speed_min": self.rate_speed_min,
-            "rate_speed_max": self.rate_speed_max,
             "fits": {test: fit.to_dict() for test, fit in self.fits.items()},
         }
 
 
 def _base(base):
-    """(Terrain, its metadata, its name) of a base given as a Terrain or a terrain file."""
+    """(Terrain, its name) of a base given as a Terrain or a terrain file."""
     if base is None:
-        return None, {}, None
+        return None, None
     if isinstance(base, Terrain):
-        return base, {}, "Terrain"
-    return load_terrain(base), load_terrain_metadata(base), os.path.basename(os.fspath(base))
+        return base, "Terrain"
+    return load_terrain(base), os.path.basename(os.fspath(base))
 
 
 def assemble_terrain(plate=None, dynamic=None, traction=None, slip_sinkage=None, base=None):
@@ -164,7 +157,7 @@ def assemble_terrain(plate=None, dynamic=None, traction=None, slip_sinkage=None,
     for test, fit in fits.items():
         if not isinstance(fit, TESTS[test]):
             raise IdentificationError(f"{test}: expected a {TESTS[test].__name__}, got a {type(fit).__name__}")
-    terrain, metadata, base_name = _base(base)
+    terrain, base_name = _base(base)
     missing = [test for test in TESTS if test not in fits]
     if terrain is None and missing:
         raise IdentificationError(f"a complete terrain needs all four tests; missing: {', '.join(missing)} (or give "
@@ -180,6 +173,7 @@ def assemble_terrain(plate=None, dynamic=None, traction=None, slip_sinkage=None,
             raise IdentificationError(f"dynamic: fitted with V0 = {v0:g} m/s, but the terrain's quasi-static test "
                                       f"has V0 = {values['v0']:g} m/s")
         values["v0"] = v0
+        values["rate_speed_min"], values["rate_speed_max"] = dynamic.rate_speed_min, dynamic.rate_speed_max
         used = dynamic.extras["quasi_static"]
         for name in QUASI_STATIC:
             if abs(used[name] - values[name]) > 1e-9 * abs(values[name]):
@@ -201,9 +195,7 @@ def assemble_terrain(plate=None, dynamic=None, traction=None, slip_sinkage=None,
         cross = np.asarray(dynamic.extras["cross_covariance"])
         covariance[np.ix_(rows, cols)] = cross
         covariance[np.ix_(cols, rows)] = cross.T
-    rate_min = dynamic.rate_speed_min if dynamic is not None else metadata.get("rate_speed_min")
-    rate_max = dynamic.rate_speed_max if dynamic is not None else metadata.get("rate_speed_max")
-    return TerrainFit(result, covariance, fits, base_name, rate_min, rate_max)
+    return TerrainFit(result, covariance, fits, base_name)
 
 
 __all__ = ["TESTS", "TerrainFit", "assemble_terrain"]
