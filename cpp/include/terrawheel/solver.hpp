@@ -525,6 +525,7 @@ class Solver {
   Status follow(double target, Vec3& x) noexcept {
     detail::BranchPoint cur = branch_.points[branch_.count - 1];
     double h = branch_.step;
+    bool record = true;  // false after a restart from the first point: its points would not be in slip order
     while (true) {
       if (out_of_work()) return Status::WorkLimit;
       double next = std::min(target, cur.slip + h);
@@ -535,7 +536,7 @@ class Solver {
           if (at.slip >= target) {
             next = target;  // the end lies beyond the target: step to the target within the located range
           } else {
-            push(at);
+            if (record) push(at);
             return end_branch(e.kind, at.slip, at.x);
           }
         } else if (out_of_work()) {
@@ -557,8 +558,7 @@ class Solver {
         const int used = work_.iterations - before;
         if (used <= 3) h = std::min(2.0 * h, max_step);
         cur = np;
-        push(np);
-        branch_.step = h;
+        if (record) push(np), branch_.step = h;
         if (next >= target) {
           x = xc;
           return Status::Converged;
@@ -569,6 +569,12 @@ class Solver {
       h = 0.25 * (next - cur.slip);
       if (h < 1e-4 && cur.slip > 0.0 && fold_ahead(cur)) return follow_fold(cur, target, x);
       if (h < min_step) {
+        if (record && branch_.count > 1) {  // the steps from this point stall: follow again from the start
+          record = false;
+          cur = branch_.points[0];
+          h = 0.02;
+          continue;
+        }
         work_.reason = "the continuation in slip stalled (the corrector failed for every step)";
         return Status::SolverFailure;
       }
