@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 /// \file fuzz_solve.cpp
-/// libFuzzer target for the C++ solve entry point (Solver construction, try_solve, solve, raise_if_failed,
+/// libFuzzer target for the C++ solve entry point (Solver construction, try_solve, solve, throw_if_failed,
 /// distribution).
 ///
 /// Input format (read front to back; every byte past the end reads as 0, and 0 always means "the paper's value",
@@ -172,16 +172,7 @@ bool expected_valid(const Wheel& w, const Terrain& t, const ModelOptions& o, con
          n.max_iterations >= 1 && n.max_iterations <= 10000;
 }
 
-bool valid_status(Status s) {
-  switch (s) {
-    case Status::Converged:
-    case Status::NoEquilibrium:
-    case Status::SinksPastRadius:
-    case Status::SolverFailure:
-    case Status::InvalidInput: return true;
-  }
-  return false;
-}
+bool valid_status(Status s) { return static_cast<int>(s) >= 0 && static_cast<int>(s) < status_count; }
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
@@ -205,22 +196,17 @@ void check_result(const Result& r, double slip, double load, const Wheel& wheel,
   FUZZ_CHECK(r.iterations >= 0 && r.evaluations >= 0, "iterations %d evaluations %d", r.iterations, r.evaluations);
   if (!r.converged()) {
     for (const ResultField& f : result_fields) {
-      if (f.member == &Result::slip || f.member == &Result::load) continue;
+      if (f.member == &Result::slip || f.member == &Result::load || f.member == &Result::peripheral_speed) continue;
       FUZZ_CHECK(std::isnan(r.*f.member), "%s = %.17g in a %s result", f.name, r.*f.member, to_string(r.status));
     }
     const double ls = r.last_solved_slip;
     FUZZ_CHECK(std::isnan(ls) || (ls >= 0.0 && ls < slip), "last_solved_slip %.17g at slip %.17g", ls, slip);
-    if (r.status == Status::NoEquilibrium)
-      FUZZ_CHECK(std::isfinite(ls), "NoEquilibrium without last_solved_slip (slip %.17g)", slip);
+    if (r.status == Status::Fold || r.status == Status::TractionLimit || r.status == Status::ContactVanishes)
+      FUZZ_CHECK(std::isfinite(ls), "an end without last_solved_slip (slip %.17g)", slip);
     return;
   }
   for (const ResultField& f : result_fields) {
     const double v = r.*f.member;
-    if (f.member == &Result::ld && std::isinf(v) && r.lcd == 0.0) continue;
-    // Ed = Td R (1 - i_d) / Qd overflows to -inf when the wheel transmits (next to) no torque (Td = -Lcd < 0),
-    // e.g. ca = 0 with tan_phi or a ~ 1e-300
-    if (f.member == &Result::efficiency && r.qd < 1e-290 && r.td < 0.0 && v == -std::numeric_limits<double>::infinity())
-      continue;
     FUZZ_CHECK(std::isfinite(v), "converged %s = %.17g (slip %.17g load %.17g lcd %.17g)", f.name, v, slip, load,
                r.lcd);
   }
@@ -238,13 +224,13 @@ void check_result(const Result& r, double slip, double load, const Wheel& wheel,
              r.theta_n, -r.theta_r, r.theta_f);
 }
 
-/// raise_if_failed must throw exactly the error that matches the status.
-void check_raise(const Solver& solver, const Result& r) {
+/// throw_if_failed must throw exactly the error that matches the status.
+void check_raise(const Solver&, const Result& r) {
   const char* thrown = "nothing";
   try {
-    solver.raise_if_failed(r);
-  } catch (const NoEquilibriumError& e) {
-    thrown = e.reason() == NoEquilibriumReason::Fold ? "fold" : "sinks";
+    throw_if_failed(r);
+  } catch (const NoEquilibriumError&) {
+    thrown = "end";
   } catch (const SolverError&) {
     thrown = "solver";
   } catch (const std::invalid_argument& e) {
@@ -254,8 +240,12 @@ void check_raise(const Solver& solver, const Result& r) {
   const char* expected = "nothing";
   switch (r.status) {
     case Status::Converged: break;
-    case Status::NoEquilibrium: expected = "fold"; break;
-    case Status::SinksPastRadius: expected = "sinks"; break;
+    case Status::Fold:
+    case Status::TractionLimit:
+    case Status::ContactVanishes:
+    case Status::SinksPastRadius:
+    case Status::NoRestState: expected = "end"; break;
+    case Status::WorkLimit:
     case Status::SolverFailure: expected = "solver"; break;
     case Status::InvalidInput: expected = "invalid"; break;
   }

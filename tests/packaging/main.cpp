@@ -17,7 +17,7 @@ int main() {
   const bool ok = r.converged() && std::abs(r.slip - 0.1) < 1e-12 && std::isfinite(r.td) && r.td > 0.0 &&
                   r.td < r.load && r.qd > 0.0 && r.s > 0.0 && r.s < solver.wheel().radius;
   if (!ok) {
-    std::fprintf(stderr, "unexpected result (KINSOL flag %d: %s)\n", r.kinsol_flag, solver.last_message());
+    std::fprintf(stderr, "unexpected result (KINSOL flag %d: %s)\n", r.kinsol_flag, r.reason);
     return 1;
   }
   return 0;
