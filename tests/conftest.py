@@ -46,20 +46,12 @@ KNOWN_OPEN = {
         "an end located short of its condition (the branch leaves the domain by another constraint)",
     "tests/test_adversarial.py::test_the_branch_reaches_its_located_end[fold]":
         "a fold located short of the turning point",
-    "tests/test_adversarial.py::test_the_answer_does_not_depend_on_the_order_of_calls":
-        "the continuation stalls after some histories where a cold solve converges",
-    "tests/test_concurrency.py::test_one_solver_shared_by_threads":
-        "the continuation stalls after some histories where a cold solve converges",
     "tests/test_properties.py::test_random_case_is_an_equilibrium_or_a_documented_error":
         "ends located short of their condition on random cases",
-    "tests/test_properties.py::test_sweep_stays_on_the_branch_of_cold_solves":
-        "the continuation stalls after some histories where a cold solve converges",
 }
 
 
 def pytest_collection_modifyitems(items):
     for item in items:
         if item.nodeid in KNOWN_OPEN:
-            # threads order the calls of the shared-solver test differently from run to run: it may pass
-            strict = "shared_by_threads" not in item.nodeid
-            item.add_marker(pytest.mark.xfail(reason=KNOWN_OPEN[item.nodeid], strict=strict))
+            item.add_marker(pytest.mark.xfail(reason=KNOWN_OPEN[item.nodeid], strict=True))
