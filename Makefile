@@ -1,5 +1,7 @@
 # SPDX-License-Identifier: MIT
-# One-command entry points (README "Quickstart"). Debian/Ubuntu: installs the system packages with apt.
+# Entry points (README "Quickstart"; on a machine without make, ./make.sh installs it first). Debian/Ubuntu: the
+# system packages come from apt. File targets are stamps, so a second `make test` neither reconfigures CMake nor
+# reinstalls the Python package unless a source changed; no file target depends on a phony one.
 VENV ?= .venv
 PY := $(VENV)/bin/python
 BUILD ?= build/cpp
@@ -7,35 +9,45 @@ JOBS ?= 2
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 APT_PACKAGES := build-essential cmake ninja-build pkg-config python3-dev python3-venv \
 	libeigen3-dev libsundials-dev doctest-dev libbenchmark-dev
+DEPS_STAMP := build/apt-packages.stamp
+INSTALL_STAMP := $(VENV)/terrawheel-installed.stamp
+# everything the installed package is built from
+PACKAGE_SOURCES := pyproject.toml CMakeLists.txt $(shell find cmake cpp/include python -type f \
+	-not -name '*.pyc' 2>/dev/null)
 
 .PHONY: deps venv install sweep validate examples test test-cpp test-python bench clean
 
-deps:  ## system packages: compiler, CMake, Eigen, SUNDIALS, doctest, Google Benchmark
+$(DEPS_STAMP): Makefile  ## system packages: compiler, CMake, Eigen, SUNDIALS, doctest, Google Benchmark
 	@if ! dpkg -s $(APT_PACKAGES) >/dev/null 2>&1; then \
 	  $(SUDO) apt-get update -qq && \
 	  $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $(APT_PACKAGES); \
 	fi
+	@mkdir -p $(@D) && touch $@
 
-$(PY):
+$(PY): | $(DEPS_STAMP)
 	python3 -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
 
-venv: $(PY)
-
-install: deps venv  ## the Python package (builds the C++ extension) with its test extras
+# the package (builds the C++ extension) with its test and plot extras; again only when a source changed
+$(INSTALL_STAMP): $(PACKAGE_SOURCES) | $(PY)
 	$(PY) -m pip install -q ".[test,plot]"
+	@touch $@
 
-sweep: install  ## the paper's case, 0-60 % slip
-	$(VENV)/bin/terrawheel sweep
-
-validate: install  ## the paper's figures and tables, into validation-output/
-	$(VENV)/bin/terrawheel validate --output validation-output
-
-$(BUILD)/build.ninja: deps
+$(BUILD)/build.ninja: | $(DEPS_STAMP)
 	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DTERRAWHEEL_BUILD_TESTS=ON \
 	  -DTERRAWHEEL_BUILD_EXAMPLES=ON
 
-examples: $(BUILD)/build.ninja install  ## the rover simulation, C++ and Python
+deps: $(DEPS_STAMP)
+venv: $(PY)
+install: $(INSTALL_STAMP)
+
+sweep: $(INSTALL_STAMP)  ## the paper's case, 0-60 % slip
+	$(VENV)/bin/terrawheel sweep
+
+validate: $(INSTALL_STAMP)  ## the paper's figures and tables, into validation-output/
+	$(VENV)/bin/terrawheel validate --output validation-output
+
+examples: $(BUILD)/build.ninja $(INSTALL_STAMP)  ## the rover simulation, C++ and Python
 	cmake --build $(BUILD) -j $(JOBS) --target rover_on_sand
 	$(BUILD)/examples/cpp/rover_on_sand rover_on_sand.csv
 	$(PY) examples/python/rover_on_sand.py
@@ -45,12 +57,12 @@ test-cpp: $(BUILD)/build.ninja  ## C++ tests, example smoke runs, and a consumer
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 	bash tests/packaging/run.sh
 
-test-python: install
+test-python: $(INSTALL_STAMP)
 	$(PY) -m pytest -q tests
 
 test: test-cpp test-python  ## all tests, C++ and Python
 
-bench: install  ## the benchmark suite: C++ vs SciPy baseline, results in bench/results/
+bench: $(INSTALL_STAMP)  ## the benchmark suite: C++ vs SciPy baseline, results in bench/results/
 	$(PY) -m pip install -q scipy
 	$(PY) bench/run.py
 

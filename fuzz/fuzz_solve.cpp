@@ -136,9 +136,9 @@ int decode_int(Reader& in, int fallback) {
 }
 
 template <class E>
-E decode_enum(Reader& in, int count) {
+E decode_enum(Reader& in) {
   const uint8_t b = in.byte();
-  return static_cast<E>(b == 255 ? count : b % count);
+  return static_cast<E>(b == 255 ? enum_count<E> : b % enum_count<E>);
 }
 
 [[noreturn]] void fail(const char* what, const char* detail = "") {
@@ -323,14 +323,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const Terrain t0 = presets::muro1993_terrain();
 
   ModelOptions options;
-  options.switch_point = decode_enum<SwitchPoint>(in, 3);
-  options.velocity_effect = decode_enum<VelocityEffect>(in, 2);
-  options.slip_sinkage = decode_enum<SlipSinkage>(in, 2);
-  options.compaction_speed = decode_enum<CompactionSpeed>(in, 3);
-  options.rut_plate = decode_enum<RutPlate>(in, 2);
-  options.eccentricity_moment = decode_enum<EccentricityMoment>(in, 2);
-  options.resultant_angle = decode_enum<ResultantAngle>(in, 3);
-  options.corrected_entry = decode_enum<CorrectedEntry>(in, 2);
+  options.switch_point = decode_enum<SwitchPoint>(in);
+  options.velocity_effect = decode_enum<VelocityEffect>(in);
+  options.slip_sinkage = decode_enum<SlipSinkage>(in);
+  options.compaction_speed = decode_enum<CompactionSpeed>(in);
+  options.rut_plate = decode_enum<RutPlate>(in);
+  options.eccentricity_moment = decode_enum<EccentricityMoment>(in);
+  options.resultant_angle = decode_enum<ResultantAngle>(in);
+  options.corrected_entry = decode_enum<CorrectedEntry>(in);
   options.slip_sinkage_steps = decode_int(in, 100);
   NumericalOptions numerics;
   numerics.quadrature_nodes = decode_int(in, 24);

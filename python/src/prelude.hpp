@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// \file prelude.hpp
-/// Shared by every binding file: the pybind11 headers, one register function per concept, and the generic
-/// binding of a plain record (Wheel, Terrain, ModelOptions, NumericalOptions) from one table of its fields.
+/// Shared by every binding file: the pybind11 headers, one register function per concept, the generic binding
+/// of a plain record (Wheel, Terrain, ModelOptions, NumericalOptions) from one table of its fields, and of an
+/// option's enum from its EnumTable.
 
 #include <pybind11/native_enum.h>
 #include <pybind11/numpy.h>
@@ -176,6 +177,18 @@ void def_constructor(py::class_<T>& cls, std::index_sequence<I...>) {
 }
 
 }  // namespace records
+
+/// Binds an option's enum from its EnumTable (options.hpp): one member per value, with the value's doc as the
+/// member's __doc__, and a class docstring listing the values.
+template <class E>
+void bind_enum(py::module_& m) {
+  using Table = EnumTable<E>;
+  std::string doc = std::string(Table::doc) + "\n\nValues\n------\n";
+  for (const auto& v : Table::values) doc += std::string(v.name) + "\n    " + v.doc + "\n";
+  py::native_enum<E> e(m, Table::name, "enum.Enum", doc.c_str());
+  for (const auto& v : Table::values) e.value(v.name, v.value, v.doc);
+  e.finalize();
+}
 
 /// Binds a record: a keyword constructor that validates, one read/write attribute per field, `__repr__`,
 /// `==`, `to_dict`/`from_dict`, pickling, `validate()`, and the class attributes `fields` (names), `units` and

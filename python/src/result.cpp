@@ -11,6 +11,11 @@ namespace terrawheel::python {
 
 namespace {
 
+/// "Td [N]: effective driving force: ...": the docstring of a result field.
+std::string field_doc(const ResultField& f) {
+  return std::string(f.symbol) + " [" + f.unit + "]: " + f.description + ".";
+}
+
 /// A reason read back from a pickle, kept for the life of the process (Result::reason is a static string).
 const char* interned(const std::string& text) {
   static std::mutex mutex;
@@ -128,9 +133,18 @@ void register_result(py::module_& m) {
         "True for the statuses that say no equilibrium exists (an end of the branch, or no branch).");
   m.attr("min_entry_angle") = min_entry_angle;
 
+  // result_fields as named tuples (name, unit, symbol, description); the same text documents each attribute
+  const py::object field_type = py::module_::import("collections").attr("namedtuple")(
+      "ResultField", py::make_tuple("name", "unit", "symbol", "description"));
+  field_type.attr("__module__") = m.attr("__name__");
+  m.attr("ResultField") = field_type;
   py::tuple fields(result_fields.size());
-  for (std::size_t k = 0; k < result_fields.size(); ++k)
-    fields[k] = py::make_tuple(result_fields[k].name, result_fields[k].unit);
+  std::string attributes;
+  for (std::size_t k = 0; k < result_fields.size(); ++k) {
+    const ResultField& f = result_fields[k];
+    fields[k] = field_type(f.name, f.unit, f.symbol, f.description);
+    attributes += std::string(f.name) + " : float\n    " + field_doc(f) + "\n";
+  }
   m.attr("result_fields") = fields;
   py::tuple outputs(output_count), parameters(parameter_count);
   for (int i = 0; i < output_count; ++i) outputs[i] = output_names[i];
@@ -141,14 +155,15 @@ void register_result(py::module_& m) {
   m.attr("sensitivity_parameters") = parameters;
 
   py::class_<Result> result(m, "Result",
-                            "The driven wheel at one operating point, in SI units; NaN values where the solve "
-                            "failed.\n\nOne read-only attribute per entry of `result_fields` (name, SI unit), plus "
-                            "`status`, `reason`,\n`warnings`, `residual`, `iterations`, `evaluations`, "
-                            "`kinsol_flag`, `last_solved_slip`, `end_state`,\n`sensitivity`, `derivative()` and "
-                            "`converged`.");
+                            ("The driven wheel at one operating point, in SI units; NaN values where the solve "
+                             "failed.\n\nOne read-only float per entry of `result_fields`, plus `status`, `reason`,\n"
+                             "`warnings`, `residual`, `iterations`, `evaluations`, `kinsol_flag`, `last_solved_slip`, "
+                             "`end_state`,\n`sensitivity`, `derivative()` and `converged`.\n\nAttributes\n"
+                             "----------\n" + attributes)
+                                .c_str());
   for (const auto& f : result_fields)
     result.def_property_readonly(f.name, [member = f.member](const Result& r) { return r.*member; },
-                                 (std::string("[") + f.unit + "]").c_str());
+                                 field_doc(f).c_str());
   result.def_readonly("status", &Result::status, "Outcome of the solve.")
       .def_property_readonly("reason", [](const Result& r) { return std::string(r.reason); },
                              "Why the solve did not converge ('' when it did).")

@@ -4,8 +4,8 @@
 /// Error types. Bad input is std::invalid_argument; a solve that ends without an equilibrium is
 /// NoEquilibriumError; a failure of the nonlinear solver itself is SolverError.
 
+#include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -49,12 +49,13 @@ class SolverError : public std::runtime_error {
 
 namespace detail {
 
-/// Throws std::invalid_argument naming the parameter, its value and the valid range.
+/// Throws std::invalid_argument naming the parameter, its value (in the fewest digits that read back exactly:
+/// 8.09, not 8.0899999999999999) and the valid range.
 [[noreturn]] [[gnu::cold]] [[gnu::noinline]] inline void throw_invalid(const char* name, double value,
                                                                       const char* range) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", value);
-  throw std::invalid_argument(std::string(name) + " = " + buf + " is invalid: must be " + range);
+  char buf[32];
+  const auto end = std::to_chars(buf, buf + sizeof buf, value).ptr;
+  throw std::invalid_argument(std::string(name) + " = " + std::string(buf, end) + " is invalid: must be " + range);
 }
 
 inline void require(bool ok, const char* name, double value, const char* range) {

@@ -130,45 +130,61 @@ struct Result {
   double derivative(Output y, int parameter) const noexcept { return sensitivity[static_cast<int>(y)][parameter]; }
 };
 
-/// One scalar output of Result, for generic tables (bindings, command line, sweeps).
+/// One scalar output of Result, for generic tables (bindings, command line, sweeps, glossary): its name, member,
+/// SI unit, the paper's symbol and what it means.
 struct ResultField {
   const char* name;
   double Result::*member;
   const char* unit;
+  const char* symbol;
+  const char* description;
 };
 
 /// Every scalar output, in display order.
 inline constexpr std::array<ResultField, 30> result_fields{{
-    {"slip", &Result::slip, "-"},
-    {"load", &Result::load, "N"},
-    {"peripheral_speed", &Result::peripheral_speed, "m/s"},
-    {"theta_f", &Result::theta_f, "rad"},
-    {"theta_r", &Result::theta_r, "rad"},
-    {"theta_switch", &Result::theta_switch, "rad"},
-    {"theta_n", &Result::theta_n, "rad"},
-    {"sigma_max", &Result::sigma_max, "Pa"},
-    {"td", &Result::td, "N"},
-    {"alpha", &Result::alpha, "rad"},
-    {"qd", &Result::qd, "N m"},
-    {"driving_force", &Result::driving_force, "N"},
-    {"lcd", &Result::lcd, "N"},
-    {"s0", &Result::s0, "m"},
-    {"u0", &Result::u0, "m"},
-    {"ss", &Result::ss, "m"},
-    {"s", &Result::s, "m"},
-    {"ed0", &Result::ed0, "m"},
-    {"ed", &Result::ed, "m"},
-    {"ld", &Result::ld, "m"},
-    {"theta_ed", &Result::theta_ed, "rad"},
-    {"e1", &Result::e1, "W"},
-    {"e2", &Result::e2, "W"},
-    {"e3", &Result::e3, "W"},
-    {"e4", &Result::e4, "W"},
-    {"energy_residual", &Result::energy_residual, "W"},
-    {"efficiency", &Result::efficiency, "-"},
-    {"speed", &Result::speed, "m/s"},
-    {"contact_length", &Result::contact_length, "m"},
-    {"max_loading_speed", &Result::max_loading_speed, "m/s"},
+    {"slip", &Result::slip, "-", "i_d", "slip ratio 1 - V/(R omega) (eq. 2)"},
+    {"load", &Result::load, "N", "W", "axle load"},
+    {"peripheral_speed", &Result::peripheral_speed, "m/s", "R omega", "peripheral speed of the rim (eq. 2)"},
+    {"theta_f", &Result::theta_f, "rad", "theta_f",
+     "entry angle: where the rim meets the soil surface, in front of the bottom-dead-centre"},
+    {"theta_r", &Result::theta_r, "rad", "theta_r",
+     "exit angle: where the rim leaves the soil, behind the bottom-dead-centre"},
+    {"theta_switch", &Result::theta_switch, "rad", "theta_max",
+     "angle where eq. 17 switches from loading to unloading (switch_point, A1)"},
+    {"theta_n", &Result::theta_n, "rad", "theta_N", "angle of the largest normal stress sigma_max (eq. 5)"},
+    {"sigma_max", &Result::sigma_max, "Pa", "sigma_max", "largest normal stress on the rim"},
+    {"td", &Result::td, "N", "Td", "effective driving force: the drawbar pull the wheel delivers (eq. 35)"},
+    {"alpha", &Result::alpha, "rad", "alpha", "direction of the resultant force, atan(Td/W) (Fig. 6)"},
+    {"qd", &Result::qd, "N m", "Qd", "driving torque (eq. 22)"},
+    {"driving_force", &Result::driving_force, "N", "Qd/R", "driving force: the driving torque over the radius"},
+    {"lcd", &Result::lcd, "N", "Lcd",
+     "compaction resistance: the work of making the rut per distance travelled (eq. 31)"},
+    {"s0", &Result::s0, "m", "s0", "static sinkage R(1 - cos theta_f) (eq. 12)"},
+    {"u0", &Result::u0, "m", "u0", "rebound R(1 - cos theta_r) (eq. 13)"},
+    {"ss", &Result::ss, "m", "s_s", "slip sinkage (eq. 29)"},
+    {"s", &Result::s, "m", "s", "total sinkage, the rut depth s0 - u0 + s_s (eq. 30)"},
+    {"ed0", &Result::ed0, "m", "ed0", "eccentricity without slip sinkage (eq. 32): a length, not an efficiency"},
+    {"ed", &Result::ed, "m", "ed",
+     "eccentricity: distance ahead of the axle of the vertical reaction W (eq. 33); a length, not the paper's "
+     "efficiency Ed (that is `efficiency`)"},
+    {"ld", &Result::ld, "m", "ld",
+     "vertical distance below the axle of G, the point of the resultant force (eq. 37); 0 if Lcd = 0 (warning "
+     "NO_COMPACTION)"},
+    {"theta_ed", &Result::theta_ed, "rad", "theta_ed",
+     "angle of G, the point of the resultant force (eq. 35; resultant_angle, A7)"},
+    {"e1", &Result::e1, "W", "E1", "effective input energy per second, Qd omega (eq. 39)"},
+    {"e2", &Result::e2, "W", "E2", "sinkage deformation energy per second, Lcd V (eq. 40)"},
+    {"e3", &Result::e3, "W", "E3", "slip energy per second, Qd omega i_d (eq. 41)"},
+    {"e4", &Result::e4, "W", "E4", "effective drawbar pull energy per second, Td V (eq. 42)"},
+    {"energy_residual", &Result::energy_residual, "W", "E1-E2-E3-E4",
+     "energy balance residual, V (Qd/R)(1 - cos theta_ed) (eq. 38)"},
+    {"efficiency", &Result::efficiency, "-", "Ed",
+     "tractive power efficiency E4/E1 (eq. 43): the paper's Ed, not the eccentricity `ed`; 0 if Qd <= 0 (warning "
+     "NO_INPUT_POWER)"},
+    {"speed", &Result::speed, "m/s", "V", "wheel (travel) speed R omega (1 - i_d) (eq. 2)"},
+    {"contact_length", &Result::contact_length, "m", "b", "contact length R(sin theta_f + sin theta_r)"},
+    {"max_loading_speed", &Result::max_loading_speed, "m/s", "Vp(theta_f)",
+     "largest loading speed of the contact, at the entry (eq. 16): compare with the terrain's rate_speed_max"},
 }};
 
 /// Stress distributions on a grid of angles from -theta_r to theta_f (see StressPoint for the meanings).
