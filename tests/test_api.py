@@ -40,7 +40,7 @@ def test_result_fields_are_finite_at_10_percent(solver):
     r = solver.solve(0.1)
     assert r.converged and r.status == tw.Status.CONVERGED
     assert tw.status_text(r.status) == "converged"
-    assert [name for name, _ in tw.result_fields] == list(FIELDS)
+    assert [field.name for field in tw.result_fields] == list(FIELDS)
     for name in FIELDS:
         assert math.isfinite(getattr(r, name)), name
     assert r.slip == 0.1 and r.load == solver.wheel.load
@@ -527,7 +527,8 @@ def test_to_dict_and_records(paper_sweep):
 
 
 def test_to_dataframe(paper_sweep):
-    pd = pytest.importorskip("pandas")
+    import pandas as pd
+
     df = paper_sweep.to_dataframe()
     assert isinstance(df, pd.DataFrame) and df.shape == (61, len(FIELDS) + len(DIAGNOSTICS) - 1 + 3)
     assert nan_equal(df["e4"].to_numpy(), paper_sweep.e4)

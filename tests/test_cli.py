@@ -16,7 +16,7 @@ import pytest
 import terrawheel as tw
 from terrawheel.cli import TABLE_COLUMNS, main
 
-FIELDS = [name for name, _ in tw.result_fields]
+FIELDS = [field.name for field in tw.result_fields]
 
 
 def run(capsys, *args):
@@ -72,7 +72,7 @@ def test_csv_output(capsys, tmp_path):
     with open(path, newline="", encoding="utf-8") as stream:
         rows = list(csv.DictReader(stream))
     assert len(rows) == 61
-    assert list(rows[0]) == [f"{name} [{unit}]" for name, unit in tw.result_fields] + ["status", "warnings"]
+    assert list(rows[0]) == [f"{f.name} [{f.unit}]" for f in tw.result_fields] + ["status", "warnings"]
     assert rows[10]["status"] == "converged" and float(rows[10]["slip [-]"]) == 0.1 and rows[10]["warnings"] == ""
     expected = tw.Solver(*tw.presets.muro1993()).solve(0.1)
     assert float(rows[10]["td [N]"]) == pytest.approx(expected.td, rel=1e-8)
@@ -202,7 +202,7 @@ def test_bad_arguments_exit_2(capsys, args, message):
 
 def test_bad_parameter_file_exits_2(capsys, tmp_path):
     path = tmp_path / "bad.toml"
-    path.write_text("[terrain]\nkc1 = 1.0\n", encoding="utf-8")
+    path.write_text('units = "si"\n[terrain]\nkc1 = 1.0\n', encoding="utf-8")
     status, _, err = run(capsys, "sweep", "--terrain", str(path))
     assert status == 2 and "[terrain] missing key 'kphi1'" in err
     status, _, err = run(capsys, "sweep", "--wheel", str(path))

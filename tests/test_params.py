@@ -9,6 +9,8 @@ import pytest
 import terrawheel as tw
 
 GOOD_WHEEL = """\
+units = "si"
+
 [wheel]
 load = 1520.0
 radius = 0.16
@@ -120,9 +122,9 @@ def test_syntax_error_gives_the_line(tmp_path):
 
 
 def test_duplicate_table(tmp_path):
-    path = write(tmp_path, GOOD_WHEEL + "\n" + GOOD_WHEEL)
+    path = write(tmp_path, GOOD_WHEEL + "\n" + GOOD_WHEEL.split("\n", 2)[2])
     error = load_error(path)
-    assert "invalid TOML" in str(error) and "line 7" in str(error)
+    assert "invalid TOML" in str(error) and "line 9" in str(error)
 
 
 def test_missing_key(tmp_path):
@@ -177,12 +179,12 @@ def test_nan_is_out_of_range(tmp_path):
 
 
 def test_bad_unit_system(tmp_path):
-    error = load_error(write(tmp_path, 'units = "imperial"\n' + GOOD_WHEEL))
+    error = load_error(write(tmp_path, GOOD_WHEEL.replace('"si"', '"imperial"')))
     assert "units = 'imperial': expected \"si\" or \"paper\"" in str(error)
 
 
 def test_table_that_is_not_a_table(tmp_path):
-    error = load_error(write(tmp_path, "wheel = 3\n"))
+    error = load_error(write(tmp_path, 'units = "si"\nwheel = 3\n'))
     assert "wheel = 3: expected a table [wheel]" in str(error)
 
 
@@ -197,7 +199,15 @@ def test_missing_file(tmp_path):
 
 
 def test_paper_units_are_converted(tmp_path):
-    path = write(tmp_path, 'units = "paper"\n' + GOOD_WHEEL.replace("1520.0", "1.52").replace("0.16", "16.0"))
+    path = write(tmp_path, GOOD_WHEEL.replace('"si"', '"paper"').replace("1520.0", "1.52").replace("0.16", "16.0"))
     wheel = tw.load_wheel(path)
     assert wheel.load == pytest.approx(1520.0) and wheel.radius == pytest.approx(0.16)
     assert wheel.width == pytest.approx(0.095e-2)  # the file said 0.095 cm
+
+
+def test_units_are_required(tmp_path):
+    # without it, a file in the paper's units (16 cm) would be read as SI (16 m) and give a plausible-looking answer
+    text = GOOD_WHEEL.replace('units = "si"\n', "").replace("0.16", "16.0")
+    error = load_error(write(tmp_path, text))
+    assert 'no units: add units = "si" (N, m, Pa, m/s) or units = "paper" (kN, cm, kPa, cm/s)' in str(error)
+    assert error.key == "units" and error.value is None

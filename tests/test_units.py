@@ -150,5 +150,5 @@ def test_paper_display(unit, paper_unit, si_value, paper_value):
 
 
 def test_every_result_unit_has_a_paper_display():
-    for _, unit in tw.result_fields:
-        units.paper_display(unit)
+    for field in tw.result_fields:
+        units.paper_display(field.unit)

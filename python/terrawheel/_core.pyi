@@ -2,7 +2,7 @@
 """Type stubs of the compiled core terrawheel._core."""
 
 import enum
-from typing import Any, Callable, ClassVar, Dict, Mapping, Optional, Tuple
+from typing import Any, Callable, ClassVar, Dict, Mapping, NamedTuple, Optional, Tuple
 
 import numpy as np
 import numpy.typing as npt
@@ -221,7 +221,13 @@ default_slip_speed: float
 
 def slip_ratio(vehicle_speed: float, peripheral_speed: float, v_eps: float = ...) -> float: ...
 
-result_fields: Tuple[Tuple[str, str], ...]
+class ResultField(NamedTuple):
+    name: str
+    unit: str
+    symbol: str
+    description: str
+
+result_fields: Tuple[ResultField, ...]
 sensitivity_outputs: Tuple[str, ...]
 sensitivity_parameters: Tuple[str, ...]
 

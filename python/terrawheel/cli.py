@@ -21,7 +21,7 @@ from .params import ParameterFileError, load_terrain, load_wheel
 from .solver import Solver
 from .units import paper_display
 
-UNITS = dict(result_fields)
+UNITS = {field.name: field.unit for field in result_fields}
 #: Columns of the printed sweep table (CSV and JSON carry every field of `result_fields`).
 TABLE_COLUMNS = ("slip", "theta_f", "theta_r", "td", "driving_force", "lcd", "qd", "s", "ss", "ed", "e4",
                  "efficiency")
@@ -136,7 +136,7 @@ def _slips(args):
 
 def _units(paper):
     """name -> (unit, factor from SI) for every result field."""
-    return {name: paper_display(unit) if paper else (unit, 1.0) for name, unit in result_fields}
+    return {name: paper_display(unit) if paper else (unit, 1.0) for name, unit in UNITS.items()}
 
 
 def _warning_name(member):

@@ -1,9 +1,10 @@
 # SPDX-License-Identifier: MIT
 """TOML parameter files for the wheel and the terrain.
 
-A file has a ``[wheel]`` and/or a ``[terrain]`` table with every field of `Wheel` / `Terrain`, and an optional
-top-level ``units = "si"`` (the default) or ``units = "paper"`` (kN, cm, kPa, cm/s, N/cm^(n+1), as in the
-paper's Table 1)::
+A file has a ``[wheel]`` and/or a ``[terrain]`` table with every field of `Wheel` / `Terrain`, and a required
+top-level ``units = "si"`` (N, m, Pa, m/s) or ``units = "paper"`` (kN, cm, kPa, cm/s, N/cm^(n+1), as in the
+paper's Table 1): a file that does not say its units is refused, since the same numbers read in the other system
+give a wheel a hundred times too large or too small, and a plausible-looking answer::
 
     units = "paper"
 
@@ -136,7 +137,7 @@ def load_parameters(path):
     Parameters
     ----------
     path : str or os.PathLike
-        The file; its values are SI unless it says ``units = "paper"``.
+        The file; it says ``units = "si"`` or ``units = "paper"``.
 
     Returns
     -------
@@ -146,8 +147,8 @@ def load_parameters(path):
     Raises
     ------
     ParameterFileError
-        If the file cannot be read, is not valid TOML (the message gives the line), has no table, an unknown,
-        missing or non-numeric key, or a value out of range.
+        If the file cannot be read, is not valid TOML (the message gives the line), does not say its units, has
+        no table, an unknown, missing or non-numeric key, or a value out of range.
     """
     path = os.fspath(path)
     try:
@@ -166,7 +167,11 @@ def load_parameters(path):
                 key,
                 value,
             )
-    unit_system = document.get("units", "si")
+    if "units" not in document:
+        raise ParameterFileError(
+            path, 'no units: add units = "si" (N, m, Pa, m/s) or units = "paper" (kN, cm, kPa, cm/s) at the top',
+            "units")
+    unit_system = document["units"]
     if unit_system not in _UNIT_SYSTEMS:
         raise ParameterFileError(path, f"units = {unit_system!r}: expected \"si\" or \"paper\"", "units", unit_system)
     if not any(name in document for name in _TABLES):

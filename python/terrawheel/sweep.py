@@ -8,9 +8,9 @@ import numpy as np
 from ._core import Status, result_fields, sensitivity_outputs, sensitivity_parameters, status_text
 
 #: Names of the scalar outputs, one array each (from the C++ ``terrawheel::result_fields``).
-FIELDS = tuple(name for name, _ in result_fields)
+FIELDS = tuple(field.name for field in result_fields)
 #: SI unit of each field.
-UNITS = dict(result_fields)
+UNITS = {field.name: field.unit for field in result_fields}
 #: Per-point diagnostics besides the fields.
 DIAGNOSTICS = ("status", "warnings", "iterations", "evaluations", "kinsol_flag", "last_solved_slip", "residual")
 #: Column names of the three equilibrium residuals (vertical force /W, exit condition /R, Td consistency /W).
