@@ -11,6 +11,7 @@ pybind11_add_module(_core
   src/units.cpp
   src/result.cpp
   src/laws.cpp
+  src/presets.cpp
   src/solver.cpp)
 target_link_libraries(_core PRIVATE terrawheel::terrawheel)
 target_compile_options(_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)

@@ -12,5 +12,6 @@ PYBIND11_MODULE(_core, m) {
   register_units(m);
   register_result(m);
   register_laws(m);
+  register_presets(m);
   register_solver(m);
 }

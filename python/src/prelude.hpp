@@ -12,7 +12,6 @@
 
 #include <string>
 #include <tuple>
-#include <utility>
 
 #include <terrawheel/terrawheel.hpp>
 
@@ -26,6 +25,7 @@ void register_options(py::module_& m);
 void register_units(py::module_& m);
 void register_result(py::module_& m);
 void register_laws(py::module_& m);
+void register_presets(py::module_& m);
 void register_solver(py::module_& m);
 
 /// (vertical force /W, exit condition /R, Td consistency /W) as a tuple.
@@ -113,24 +113,46 @@ bool has_field(const std::string& name) {
   return found;
 }
 
-/// The record from a mapping of field names (missing fields take the C++ default unless required); validated.
+/// "; did you mean 'radius'?" for the field name closest to `name`, or "".
 template <class T>
-T from_dict(const py::dict& d) {
+std::string suggestion(const py::handle& name) {
+  py::list names;
+  for_each_field<T>([&](const auto& fld) { names.append(fld.name); });
+  const py::list close = py::module_::import("difflib").attr("get_close_matches")(py::str(name), names, 1);
+  return close.empty() ? "" : "; did you mean '" + close[0].cast<std::string>() + "'?";
+}
+
+/// The record from a mapping of field names (missing fields take the C++ default unless required); validated.
+/// For the keyword constructor (`keywords`), an unknown or missing keyword is a TypeError naming it, as in
+/// Python; for `from_dict`, a ValueError. A value of the wrong type is a TypeError either way.
+template <class T>
+T from_mapping(const py::dict& d, bool keywords) {
+  const std::string call = std::string(Record<T>::name) + (keywords ? "()" : ".from_dict");
+  const auto signature_error = [&](const std::string& message) {
+    if (keywords) throw py::type_error(call + ": " + message);
+    throw py::value_error(call + ": " + message);
+  };
+  std::string expected;
+  for_each_field<T>([&](const auto& fld) { expected += (expected.empty() ? "" : ", ") + std::string(fld.name); });
   for (auto item : d)
     if (!py::isinstance<py::str>(item.first) || !has_field<T>(item.first.cast<std::string>()))
-      throw py::value_error(std::string(Record<T>::name) + ": unknown field " + std::string(py::repr(item.first)));
+      signature_error("unknown " + std::string(keywords ? "keyword " : "field ") + std::string(py::repr(item.first)) +
+                      suggestion<T>(item.first) + " (expected " + expected + ")");
   T value{};
   for_each_field<T>([&](const auto& fld) {
+    using M = typename std::decay_t<decltype(fld)>::type;
     if (!d.contains(fld.name)) {
       if (Record<T>::required && !is_optional(fld))
-        throw py::value_error(std::string(Record<T>::name) + ": missing field '" + fld.name + "'");
+        signature_error("missing " + std::string(keywords ? "keyword" : "field") + " '" + fld.name + "'" +
+                        (*fld.unit ? std::string(" [") + fld.unit + "]" : std::string()) + " (expected " + expected +
+                        ")");
       return;
     }
     try {
-      value.*fld.ptr = d[fld.name].template cast<typename std::decay_t<decltype(fld)>::type>();
+      value.*fld.ptr = d[fld.name].template cast<M>();
     } catch (const py::cast_error&) {
-      throw py::type_error(std::string(Record<T>::name) + ": invalid value " + std::string(py::repr(d[fld.name])) +
-                           " for field '" + fld.name + "'");
+      const std::string type = py::str(py::type::handle_of(py::cast(M{})).attr("__name__"));
+      throw py::type_error(call + ": " + fld.name + " = " + std::string(py::repr(d[fld.name])) + " is not a " + type);
     }
   });
   validate(value);
@@ -152,28 +174,18 @@ std::string class_doc() {
   return doc + "\nRaises\n------\nValueError\n    Naming the first invalid field, its value and its valid range.\n";
 }
 
-template <class T, class M>
-py::arg keyword(const Field<T, M>& fld) { return py::arg(fld.name); }
-template <class T, class M>
-py::arg_v keyword(const OptionalField<T, M>& fld) { return py::arg(fld.name) = T{}.*fld.ptr; }
-
-template <class T, std::size_t... I>
-void def_constructor(py::class_<T>& cls, std::index_sequence<I...>) {
-  using Fields = std::decay_t<decltype(Record<T>::fields)>;
-  auto make = [](typename std::tuple_element_t<I, Fields>::type... values) {
-    T value{};
-    ((value.*std::get<I>(Record<T>::fields).ptr = values), ...);
-    validate(value);
-    return value;
-  };
-  constexpr const Fields& fields = Record<T>::fields;
-  if constexpr (Record<T>::required) {
-    cls.def(py::init(make), py::kw_only(), keyword(std::get<I>(fields))...);
-  } else {
-    const T defaults{};
-    cls.def(py::init(make), py::kw_only(),
-            (py::arg(std::get<I>(fields).name) = defaults.*std::get<I>(fields).ptr)...);
-  }
+/// "Wheel(*, load: float, radius: float, ...)": the signature of the keyword constructor, with the default of
+/// every keyword that may be omitted.
+template <class T>
+std::string signature() {
+  std::string out = std::string(Record<T>::name) + "(*";
+  const T defaults{};
+  for_each_field<T>([&](const auto& fld) {
+    const py::object value = py::cast(defaults.*fld.ptr);
+    out += ", " + std::string(fld.name) + ": " + std::string(py::str(py::type::handle_of(value).attr("__name__")));
+    if (!Record<T>::required || is_optional(fld)) out += " = " + std::string(py::str(value));
+  });
+  return out + ")";
 }
 
 }  // namespace records
@@ -196,7 +208,15 @@ void bind_enum(py::module_& m) {
 template <class T>
 py::class_<T> bind_record(py::module_& m) {
   py::class_<T> cls(m, Record<T>::name, records::class_doc<T>().c_str());
-  records::def_constructor(cls, std::make_index_sequence<std::tuple_size_v<decltype(Record<T>::fields)>>{});
+  // one keyword constructor that names a wrong, missing or mistyped keyword (pybind11's typed overloads would
+  // answer with their signature only)
+  cls.def(py::init([](const py::args& args, const py::kwargs& kwargs) {
+            if (!args.empty())
+              throw py::type_error(std::string(Record<T>::name) + "() takes keyword arguments only: " +
+                                   records::signature<T>());
+            return records::from_mapping<T>(kwargs, true);
+          }),
+          (records::signature<T>() + "\n\nKeyword arguments only; see the class docstring.").c_str());
   py::tuple names(std::tuple_size_v<decltype(Record<T>::fields)>);
   py::dict units, paper_units;
   std::size_t k = 0;
@@ -221,14 +241,14 @@ py::class_<T> bind_record(py::module_& m) {
   }, py::is_operator());
   cls.def("to_dict", &records::to_dict<T>,
           "The fields as a dict.\n\nReturns\n-------\ndict\n    Field name -> value, in the order of `fields`.");
-  cls.def_static("from_dict", &records::from_dict<T>, py::arg("mapping"),
+  cls.def_static("from_dict", [](const py::dict& d) { return records::from_mapping<T>(d, false); }, py::arg("mapping"),
                  "Build from a mapping of field names to values (the inverse of `to_dict`).\n\n"
                  "Parameters\n----------\nmapping : dict\n    Field name -> value; fields with a default may be "
                  "omitted.\n\nRaises\n------\nValueError\n    For a missing or unknown field or an invalid value.\n"
                  "TypeError\n    For a value of the wrong type.");
   cls.def("validate", [](const T& value) { validate(value); },
           "Check every field.\n\nRaises\n------\nValueError\n    Naming the first invalid field and its valid range.");
-  cls.def(py::pickle(&records::to_dict<T>, &records::from_dict<T>));
+  cls.def(py::pickle(&records::to_dict<T>, [](const py::dict& d) { return records::from_mapping<T>(d, false); }));
   return cls;
 }
 

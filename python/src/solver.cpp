@@ -13,6 +13,7 @@ namespace {
 /// solver marks such a point as invalid input and solves the others.
 std::vector<double> double_vector(const py::handle& values, const char* name) {
   using array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+  if (values.is_none()) throw py::type_error(std::string(name) + " must be an array of numbers, not None");
   const py::array raw = py::array::ensure(values);  // the values' own dtype, before the cast to double
   if (raw && std::string("cUSMmV").find(raw.dtype().kind()) != std::string::npos)
     throw py::type_error(std::string(name) + " must be an array of numbers, not of dtype " +

@@ -1,0 +1,76 @@
+# SPDX-License-Identifier: MIT
+"""One table per concept drives every view of it: the enums of options.hpp (bindings, stubs, validation) and
+the result fields of results.hpp (docstrings, command line, glossary)."""
+
+import ast
+import enum
+import pathlib
+
+import pytest
+
+import terrawheel as tw
+
+STUBS = pathlib.Path(tw.__file__).with_name("_core.pyi")
+OPTION_ENUMS = [type(getattr(tw.ModelOptions(), name)) for name in tw.ModelOptions.fields
+                if isinstance(getattr(tw.ModelOptions(), name), enum.Enum)]
+
+
+def stub_classes():
+    """class name -> {member: value} of the enums in _core.pyi."""
+    out = {}
+    for node in ast.parse(STUBS.read_text(encoding="utf-8")).body:
+        if isinstance(node, ast.ClassDef) and any(getattr(b, "attr", None) in ("Enum", "IntEnum") for b in node.bases):
+            out[node.name] = {stmt.targets[0].id: stmt.value.value for stmt in node.body
+                              if isinstance(stmt, ast.Assign)}
+    return out
+
+
+def test_every_option_is_an_enum_of_its_table_or_the_step_count():
+    assert len(OPTION_ENUMS) == len(tw.ModelOptions.fields) - 1  # all but slip_sinkage_steps
+    assert tw.CompactionFactor in OPTION_ENUMS
+
+
+@pytest.mark.parametrize("cls", OPTION_ENUMS, ids=lambda c: c.__name__)
+def test_enum_bindings_and_stubs_follow_the_table(cls):
+    members = {m.name: m.value for m in cls}
+    assert list(members.values()) == list(range(len(members)))  # values in table order, from 0
+    assert stub_classes()[cls.__name__] == members
+    doc = cls.__doc__
+    for m in cls:
+        assert m.__doc__ and m.__doc__ != doc  # each value has its own meaning
+        assert f"{m.name}\n    {m.__doc__}" in doc  # and the class docstring lists it
+    # the option's field is documented by the table's summary (validate() is tested in cpp/tests/test_options.cpp)
+    field = next(name for name in tw.ModelOptions.fields if type(getattr(tw.ModelOptions(), name)) is cls)
+    assert getattr(tw.ModelOptions, field).__doc__ == doc.split("\n")[0]
+
+
+def test_stub_lists_exactly_the_bound_enums():
+    bound = {cls.__name__ for cls in OPTION_ENUMS} | {"Status", "Domain", "PaperSpeed"}
+    assert set(stub_classes()) == bound
+    for name in ("Status", "Domain", "PaperSpeed"):
+        assert stub_classes()[name] == {m.name: m.value for m in getattr(tw, name)}
+
+
+def test_result_fields_have_unit_symbol_and_description():
+    assert tw.result_fields[0]._fields == ("name", "unit", "symbol", "description")
+    for field in tw.result_fields:
+        assert field.unit and field.symbol and field.description
+        doc = getattr(tw.Result, field.name).__doc__
+        assert doc == f"{field.symbol} [{field.unit}]: {field.description}."
+        assert f"{field.name} : float\n    {doc}" in tw.Result.__doc__
+
+
+def test_eccentricity_and_efficiency_cannot_be_confused():
+    fields = {field.name: field for field in tw.result_fields}
+    assert fields["ed"].symbol == "ed" and fields["ed"].unit == "m"
+    assert fields["efficiency"].symbol == "Ed" and fields["efficiency"].unit == "-"
+    assert "not the paper's efficiency Ed" in fields["ed"].description and "`efficiency`" in fields["ed"].description
+    assert "not the eccentricity `ed`" in fields["efficiency"].description
+
+
+def test_stub_result_lists_every_field():
+    tree = ast.parse(STUBS.read_text(encoding="utf-8"))
+    result = next(node for node in tree.body if isinstance(node, ast.ClassDef) and node.name == "Result")
+    annotated = [stmt.target.id for stmt in result.body if isinstance(stmt, ast.AnnAssign)]
+    assert [name for name in annotated if name in {f.name for f in tw.result_fields}] == \
+        [f.name for f in tw.result_fields]
