@@ -2,19 +2,22 @@
 """The ``terrawheel`` command line."""
 
 import csv
+import enum
 import io
 import json
 import math
 import os
+import pathlib
 import re
 import shutil
+import struct
 import subprocess
 import sys
 
 import pytest
 
 import terrawheel as tw
-from terrawheel.cli import TABLE_COLUMNS, main
+from terrawheel.cli import TABLE_COLUMNS, glossary_markdown, main
 
 FIELDS = [field.name for field in tw.result_fields]
 
@@ -24,6 +27,11 @@ def run(capsys, *args):
     status = main(list(args))
     out, err = capsys.readouterr()
     return status, out, err
+
+
+def data_lines(stream):
+    """The lines of a CSV after its '# ' metadata."""
+    return [line for line in stream if not line.startswith("#")]
 
 
 def table_rows(out):
@@ -70,7 +78,7 @@ def test_csv_output(capsys, tmp_path):
     status, out, _ = run(capsys, "sweep", "--csv", str(path))
     assert status == 0 and len(table_rows(out)) == 61  # the table is still printed
     with open(path, newline="", encoding="utf-8") as stream:
-        rows = list(csv.DictReader(stream))
+        rows = list(csv.DictReader(data_lines(stream)))
     assert len(rows) == 61
     assert list(rows[0]) == [f"{f.name} [{f.unit}]" for f in tw.result_fields] + ["status", "warnings"]
     assert rows[10]["status"] == "converged" and float(rows[10]["slip [-]"]) == 0.1 and rows[10]["warnings"] == ""
@@ -82,7 +90,7 @@ def test_csv_output(capsys, tmp_path):
 def test_csv_to_stdout_replaces_the_table(capsys):
     status, out, _ = run(capsys, "sweep", "--csv", "-", "--slip-max", "0.05", "--paper-units")
     assert status == 0
-    rows = list(csv.DictReader(io.StringIO(out)))
+    rows = list(csv.DictReader(data_lines(io.StringIO(out))))
     assert len(rows) == 6 and float(rows[5]["slip [%]"]) == pytest.approx(5.0)
     assert "td [kN]" in rows[0]
 
@@ -91,7 +99,7 @@ def test_json_output(capsys, tmp_path):
     path = tmp_path / "out.json"
     assert run(capsys, "sweep", "--json", str(path))[0] == 0
     document = json.loads(path.read_text(encoding="utf-8"))
-    assert document["units"] == "si" and document["fields"]["td"] == "N"
+    assert document["units"] == "si" and document["fields"]["td"]["unit"] == "N"
     points = document["points"]
     assert len(points) == 61 and set(points[0]) == {"status", "warnings", *FIELDS} and points[0]["warnings"] == []
     assert points[10]["status"] == "converged" and points[10]["slip"] == 0.1
@@ -104,7 +112,7 @@ def test_json_to_stdout_in_paper_units(capsys):
     status, out, _ = run(capsys, "sweep", "--json", "-", "--paper-units", "--slip-max", "0.02")
     assert status == 0
     document = json.loads(out)
-    assert document["units"] == "paper" and document["fields"]["td"] == "kN"
+    assert document["units"] == "paper" and document["fields"]["td"]["unit"] == "kN"
     assert [p["slip"] for p in document["points"]] == pytest.approx([0.0, 1.0, 2.0])
 
 
@@ -166,8 +174,8 @@ def test_warnings_are_shown(capsys, tmp_path):
 
 
 def test_failed_points_show_their_status(capsys):
-    status, out, _ = run(capsys, "sweep", "--slip-min", "0.9", "--slip-max", "1.1", "--slip-step", "0.1")
-    assert status == 0
+    status, out, err = run(capsys, "sweep", "--slip-min", "0.9", "--slip-max", "1.1", "--slip-step", "0.1")
+    assert status == 1 and "no point of the 3 converged" in err  # nothing to use: a nonzero exit
     rows = table_rows(out)
     assert [row.split()[0] for row in rows] == ["0.9", "1", "1.1"]
     assert rows[0].split()[1:] == ["traction", "limit"]
@@ -227,8 +235,8 @@ def test_progress_bar_on_a_terminal(capsys, monkeypatch):
     status, out, _ = run(capsys, "sweep", "--slip-max", "0.3", "--slip-step", "0.001", "--threads", "1")
     assert status == 0 and len(table_rows(out)) == 301
     bar = terminal.getvalue()
-    assert bar.startswith("\r[" + "#" * 40 + "] 301/301") and bar.endswith("\r")  # a sweep is one call: drawn, erased
-    assert bar.count("/301") == 1
+    assert "301/301" in bar  # drawn (the sweep reports when it is done)
+    assert bar.rstrip(" ").endswith("\r")  # then erased
 
 
 def test_help_and_version(capsys):
@@ -256,3 +264,162 @@ def test_console_script():
     done = subprocess.run([script, "solve", "--slip", "0.1"], capture_output=True, text=True, timeout=120,
                           check=False)
     assert done.returncode == 0 and "converged" in done.stdout
+
+
+# --- what the outputs mean, where they came from
+
+
+def test_fields_lists_every_output_with_symbol_unit_and_meaning(capsys):
+    status, out, _ = run(capsys, "fields")
+    assert status == 0
+    lines = out.splitlines()
+    assert [line.split()[0] for line in lines] == FIELDS
+    ed = next(line for line in lines if line.startswith("ed "))
+    assert ed.split()[1:3] == ["ed", "[m]"] and "not the paper's efficiency Ed" in ed
+    status, out, _ = run(capsys, "fields", "--paper-units")
+    assert next(line for line in out.splitlines() if line.startswith("td ")).split()[1:3] == ["Td", "[kN]"]
+
+
+def test_glossary_in_the_docs_is_generated_from_the_table(capsys):
+    status, out, _ = run(capsys, "fields", "--markdown")
+    assert status == 0 and out == glossary_markdown()
+    page = pathlib.Path(__file__).parents[1] / "docs" / "glossary.md"
+    assert page.read_text(encoding="utf-8") == out, "regenerate: terrawheel fields --markdown > docs/glossary.md"
+    assert "`ed` is the **eccentricity**" in out and "`efficiency` here" in out
+
+
+def test_sweep_help_explains_the_columns(capsys):
+    status, out, _ = run(capsys, "sweep", "--help")
+    assert status == 0
+    for name in TABLE_COLUMNS:
+        field = next(f for f in tw.result_fields if f.name == name)
+        assert re.search(rf"^  {name} +{re.escape(field.symbol)} +\[{re.escape(field.unit)}\] +", out, re.M), name
+    assert "terrawheel fields" in out
+
+
+def test_outputs_record_inputs_options_and_version(capsys, tmp_path):
+    status, out, _ = run(capsys, "solve", "--slip", "0.1", "--json", "-", "--load", "2000",
+                         "--rut-plate", "contact-length")
+    assert status == 0
+    document = json.loads(out)
+    assert document["terrawheel"] == tw.__version__
+    assert document["wheel"]["load"] == 2000.0 and document["input_units"]["wheel"]["load"] == "N"
+    known = {key: value for key, value in tw.presets.muro1993_terrain().to_dict().items() if not math.isnan(value)}
+    assert document["terrain"] == known and "rate_speed_max" not in known  # an unknown range is left out
+    assert document["options"]["rut_plate"] == "CONTACT_LENGTH"
+    assert document["options"]["switch_point"] == "MAX_DEFORMATION"
+    assert document["options"]["slip_sinkage_steps"] == 100
+    assert document["fields"]["efficiency"]["symbol"] == "Ed"
+    path = tmp_path / "out.csv"
+    assert run(capsys, "sweep", "--slip-max", "0.02", "--csv", str(path), "--paper-units")[0] == 0
+    meta = [line for line in path.read_text(encoding="utf-8").splitlines() if line.startswith("# ")]
+    assert meta[0] == f"# terrawheel {tw.__version__}, paper units"
+    assert meta[1].startswith("# wheel (SI): load = 1520.0 N, radius = 0.16 m")
+    assert "rut_plate = WHEEL_ADVANCE" in meta[3]
+    assert any(m.startswith("# ed [cm]: ed, eccentricity") for m in meta)
+    assert any(m.startswith("# efficiency [%]: Ed, tractive power efficiency") for m in meta)
+    import pandas as pd
+
+    df = pd.read_csv(path, comment="#")
+    assert len(df) == 3 and list(df.columns)[0] == "slip [%]"
+
+
+# --- model options as flags
+
+
+def test_every_model_option_is_a_flag(capsys):
+    _, out, _ = run(capsys, "solve", "--help")
+    defaults = tw.ModelOptions()
+    for name in tw.ModelOptions.fields:
+        assert "--" + name.replace("_", "-") in out, name
+        value = getattr(defaults, name)
+        if isinstance(value, enum.Enum):
+            for member in type(value):
+                assert member.name.lower().replace("_", "-") in out
+
+
+@pytest.mark.parametrize("name", [n for n in tw.ModelOptions.fields if n != "slip_sinkage_steps"])
+def test_option_flags_give_the_solver_those_options(capsys, name):
+    default = getattr(tw.ModelOptions(), name)
+    other = next(m for m in type(default) if m != default)
+    status, out, _ = run(capsys, "solve", "--slip", "0.05", "--json", "-",
+                         "--" + name.replace("_", "-"), other.name.lower().replace("_", "-"))
+    expected = tw.Solver(*tw.presets.muro1993(), tw.ModelOptions(**{name: other})).try_solve(0.05)
+    if expected.converged:
+        assert status == 0
+        document = json.loads(out)
+        assert document["options"][name] == other.name
+        assert document["points"][0]["td"] == pytest.approx(expected.td, rel=1e-9)
+    else:
+        assert status == 1
+
+
+def test_literal_sum_steps_flag(capsys):
+    status, out, _ = run(capsys, "solve", "--slip", "0.1", "--json", "-", "--slip-sinkage", "literal-sum",
+                         "--slip-sinkage-steps", "10")
+    assert status == 0
+    options = tw.ModelOptions(slip_sinkage=tw.SlipSinkage.LITERAL_SUM, slip_sinkage_steps=10)
+    expected = tw.Solver(*tw.presets.muro1993(), options).solve(0.1)
+    assert json.loads(out)["points"][0]["ss"] == pytest.approx(expected.ss, rel=1e-9)
+    status, _, err = run(capsys, "solve", "--slip", "0.1", "--slip-sinkage-steps", "0")
+    assert status == 2 and "options.slip_sinkage_steps = 0 is invalid" in err
+    status, _, err = run(capsys, "solve", "--slip", "0.1", "--switch-point", "middle")
+    assert status == 2 and "invalid choice: 'middle'" in err
+
+
+# --- parameter files: one flag for both tables, no table silently ignored
+
+
+def test_params_reads_both_tables(capsys, tmp_path):
+    wheel, terrain = tw.presets.muro1993()
+    wheel.radius, terrain.kc1 = 0.2, 2 * terrain.kc1
+    tw.save_parameters(tmp_path / "case.toml", wheel, terrain, units="paper")
+    status, out, err = run(capsys, "solve", "--slip", "0.1", "--params", str(tmp_path / "case.toml"), "--json", "-")
+    assert status == 0 and err == ""
+    document = json.loads(out)
+    assert document["wheel"]["radius"] == pytest.approx(0.2)
+    assert document["terrain"]["kc1"] == pytest.approx(terrain.kc1)
+    assert document["points"][0]["td"] == pytest.approx(tw.Solver(wheel, terrain).solve(0.1).td, rel=1e-9)
+
+
+def test_an_ignored_table_is_warned_about(capsys, tmp_path):
+    wheel, terrain = tw.presets.muro1993()
+    wheel.radius = 0.2
+    path = tmp_path / "case.toml"
+    tw.save_parameters(path, wheel, terrain)
+    status, out, err = run(capsys, "solve", "--slip", "0.1", "--terrain", str(path), "--json", "-")
+    assert status == 0
+    assert f"warning: the [wheel] table of {path} is ignored (--params {path} reads both)" in err
+    assert json.loads(out)["wheel"]["radius"] == 0.16  # the paper's wheel, as the warning says
+    tw.save_parameters(tmp_path / "soil.toml", terrain=terrain)
+    status, _, err = run(capsys, "solve", "--slip", "0.1", "--params", str(tmp_path / "soil.toml"))
+    assert status == 0 and "has no [wheel] table: the paper's wheel is used" in err
+    status, _, err = run(capsys, "solve", "--slip", "0.1", "--params", str(path), "--wheel", str(path))
+    assert status == 2 and "--params reads both tables" in err
+
+
+def test_file_without_units_is_refused(capsys, tmp_path):
+    path = tmp_path / "cm.toml"
+    path.write_text("[wheel]\nload = 1.52\nradius = 16.0\nwidth = 9.5\nperipheral_speed = 7.07\n", encoding="utf-8")
+    status, out, err = run(capsys, "sweep", "--wheel", str(path))
+    assert status == 2 and out == "" and "no units: add units = " in err
+
+
+# --- outputs
+
+
+def test_csv_and_json_cannot_both_take_stdout(capsys):
+    status, out, err = run(capsys, "sweep", "--csv", "-", "--json", "-")
+    assert status == 2 and out == "" and "--csv - and --json - would both write to stdout" in err
+
+
+def test_plot_writes_a_figure(capsys, tmp_path):
+    path = tmp_path / "sweep.png"
+    status, out, _ = run(capsys, "sweep", "--slip-max", "0.3", "--plot", str(path))
+    assert status == 0 and len(table_rows(out)) == 31
+    data = path.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    width, height = struct.unpack(">II", data[16:24])
+    assert width > 600 and height > 400
+    status, _, err = run(capsys, "sweep", "--slip-max", "0", "--plot", str(tmp_path / "absent" / "x.png"))
+    assert status == 2 and "cannot write" in err

@@ -10,7 +10,7 @@
 Every quantity is SI (N, m, s, Pa, rad); `terrawheel.units` converts the paper's units.
 """
 
-from . import _core, laws, presets, units
+from . import _core, laws, plot, presets, units
 from ._core import (
     CompactionFactor,
     CompactionSpeed,
@@ -22,6 +22,7 @@ from ._core import (
     NumericalOptions,
     PaperSpeed,
     Result,
+    ResultField,
     ResultantAngle,
     RutPlate,
     SlipSinkage,
@@ -60,6 +61,7 @@ __all__ = [
     "Optimum",
     "PaperSpeed",
     "ParameterFileError",
+    "ResultField",
     "Result",
     "ResultantAngle",
     "RutPlate",
@@ -79,6 +81,7 @@ __all__ = [
     "load_terrain",
     "laws",
     "load_wheel",
+    "plot",
     "presets",
     "min_entry_angle",
     "no_equilibrium",

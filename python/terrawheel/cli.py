@@ -1,26 +1,31 @@
 # SPDX-License-Identifier: MIT
-"""The ``terrawheel`` command: sweeps over slip and single solves, for the paper's case or parameter files.
+"""The ``terrawheel`` command: sweeps over slip and single solves, for the paper's case or parameter files, and
+the glossary of the outputs.
 
-Exit status: 0 when the command ran (a sweep with failed points included), 1 when a single solve finds no
-equilibrium, 2 for bad arguments or parameter files.
+Exit status: 0 when the command ran and found an equilibrium (a sweep: at least one point converged), 1 when a
+single solve or every point of a sweep found none, 2 for bad arguments or parameter files.
 """
 
 import argparse
+import contextlib
 import csv
+import enum
 import json
 import math
 import os
 import sys
 
 import numpy as np
+from tqdm import tqdm
 
 from . import __version__, presets, validation
 from .identify import command as fit_command
-from ._core import NoEquilibriumError, SolverError, Status, Warning, result_fields, status_text
-from .params import ParameterFileError, load_terrain, load_wheel
+from ._core import ModelOptions, NoEquilibriumError, SolverError, Status, Warning, result_fields, status_text
+from .params import ParameterFileError, load_parameters
 from .solver import Solver
 from .units import paper_display
 
+FIELDS = {field.name: field for field in result_fields}
 UNITS = {field.name: field.unit for field in result_fields}
 #: Columns of the printed sweep table (CSV and JSON carry every field of `result_fields`).
 TABLE_COLUMNS = ("slip", "theta_f", "theta_r", "td", "driving_force", "lcd", "qd", "s", "ss", "ed", "e4",
@@ -41,6 +46,61 @@ def _positive_int(text):
     return value
 
 
+def _choice(member):
+    """The command-line spelling of an option's value: MAX_DEFORMATION -> max-deformation."""
+    return member.name.lower().replace("_", "-")
+
+
+def _flag(name):
+    return "--" + name.replace("_", "-")
+
+
+def _help(text):
+    return text.replace("%", "%%")
+
+
+def _add_model_options(parser):
+    """One flag per field of `ModelOptions`, generated from the options' enum tables (docs/model.md, A1-A8)."""
+    group = parser.add_argument_group("model options: readings of the paper's ambiguities (docs/model.md, A1-A8)")
+    defaults = ModelOptions()
+    for name in ModelOptions.fields:
+        default = getattr(defaults, name)
+        summary = getattr(ModelOptions, name).__doc__
+        if isinstance(default, enum.Enum):
+            values = "; ".join(f"{_choice(m)}: {m.__doc__}" for m in type(default))
+            group.add_argument(_flag(name), dest=name, choices=[_choice(m) for m in type(default)],
+                               metavar="{" + ",".join(_choice(m) for m in type(default)) + "}",
+                               help=_help(f"{summary} {values} (default {_choice(default)})"))
+        else:
+            group.add_argument(_flag(name), dest=name, type=int, metavar="N",
+                               help=_help(f"{summary} (default {default})"))
+
+
+def _options(args):
+    """The ModelOptions of the flags; every flag not given keeps its default."""
+    given = {}
+    for name in ModelOptions.fields:
+        value = getattr(args, name, None)
+        if value is None:
+            continue
+        default = getattr(ModelOptions(), name)
+        given[name] = type(default)[value.upper().replace("-", "_")] if isinstance(default, enum.Enum) else value
+    try:
+        return ModelOptions(**given)
+    except ValueError as error:
+        raise UsageError(str(error)) from None
+
+
+def _epilog():
+    """The meaning of each column of the printed table, from `result_fields`."""
+    rows = [(name, FIELDS[name].symbol, f"[{FIELDS[name].unit}]") for name in TABLE_COLUMNS]
+    widths = [max(len(row[j]) for row in rows) for j in range(3)]
+    lines = ["columns of the table (terrawheel fields lists every output; CSV and JSON carry them all):"]
+    lines += ["  " + "  ".join(cell.ljust(w) for cell, w in zip(row, widths)) + "  " + FIELDS[row[0]].description
+              for row in rows]
+    return _help("\n".join(lines))
+
+
 def build_parser():
     """The argument parser of the ``terrawheel`` command.
 
@@ -57,12 +117,14 @@ def build_parser():
 
     common = argparse.ArgumentParser(add_help=False)
     case = common.add_argument_group("wheel and terrain (default: the paper's case, Table 1)")
-    case.add_argument("--wheel", metavar="FILE", help="TOML parameter file with a [wheel] table")
-    case.add_argument("--terrain", metavar="FILE", help="TOML parameter file with a [terrain] table")
+    case.add_argument("--params", metavar="FILE", help="TOML parameter file with a [wheel] and a [terrain] table")
+    case.add_argument("--wheel", metavar="FILE", help="the [wheel] table of a parameter file")
+    case.add_argument("--terrain", metavar="FILE", help="the [terrain] table of a parameter file")
     case.add_argument("--load", type=float, metavar="N", help="axle load W [N]")
     case.add_argument("--radius", type=float, metavar="M", help="wheel radius R [m]")
     case.add_argument("--width", type=float, metavar="M", help="wheel width B [m]")
     case.add_argument("--speed", type=float, metavar="M/S", help="peripheral speed R*omega [m/s]")
+    _add_model_options(common)
     output = common.add_argument_group("output")
     output.add_argument("--paper-units", action="store_true",
                         help="kN, cm, kPa, kN cm/s, degrees and %% as in the paper (default: SI)")
@@ -70,16 +132,25 @@ def build_parser():
     output.add_argument("--json", metavar="FILE", help="also write JSON to FILE ('-': to stdout, instead of the table)")
 
     sweep = commands.add_parser("sweep", parents=[common], help="sweep over slip (default 0 to 60 %% in 1 %% steps)",
-                                description="Solve the wheel at every slip of a range and print a table.")
+                                description="Solve the wheel at every slip of a range and print a table.",
+                                epilog=_epilog(), formatter_class=argparse.RawDescriptionHelpFormatter)
     grid = sweep.add_argument_group("slip range (fractions)")
     grid.add_argument("--slip-min", type=float, default=0.0, metavar="I", help="first slip (default 0)")
     grid.add_argument("--slip-max", type=float, default=0.6, metavar="I", help="last slip (default 0.6)")
     grid.add_argument("--slip-step", type=float, default=0.01, metavar="I", help="slip step (default 0.01)")
     sweep.add_argument("--threads", type=_positive_int, metavar="N", help="worker threads (default: all cores)")
+    sweep.add_argument("--plot", metavar="FILE",
+                       help="also draw Td, Qd/R, s and the efficiency against the slip into FILE (.png, .pdf, .svg; "
+                            "needs matplotlib)")
 
     solve = commands.add_parser("solve", parents=[common], help="solve one slip",
                                 description="Solve the wheel at one slip and print its state.")
     solve.add_argument("--slip", type=float, required=True, metavar="I", help="slip ratio i_d in [0, 1)")
+
+    fields = commands.add_parser("fields", help="what every output means: symbol, unit, description",
+                                 description="The glossary of the outputs (the columns of CSV and JSON).")
+    fields.add_argument("--paper-units", action="store_true", help="the units of --paper-units output")
+    fields.add_argument("--markdown", action="store_true", help="as a Markdown page (docs/glossary.md)")
 
     validate = commands.add_parser(
         "validate", help="compare with the numbers the paper reports; write figures 10-17, tables and the ranking",
@@ -101,13 +172,42 @@ def build_parser():
     return parser
 
 
+def _warn(args, message):
+    print(f"terrawheel {args.command}: warning: {message}", file=sys.stderr)
+
+
+def _tables(args):
+    """The wheel and terrain of --params, --wheel and --terrain (None where not given), warning about every
+    table of a file that is not used and every table --params lacks."""
+    if args.params and (args.wheel or args.terrain):
+        raise UsageError("--params reads both tables: give it alone, or --wheel and/or --terrain")
+    if args.params:
+        tables = load_parameters(args.params)
+        for name, table in zip(("wheel", "terrain"), tables):
+            if table is None:
+                _warn(args, f"{args.params} has no [{name}] table: the paper's {name} is used")
+        return tables
+    tables = [None, None]
+    for k, name in enumerate(("wheel", "terrain")):
+        path = getattr(args, name)
+        if not path:
+            continue
+        read = load_parameters(path)
+        if read[k] is None:
+            raise ParameterFileError(path, f"no [{name}] table")
+        tables[k] = read[k]
+        other = ("wheel", "terrain")[1 - k]
+        if read[1 - k] is not None and getattr(args, other) != path:
+            _warn(args, f"the [{other}] table of {path} is ignored (--params {path} reads both)")
+    return tables
+
+
 def _problem(args):
-    """The wheel and terrain of the arguments: files, then the SI overrides, then validation."""
+    """The wheel, terrain and model options of the arguments: files, then the SI overrides, then validation."""
     wheel, terrain = presets.muro1993()
-    if args.wheel:
-        wheel = load_wheel(args.wheel)
-    if args.terrain:
-        terrain = load_terrain(args.terrain)
+    file_wheel, file_terrain = _tables(args)
+    wheel = wheel if file_wheel is None else file_wheel
+    terrain = terrain if file_terrain is None else file_terrain
     for option, name in (("load", "load"), ("radius", "radius"), ("width", "width"), ("speed", "peripheral_speed")):
         value = getattr(args, option)
         if value is not None:
@@ -116,7 +216,7 @@ def _problem(args):
         wheel.validate()
     except ValueError as error:
         raise UsageError(str(error)) from None
-    return wheel, terrain
+    return wheel, terrain, _options(args)
 
 
 def _slips(args):
@@ -180,12 +280,39 @@ def _open(target):
         raise UsageError(f"cannot write {target}: {error.strerror}") from None
 
 
-def _write_csv(target, records, paper):
-    """CSV: a header 'name [unit]' per field, 'status' and 'warnings', then one row per point (empty where it
-    failed; the warnings joined by '; ')."""
+def _inputs(problem):
+    """What produced the output: the version, the wheel and terrain (SI, with units; an unknown optional field
+    left out, as in a parameter file) and the model options."""
+    wheel, terrain, options = problem
+
+    def known(record):
+        return {key: value for key, value in record.to_dict().items() if not math.isnan(value)}
+
+    return {
+        "terrawheel": __version__,
+        "wheel": known(wheel),
+        "terrain": known(terrain),
+        "input_units": {"wheel": dict(wheel.units), "terrain": dict(terrain.units)},
+        "options": {name: getattr(value, "name", value) for name, value in options.to_dict().items()},
+    }
+
+
+def _write_csv(target, records, paper, problem):
+    """CSV: '# ' lines with the version, inputs, options and the meaning of each column, then a header
+    'name [unit]' per field, 'status' and 'warnings', then one row per point (empty where it failed; the warnings
+    joined by '; '). pandas reads it with ``read_csv(path, comment="#")``."""
     units = _units(paper)
+    inputs = _inputs(problem)
     stream, close = _open(target)
     try:
+        stream.write(f"# terrawheel {inputs['terrawheel']}, {'paper' if paper else 'SI'} units\n")
+        for table in ("wheel", "terrain"):
+            unit_of = inputs["input_units"][table]
+            stream.write(f"# {table} (SI): " + ", ".join(f"{key} = {value!r} {unit_of[key]}"
+                                                         for key, value in inputs[table].items()) + "\n")
+        stream.write("# options: " + ", ".join(f"{k} = {v}" for k, v in inputs["options"].items()) + "\n")
+        for name in UNITS:
+            stream.write(f"# {name} [{units[name][0]}]: {FIELDS[name].symbol}, {FIELDS[name].description}\n")
         writer = csv.writer(stream)
         writer.writerow([f"{name} [{units[name][0]}]" for name in UNITS] + ["status", "warnings"])
         for record in records:
@@ -196,9 +323,9 @@ def _write_csv(target, records, paper):
             stream.close()
 
 
-def _write_json(target, records, paper, optimum=None, td_max=None):
-    """JSON: the unit system, each field's unit, the points (null where failed, with their status and warnings), the
-    optimum and Td_max."""
+def _write_json(target, records, paper, problem, optimum=None, td_max=None):
+    """JSON: the version, inputs and options, the unit system, each field's unit, symbol and description, the
+    points (null where failed, with their status and warnings), the optimum and Td_max."""
     units = _units(paper)
 
     def number(x):
@@ -210,8 +337,10 @@ def _write_json(target, records, paper, optimum=None, td_max=None):
         return {"slip": opt.slip * units["slip"][1], "td": opt.td * units["td"][1], "e4": opt.e4 * units["e4"][1]}
 
     document = {
+        **_inputs(problem),
         "units": "paper" if paper else "si",
-        "fields": {name: units[name][0] for name in UNITS},
+        "fields": {name: {"unit": units[name][0], "symbol": FIELDS[name].symbol,
+                          "description": FIELDS[name].description} for name in UNITS},
         "points": [{"status": r["status"], "warnings": r["warnings"], **{name: number(r[name]) for name in UNITS}}
                    for r in records],
         "optimum": maximum(optimum),
@@ -230,12 +359,17 @@ def _format(x):
     return f"{x:.5g}"
 
 
-def _write_outputs(args, records, optimum=None, td_max=None):
+def _check_outputs(args):
+    if args.csv == "-" and args.json == "-":
+        raise UsageError("--csv - and --json - would both write to stdout: give a file to one of them")
+
+
+def _write_outputs(args, problem, records, optimum=None, td_max=None):
     """--csv and --json; False if one of them took stdout."""
     if args.csv:
-        _write_csv(args.csv, records, args.paper_units)
+        _write_csv(args.csv, records, args.paper_units, problem)
     if args.json:
-        _write_json(args.json, records, args.paper_units, optimum, td_max)
+        _write_json(args.json, records, args.paper_units, problem, optimum, td_max)
     return "-" not in (args.csv, args.json)
 
 
@@ -283,43 +417,61 @@ def _print_summary(sweep, paper):
         print("the equilibrium branch ends at slip " + ", ".join(show("slip", end) for end in ends))
 
 
-class _ProgressBar:
-    """A one-line progress bar on a terminal stream, erased when done."""
+def _plot(path, sweep, paper):
+    """--plot FILE: the sweep figure of `terrawheel.plot`."""
+    from . import plot
 
-    def __init__(self, stream, width=40):
-        self.stream, self.width = stream, width
+    try:
+        plot.save(plot.sweep(sweep, paper_units=paper), path)
+    except ImportError as error:
+        raise UsageError(f"--plot needs matplotlib: pip install terrawheel[plot] ({error})") from None
+    except (OSError, ValueError) as error:
+        raise UsageError(f"cannot write {path}: {error}") from None
 
-    def __call__(self, done, total):
-        filled = self.width * done // max(total, 1)
-        self.stream.write(f"\r[{'#' * filled}{'.' * (self.width - filled)}] {done}/{total}")
-        if done >= total:
-            self.stream.write("\r" + " " * (self.width + 32) + "\r")
-        self.stream.flush()
+
+@contextlib.contextmanager
+def _progress_bar(unit="point"):
+    """A ``progress(done, total)`` callback drawing a bar on a terminal only (disable=None), redrawn after every
+    call (each is a large chunk of work) and erased when done."""
+    with tqdm(file=sys.stderr, disable=None, leave=False, unit=unit, mininterval=0, miniters=1) as bar:
+        def progress(done, total):
+            bar.total = total
+            bar.update(done - bar.n)
+
+        yield progress
 
 
 def _run_sweep(args):
-    wheel, terrain = _problem(args)
+    _check_outputs(args)
+    problem = _problem(args)
     slips = _slips(args)
-    progress = _ProgressBar(sys.stderr) if sys.stderr.isatty() else None
-    sweep = Solver(wheel, terrain).sweep(slips, threads=args.threads, progress=progress)
+    solver = Solver(*problem)
+    with _progress_bar() as progress:
+        sweep = solver.sweep(slips, threads=args.threads, progress=progress)
     records = _records(_sweep_points(sweep), args.paper_units)
-    if _write_outputs(args, records, sweep.optimum, sweep.td_max):
+    if args.plot:
+        _plot(args.plot, sweep, args.paper_units)
+    if _write_outputs(args, problem, records, sweep.optimum, sweep.td_max):
         _print_table(records, args.paper_units)
         _print_summary(sweep, args.paper_units)
+    if not sweep.converged.any():
+        print(f"terrawheel sweep: no point of the {len(sweep)} converged", file=sys.stderr)
+        return 1
     return 0
 
 
 def _run_solve(args):
-    wheel, terrain = _problem(args)
+    _check_outputs(args)
+    problem = _problem(args)
     try:
-        result = Solver(wheel, terrain).solve(args.slip)
+        result = Solver(*problem).solve(args.slip)
     except ValueError as error:
         raise UsageError(str(error)) from None
     except (NoEquilibriumError, SolverError) as error:
         print(f"terrawheel solve: {error}", file=sys.stderr)
         return 1
     records = _records([result.to_dict()], args.paper_units)
-    if _write_outputs(args, records):
+    if _write_outputs(args, problem, records):
         units = _units(args.paper_units)
         width = max(len(name) for name in UNITS)
         print(f"{'status'.ljust(width)}  {records[0]['status']}")
@@ -331,11 +483,11 @@ def _run_solve(args):
 
 
 def _run_validate(args):
-    progress = _ProgressBar(sys.stderr) if sys.stderr.isatty() else None
     try:
-        report = validation.run(args.output, peripheral_speed=args.speed, readings=not args.no_readings,
-                                grid=not args.no_grid, figures=False if args.no_figures else None,
-                                threads=args.threads, progress=progress)
+        with _progress_bar("reading") as progress:
+            report = validation.run(args.output, peripheral_speed=args.speed, readings=not args.no_readings,
+                                    grid=not args.no_grid, figures=False if args.no_figures else None,
+                                    threads=args.threads, progress=progress)
     except OSError as error:
         print(f"terrawheel validate: error: cannot write {args.output}: {error.strerror}", file=sys.stderr)
         return 2
@@ -346,6 +498,44 @@ def _run_validate(args):
     if not report.figures and not args.no_figures:
         print("figures skipped: matplotlib is not installed (pip install terrawheel[plot])", file=sys.stderr)
     print(f"wrote {len(report.files)} files to {args.output}")
+    return 0
+
+
+def glossary_markdown():
+    """The glossary of the outputs as a Markdown page (docs/glossary.md is this text).
+
+    Returns
+    -------
+    str
+    """
+    lines = [
+        "# Glossary of the outputs",
+        "",
+        "Every output of a solve (`Result`, the columns of `SweepResult`, CSV and JSON) with the paper's symbol, the",
+        "SI unit, the unit of `--paper-units` output and what it means. Generated from `result_fields`",
+        "(`cpp/include/terrawheel/results.hpp`) by `terrawheel fields --markdown`; a test keeps this page equal to it.",
+        "",
+        "Beware: `ed` is the **eccentricity** (a length, eq. 33), while the paper's **Ed** (eq. 43) is the tractive",
+        "power efficiency, `efficiency` here.",
+        "",
+        "| name | symbol | SI unit | paper unit | meaning |",
+        "|---|---|---|---|---|",
+    ]
+    for field in result_fields:
+        lines.append(f"| `{field.name}` | {field.symbol} | {field.unit} | {paper_display(field.unit)[0]} | "
+                     f"{field.description} |")
+    return "\n".join(lines) + "\n"
+
+
+def _run_fields(args):
+    if args.markdown:
+        sys.stdout.write(glossary_markdown())
+        return 0
+    units = _units(args.paper_units)
+    rows = [(f.name, f.symbol, f"[{units[f.name][0]}]", f.description) for f in result_fields]
+    widths = [max(len(row[j]) for row in rows) for j in range(3)]
+    for row in rows:
+        print("  ".join(cell.ljust(w) for cell, w in zip(row, widths)) + "  " + row[3])
     return 0
 
 
@@ -360,8 +550,8 @@ def main(argv=None):
     Returns
     -------
     int
-        The exit status: 0 when the command ran, 1 when a single solve found no equilibrium, 2 for bad
-        arguments or parameter files.
+        The exit status: 0 when the command ran and found an equilibrium, 1 when a single solve or every
+        point of a sweep found none, 2 for bad arguments or parameter files.
     """
     parser = build_parser()
     try:
@@ -372,8 +562,9 @@ def main(argv=None):
         return _run_validate(args)
     if args.command == "fit":
         return fit_command.main(args)
+    run = {"sweep": _run_sweep, "solve": _run_solve, "fields": _run_fields}[args.command]
     try:
-        return _run_sweep(args) if args.command == "sweep" else _run_solve(args)
+        return run(args)
     except (UsageError, ParameterFileError) as error:
         print(f"terrawheel {args.command}: error: {error}", file=sys.stderr)
         return 2
@@ -386,4 +577,4 @@ def main(argv=None):
         return 130
 
 
-__all__ = ["build_parser", "main"]
+__all__ = ["build_parser", "glossary_markdown", "main"]
