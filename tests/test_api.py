@@ -532,7 +532,16 @@ def test_to_dataframe(paper_sweep):
     df = paper_sweep.to_dataframe()
     assert isinstance(df, pd.DataFrame) and df.shape == (61, len(FIELDS) + len(DIAGNOSTICS) - 1 + 3)
     assert nan_equal(df["e4"].to_numpy(), paper_sweep.e4)
-    assert (df["status"] == tw.Status.CONVERGED).sum() == paper_sweep.converged.sum()
+    assert isinstance(df["status"].dtype, pd.CategoricalDtype)
+    assert list(df["status"].cat.categories) == [tw.status_text(s) for s in tw.Status]
+    assert (df["status"] == "converged").sum() == paper_sweep.converged.sum()
+    assert df.attrs["units"]["td"] == "N" and df.attrs["units"]["residual_exit"] == "-"
+    assert df.attrs["fields"]["ed"]["symbol"] == "ed" and df.attrs["fields"]["efficiency"]["symbol"] == "Ed"
+    inputs = df.attrs["inputs"]
+    wheel, terrain = tw.presets.muro1993()
+    assert inputs["wheel"] == wheel.to_dict() and inputs["terrain"] == terrain.to_dict()
+    assert inputs["options"]["switch_point"] == "MAX_DEFORMATION" and inputs["terrawheel"] == tw.__version__
+    assert inputs["numerics"] == tw.NumericalOptions().to_dict()
 
 
 def test_to_dataframe_without_pandas(paper_sweep, monkeypatch):

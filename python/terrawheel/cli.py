@@ -23,6 +23,7 @@ from .identify import command as fit_command
 from ._core import ModelOptions, NoEquilibriumError, SolverError, Status, Warning, result_fields, status_text
 from .params import ParameterFileError, load_parameters
 from .solver import Solver
+from .sweep import describe_inputs
 from .units import paper_display
 
 FIELDS = {field.name: field for field in result_fields}
@@ -283,18 +284,7 @@ def _open(target):
 def _inputs(problem):
     """What produced the output: the version, the wheel and terrain (SI, with units; an unknown optional field
     left out, as in a parameter file) and the model options."""
-    wheel, terrain, options = problem
-
-    def known(record):
-        return {key: value for key, value in record.to_dict().items() if not math.isnan(value)}
-
-    return {
-        "terrawheel": __version__,
-        "wheel": known(wheel),
-        "terrain": known(terrain),
-        "input_units": {"wheel": dict(wheel.units), "terrain": dict(terrain.units)},
-        "options": {name: getattr(value, "name", value) for name, value in options.to_dict().items()},
-    }
+    return describe_inputs(*problem)
 
 
 def _write_csv(target, records, paper, problem):

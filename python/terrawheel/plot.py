@@ -20,6 +20,7 @@ from .units import paper_display
 #: The quantities of the sweep figure, one panel each.
 SWEEP_PANELS = ("td", "driving_force", "s", "efficiency")
 _FIELDS = {field.name: field for field in result_fields}
+_OPTIMUM = "optimum slip (max E4)"
 
 
 def _figure(rows, cols, size):
@@ -54,7 +55,7 @@ def sweep(result, axes=None, label=None, paper_units=False, **line):
     """Td, Qd/R, the sinkage s and the tractive power efficiency Ed against the slip, one panel each.
 
     Failed points (NaN) leave gaps; the optimum slip (argmax of E4), if the sweep has one, is marked by a dotted
-    vertical line in every panel.
+    vertical line of the sweep's colour in every panel.
 
     Parameters
     ----------
@@ -84,9 +85,12 @@ def sweep(result, axes=None, label=None, paper_units=False, **line):
         (drawn,) = ax.plot(slips, np.asarray(getattr(result, name)) * factor, label=label, **line)
         if result.optimum is not None:
             x = result.optimum.slip * slip_factor
-            ax.axvline(x, color=drawn.get_color(), linestyle=":", linewidth=1)
-            if k == 0:
-                ax.annotate(" max E4", (x, 1.0), xycoords=("data", "axes fraction"), va="top", rotation=90,
+            # named once: in the legend when sweeps are compared, else by a note beside the line
+            marked = k == 0 and not any(l.get_label() == _OPTIMUM for l in ax.get_lines())
+            ax.axvline(x, color=drawn.get_color(), linestyle=":", linewidth=1,
+                       label=_OPTIMUM if marked and label is not None else "_nolegend_")
+            if marked and label is None:
+                ax.annotate(" " + _OPTIMUM, (x, 1.0), xycoords=("data", "axes fraction"), va="top", rotation=90,
                             fontsize="x-small", color=drawn.get_color())
         ax.set_xlabel(f"slip i_d [{slip_unit}]")
         ax.set_ylabel(_label(name, paper_units))

@@ -3,7 +3,7 @@
 
 from . import _core
 from ._core import Sensitivities
-from .sweep import SweepResult
+from .sweep import SweepResult, describe_inputs
 
 
 class _ReadOnly:
@@ -199,7 +199,7 @@ class Solver:
         TypeError, ValueError
             If `slips` is not a 1-D array of numbers.
         """
-        return SweepResult(self._core.sweep(slips, threads, sensitivities, progress))
+        return SweepResult(self._core.sweep(slips, threads, sensitivities, progress), self._inputs())
 
     def solve_batch(self, slips, loads, peripheral_speeds=None, threads=None, sensitivities=Sensitivities.NONE,
                     progress=None):
@@ -229,10 +229,14 @@ class Solver:
         TypeError, ValueError
             If an input is not a 1-D array of numbers or the lengths differ.
         """
-        return SweepResult(self._core.solve_batch(slips, loads, peripheral_speeds, threads, sensitivities, progress))
+        return SweepResult(self._core.solve_batch(slips, loads, peripheral_speeds, threads, sensitivities, progress),
+                           self._inputs())
 
     def __repr__(self):
         return f"Solver(wheel={self.wheel!r}, terrain={self.terrain!r}, options={self.options!r}, numerics={self.numerics!r})"
+
+    def _inputs(self):
+        return describe_inputs(self._core.wheel, self._core.terrain, self._core.options, self._core.numerics)
 
 
 __all__ = ["Solver"]

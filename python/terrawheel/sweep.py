@@ -1,11 +1,12 @@
 # SPDX-License-Identifier: MIT
 """Results of a sweep over slip (or of a batch of slip/load pairs) as numpy arrays."""
 
+import math
 from typing import NamedTuple, Optional
 
 import numpy as np
 
-from ._core import Status, result_fields, sensitivity_outputs, sensitivity_parameters, status_text
+from ._core import Status, __version__, result_fields, sensitivity_outputs, sensitivity_parameters, status_text
 
 #: Names of the scalar outputs, one array each (from the C++ ``terrawheel::result_fields``).
 FIELDS = tuple(field.name for field in result_fields)
@@ -15,6 +16,38 @@ UNITS = {field.name: field.unit for field in result_fields}
 DIAGNOSTICS = ("status", "warnings", "iterations", "evaluations", "kinsol_flag", "last_solved_slip", "residual")
 #: Column names of the three equilibrium residuals (vertical force /W, exit condition /R, Td consistency /W).
 RESIDUAL_COLUMNS = ("residual_vertical", "residual_exit", "residual_td")
+
+
+def describe_inputs(wheel, terrain, options, numerics=None):
+    """The inputs of a solve as plain data, as CSV, JSON and `SweepResult.to_dataframe` record them.
+
+    Parameters
+    ----------
+    wheel : Wheel
+    terrain : Terrain
+    options : ModelOptions
+    numerics : NumericalOptions, optional
+
+    Returns
+    -------
+    dict
+        'terrawheel' (the version), 'wheel' and 'terrain' (field -> SI value; unknown optional fields left
+        out), 'input_units' (the SI unit of
+        each), 'options' (field -> value name, e.g. 'MAX_DEFORMATION', or number) and 'numerics' if given.
+    """
+    def known(record):  # an unknown (NaN) optional field is left out, as in a parameter file
+        return {key: value for key, value in record.to_dict().items() if not math.isnan(value)}
+
+    out = {
+        "terrawheel": __version__,
+        "wheel": known(wheel),
+        "terrain": known(terrain),
+        "input_units": {"wheel": dict(wheel.units), "terrain": dict(terrain.units)},
+        "options": {name: getattr(value, "name", value) for name, value in options.to_dict().items()},
+    }
+    if numerics is not None:
+        out["numerics"] = numerics.to_dict()
+    return out
 
 
 class Optimum(NamedTuple):
@@ -60,9 +93,11 @@ class SweepResult:
     sensitivity : numpy.ndarray or None
         With sensitivities requested, d(output)/d(parameter) per point, shape (n, len(sensitivity_outputs),
         len(sensitivity_parameters)); see `derivative`.
+    inputs : dict or None
+        The wheel, terrain and options solved (`describe_inputs`), when the solver gave them.
     """
 
-    def __init__(self, arrays):
+    def __init__(self, arrays, inputs=None):
         """Wrap the arrays returned by the compiled ``Solver.sweep`` or ``Solver.solve_batch``.
 
         Parameters
@@ -70,12 +105,15 @@ class SweepResult:
         arrays : dict
             One array per name of `FIELDS` and `DIAGNOSTICS`, and optionally 'optimum' and 'td_max'
             ((slip, td, e4) tuples or None).
+        inputs : dict, optional
+            What was solved, as `describe_inputs` gives it.
         """
         arrays = dict(arrays)
         optimum, td_max = arrays.pop("optimum", None), arrays.pop("td_max", None)
         self.optimum: Optional[Optimum] = None if optimum is None else Optimum(*optimum)
         self.td_max: Optional[Optimum] = None if td_max is None else Optimum(*td_max)
         self.sensitivity = arrays.pop("sensitivity", None)
+        self.inputs = inputs
         self._arrays = {name: arrays[name] for name in FIELDS + DIAGNOSTICS}
         self.__dict__.update(self._arrays)
 
@@ -157,7 +195,9 @@ class SweepResult:
         Returns
         -------
         pandas.DataFrame
-            One row per point; columns: `FIELDS`, the diagnostics, and the residual as `RESIDUAL_COLUMNS`.
+            One row per point; columns: `FIELDS`, the diagnostics, and the residual as `RESIDUAL_COLUMNS`;
+            'status' is categorical, by its text ('converged', 'traction limit', ...). ``df.attrs`` carries
+            'units' (column -> SI unit), 'fields' (field -> unit, symbol, description) and 'inputs' (`inputs`).
 
         Raises
         ------
@@ -170,11 +210,18 @@ class SweepResult:
             raise ImportError(
                 "SweepResult.to_dataframe needs pandas: pip install pandas (or terrawheel[pandas])"
             ) from error
-        return pd.DataFrame(self._columns())
+        df = pd.DataFrame(self._columns())
+        df["status"] = pd.Categorical(self.status_text, categories=[status_text(s) for s in Status])
+        df.attrs["units"] = {name: UNITS.get(name, "-") for name in df.columns if name in UNITS or
+                             name in RESIDUAL_COLUMNS}
+        df.attrs["fields"] = {f.name: {"unit": f.unit, "symbol": f.symbol, "description": f.description}
+                              for f in result_fields}
+        df.attrs["inputs"] = self.inputs
+        return df
 
     def __repr__(self):
         opt = "" if self.optimum is None else f", optimum slip={self.optimum.slip:.4g}"
         return f"SweepResult({len(self)} points, {int(np.count_nonzero(self.converged))} converged{opt})"
 
 
-__all__ = ["DIAGNOSTICS", "FIELDS", "Optimum", "RESIDUAL_COLUMNS", "SweepResult", "UNITS"]
+__all__ = ["DIAGNOSTICS", "FIELDS", "Optimum", "RESIDUAL_COLUMNS", "SweepResult", "UNITS", "describe_inputs"]
