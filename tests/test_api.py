@@ -539,7 +539,9 @@ def test_to_dataframe(paper_sweep):
     assert df.attrs["fields"]["ed"]["symbol"] == "ed" and df.attrs["fields"]["efficiency"]["symbol"] == "Ed"
     inputs = df.attrs["inputs"]
     wheel, terrain = tw.presets.muro1993()
-    assert inputs["wheel"] == wheel.to_dict() and inputs["terrain"] == terrain.to_dict()
+    known = {key: value for key, value in terrain.to_dict().items() if not math.isnan(value)}
+    assert inputs["wheel"] == wheel.to_dict() and inputs["terrain"] == known  # the unknown rate-law range left out
+    assert len(known) == len(tw.Terrain.fields) - 2
     assert inputs["options"]["switch_point"] == "MAX_DEFORMATION" and inputs["terrawheel"] == tw.__version__
     assert inputs["numerics"] == tw.NumericalOptions().to_dict()
 

@@ -35,6 +35,22 @@ def test_wrong_keywords_name_themselves(make, message):
     assert "incompatible constructor arguments" not in str(info.value)  # not pybind11's signature dump
 
 
+def test_optional_keywords_may_be_omitted_and_are_checked():
+    constants = {name: value for name, value in tw.presets.muro1993_terrain().to_dict().items()
+                 if name not in ("rate_speed_min", "rate_speed_max")}
+    unknown = tw.Terrain(**constants)  # the rate-law range unknown: NaN, as in the Terrain of a parameter file
+    assert unknown == tw.presets.muro1993_terrain() and unknown.rate_speed_max != unknown.rate_speed_max
+    measured = tw.Terrain(**constants, rate_speed_min=0.001, rate_speed_max=0.2)
+    assert (measured.rate_speed_min, measured.rate_speed_max) == (0.001, 0.2)
+    assert "rate_speed_min: float = nan, rate_speed_max: float = nan)" in tw.Terrain.__init__.__doc__
+    with pytest.raises(TypeError, match=r"Terrain\(\): missing keyword 'kc1' \[N/m\^\(n1\+1\)\]"):
+        tw.Terrain(**{name: value for name, value in constants.items() if name != "kc1"})
+    with pytest.raises(TypeError, match="unknown keyword 'rate_speed'; did you mean 'rate_speed_min'"):
+        tw.Terrain(**constants, rate_speed=0.2)
+    with pytest.raises(ValueError, match="terrain.rate_speed_max = 0.001 is invalid"):
+        tw.Terrain(**constants, rate_speed_min=0.2, rate_speed_max=0.001)
+
+
 def test_from_dict_keeps_value_errors_for_its_mapping():
     with pytest.raises(ValueError, match=r"Wheel.from_dict: unknown field 'raduis'; did you mean 'radius'\?"):
         tw.Wheel.from_dict({**WHEEL, "raduis": 0.16})

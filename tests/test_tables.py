@@ -45,9 +45,10 @@ def test_enum_bindings_and_stubs_follow_the_table(cls):
 
 
 def test_stub_lists_exactly_the_bound_enums():
-    bound = {cls.__name__ for cls in OPTION_ENUMS} | {"Status", "Domain", "PaperSpeed"}
+    others = ("Status", "Domain", "PaperSpeed", "Sensitivities")
+    bound = {cls.__name__ for cls in OPTION_ENUMS} | set(others)
     assert set(stub_classes()) == bound
-    for name in ("Status", "Domain", "PaperSpeed"):
+    for name in others:
         assert stub_classes()[name] == {m.name: m.value for m in getattr(tw, name)}
 
 
