@@ -40,7 +40,7 @@ def test_result_fields_are_finite_at_10_percent(solver):
     r = solver.solve(0.1)
     assert r.converged and r.status == tw.Status.CONVERGED
     assert tw.status_text(r.status) == "converged"
-    assert [name for name, _ in tw.result_fields] == list(FIELDS)
+    assert [field.name for field in tw.result_fields] == list(FIELDS)
     for name in FIELDS:
         assert math.isfinite(getattr(r, name)), name
     assert r.slip == 0.1 and r.load == solver.wheel.load
@@ -527,11 +527,23 @@ def test_to_dict_and_records(paper_sweep):
 
 
 def test_to_dataframe(paper_sweep):
-    pd = pytest.importorskip("pandas")
+    import pandas as pd
+
     df = paper_sweep.to_dataframe()
     assert isinstance(df, pd.DataFrame) and df.shape == (61, len(FIELDS) + len(DIAGNOSTICS) - 1 + 3)
     assert nan_equal(df["e4"].to_numpy(), paper_sweep.e4)
-    assert (df["status"] == tw.Status.CONVERGED).sum() == paper_sweep.converged.sum()
+    assert isinstance(df["status"].dtype, pd.CategoricalDtype)
+    assert list(df["status"].cat.categories) == [tw.status_text(s) for s in tw.Status]
+    assert (df["status"] == "converged").sum() == paper_sweep.converged.sum()
+    assert df.attrs["units"]["td"] == "N" and df.attrs["units"]["residual_exit"] == "-"
+    assert df.attrs["fields"]["ed"]["symbol"] == "ed" and df.attrs["fields"]["efficiency"]["symbol"] == "Ed"
+    inputs = df.attrs["inputs"]
+    wheel, terrain = tw.presets.muro1993()
+    known = {key: value for key, value in terrain.to_dict().items() if not math.isnan(value)}
+    assert inputs["wheel"] == wheel.to_dict() and inputs["terrain"] == known  # the unknown rate-law range left out
+    assert len(known) == len(tw.Terrain.fields) - 2
+    assert inputs["options"]["switch_point"] == "MAX_DEFORMATION" and inputs["terrawheel"] == tw.__version__
+    assert inputs["numerics"] == tw.NumericalOptions().to_dict()
 
 
 def test_to_dataframe_without_pandas(paper_sweep, monkeypatch):
