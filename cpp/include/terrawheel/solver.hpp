@@ -183,7 +183,7 @@ class Solver {
     const ContactForces f = evaluate(op, r.theta_f, r.theta_r, r.td);
     double worst = f.domain == Domain::Inside ? 0.0 : INFINITY;
     for (double v : f.residual) worst = std::max(worst, std::abs(v));
-    if (!(worst <= 1e-6))
+    if (!(worst <= std::max(1e-6, 100.0 * pb_.numerics.tolerance)))  // converged to this tolerance
       throw std::invalid_argument("distribution: the result is not an equilibrium of this solver's problem "
                                   "(another wheel, terrain or reading?)");
     const ContactStress c(pb_.wheel, op, pb_.terrain, pb_.options, r.theta_f, r.theta_r, r.td);
