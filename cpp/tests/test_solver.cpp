@@ -547,3 +547,15 @@ TEST_CASE("distribution: stresses of a converged state, exit unloaded, sigma_max
   }
   CHECK_THROWS_AS(solver.distribution(solver.try_solve(0.9)), std::invalid_argument);
 }
+
+TEST_CASE("distribution: a converged Result of a loose tolerance is an equilibrium of its own problem") {
+  NumericalOptions loose;
+  loose.tolerance = 1e-3;
+  Solver solver(paper_wheel, paper_terrain, {}, loose);
+  const Result r = solver.solve(0.1);
+  CHECK_NOTHROW(solver.distribution(r, 11));
+  Terrain stiffer = paper_terrain;  // a Result of another terrain is refused (the load is per call, not the problem)
+  stiffer.kphi1 *= 2;
+  const Result h = Solver(paper_wheel, stiffer).solve(0.1);
+  CHECK_THROWS_AS(solver.distribution(h, 11), std::invalid_argument);
+}
