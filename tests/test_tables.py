@@ -15,7 +15,7 @@ OPTION_ENUMS = [type(getattr(tw.ModelOptions(), name)) for name in tw.ModelOptio
                 if isinstance(getattr(tw.ModelOptions(), name), enum.Enum)]
 
 
-def stub_classes():
+def stub_enums():
     """class name -> {member: value} of the enums in _core.pyi."""
     out = {}
     for node in ast.parse(STUBS.read_text(encoding="utf-8")).body:
@@ -34,7 +34,7 @@ def test_every_option_is_an_enum_of_its_table_or_the_step_count():
 def test_enum_bindings_and_stubs_follow_the_table(cls):
     members = {m.name: m.value for m in cls}
     assert list(members.values()) == list(range(len(members)))  # values in table order, from 0
-    assert stub_classes()[cls.__name__] == members
+    assert stub_enums()[cls.__name__] == members
     doc = cls.__doc__
     for m in cls:
         assert m.__doc__ and m.__doc__ != doc  # each value has its own meaning
@@ -47,9 +47,9 @@ def test_enum_bindings_and_stubs_follow_the_table(cls):
 def test_stub_lists_exactly_the_bound_enums():
     others = ("Status", "Domain", "PaperSpeed", "Sensitivities")
     bound = {cls.__name__ for cls in OPTION_ENUMS} | set(others)
-    assert set(stub_classes()) == bound
+    assert set(stub_enums()) == bound
     for name in others:
-        assert stub_classes()[name] == {m.name: m.value for m in getattr(tw, name)}
+        assert stub_enums()[name] == {m.name: m.value for m in getattr(tw, name)}
 
 
 def test_result_fields_have_unit_symbol_and_description():

@@ -285,7 +285,8 @@ class FitResult:
         return figure
 
     def _draw(self, data, residuals):
-        """Draw the data and the fitted law on `data`, the residuals on `residuals` (per test)."""
+        """Draw the data and the fitted law on `data`, the residuals on `residuals`: each test's fit class overrides
+        this (the base class draws nothing of its own)."""
         raise NotImplementedError
 
 
