@@ -2,7 +2,8 @@
 // The equilibrium branch on a census of random plausible wheels and soils: every way of asking (cold solves, warm
 // solves up, down and in random order, sweeps on one and two threads) returns the state that a plain fixed-step
 // Newton continuation from rest, written here, reaches; every reported end meets its defining condition.
-// TERRAWHEEL_CENSUS_CASES sets the number of cases (default 1000; the sanitizer build runs fewer).
+// TERRAWHEEL_CENSUS_CASES sets the number of cases (default 1000; the sanitizer build runs fewer);
+// TERRAWHEEL_CENSUS_ONLY="67,74" runs just those cases (to study one).
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
@@ -33,13 +34,22 @@ struct RefState {
   Vec3 x;  // theta_f, theta_r, Td/W
 };
 
-/// Plain Newton on the three residuals with the dual-number Jacobian, no line search, no step bound.
+/// Newton on the three residuals with the dual-number Jacobian; a step that leaves the domain is halved (no line
+/// search on the residual, no step bound).
 bool newton(const Problem& p, const QuadratureRule& rule, double slip, Vec3& x) {
   const OperatingPoint op{slip, p.wheel.load, p.wheel.peripheral_speed};
-  for (int it = 0; it < 25; ++it) {
+  Vec3 from = x;
+  Eigen::Vector3d dx = Eigen::Vector3d::Zero();
+  for (int it = 0, halvings = 0; it < 60; ++it) {
     const auto f = detail::evaluate_forces<D, double>(p.wheel, op, p.terrain, p.options, rule, D::variable(x[0], 0),
                                                       D::variable(x[1], 1), D::variable(x[2], 2) * op.load);
-    if (f.domain != Domain::Inside) return false;
+    if (f.domain != Domain::Inside) {
+      if (it == 0 || ++halvings > 30) return false;
+      dx *= 0.5;
+      for (int a = 0; a < 3; ++a) x[a] = from[a] - dx[a];
+      continue;
+    }
+    halvings = 0;
     Eigen::Matrix3d j;
     Eigen::Vector3d r;
     for (int a = 0; a < 3; ++a) {
@@ -47,39 +57,74 @@ bool newton(const Problem& p, const QuadratureRule& rule, double slip, Vec3& x) 
       for (int b = 0; b < 3; ++b) j(a, b) = f.residual[a].g[b];
     }
     if (r.cwiseAbs().maxCoeff() <= 1e-11) return x[0] >= min_entry_angle && std::abs(f.ed.v) < p.wheel.radius;
-    const Eigen::Vector3d dx = j.partialPivLu().solve(r);
+    dx = j.partialPivLu().solve(r);
     if (!dx.allFinite()) return false;
+    from = x;
     for (int a = 0; a < 3; ++a) x[a] -= dx[a];
   }
   return false;
 }
 
-/// The branch by fixed steps of 1e-3 in slip from the slip-0 state, with a secant predictor; it stops where Newton
-/// fails, leaves the domain or jumps (a change of more than 0.05 rad or 0.05 W in one step).
+/// One step of the reference from slip s0 (state a, slope v) to s1: Newton from the linear prediction (from a if
+/// that fails: the prediction may overshoot a bound). No convergence, or a change much larger than the slope
+/// predicts (|dx| > 10 h + 4 max(|v|, v_min) h: Newton left the branch), splits the step in ten, down to steps of
+/// 1e-6 in slip (a steep but continuous stretch); beyond that the branch is taken to end.
+bool advance(const Problem& p, const QuadratureRule& rule, double s0, const Vec3& a, const Vec3& v, double v_min,
+             double s1, Vec3& x) {
+  const double h = s1 - s0;
+  for (int i = 0; i < 3; ++i) x[i] = a[i] + v[i] * h;
+  if (newton(p, rule, s1, x) || newton(p, rule, s1, x = a)) {
+    bool jump = false;
+    for (int i = 0; i < 3; ++i) jump = jump || std::abs(x[i] - a[i]) > (10.0 + 4.0 * std::max(std::abs(v[i]), v_min)) * h;
+    if (!jump) return true;
+  }
+  if (h <= 1.5e-6) return false;
+  Vec3 y = a, w = v;
+  double s = s0;
+  for (int k = 1; k <= 10; ++k) {
+    const double sk = s0 + h * k / 10;
+    Vec3 z;
+    if (!advance(p, rule, s, y, w, k == 1 ? v_min : 0.0, sk, z)) return false;
+    for (int i = 0; i < 3; ++i) w[i] = (z[i] - y[i]) / (sk - s);
+    y = z, s = sk;
+  }
+  x = y;
+  return true;
+}
+
+/// The branch at slips 0, 1e-3, 2e-3, ... from the slip-0 state, by fixed steps with a secant predictor (the first
+/// step from the slip-0 state itself, allowed a slope of 10: with c2 < 1 the branch leaves slip 0 vertically); it
+/// stops where a step fails.
 std::vector<RefState> reference(const Problem& p, const Vec3& start, double top) {
   const QuadratureRule& rule = smoothed_gauss_legendre(p.numerics.quadrature_nodes);
   std::vector<RefState> out{{0.0, start}};
+  Vec3 v{0.0, 0.0, 0.0};
   for (int k = 1; k * 1e-3 <= top + 1e-12; ++k) {
     const double slip = k * 1e-3;
-    const Vec3& a = out.back().x;
-    Vec3 x = a;
-    if (out.size() > 1)
-      for (int i = 0; i < 3; ++i) x[i] = 2 * a[i] - out[out.size() - 2].x[i];
-    if (!newton(p, rule, slip, x)) break;
-    bool jump = false;  // a change much larger than the last one: Newton left the branch
-    for (int i = 0; i < 3; ++i) {
-      const double last = out.size() > 1 ? std::abs(a[i] - out[out.size() - 2].x[i]) : 0.01;
-      jump = jump || std::abs(x[i] - a[i]) > 0.01 + 4.0 * last;
-    }
-    if (jump) break;
+    Vec3 x;
+    if (!advance(p, rule, out.back().slip, out.back().x, v, k == 1 ? 10.0 : 0.0, slip, x)) break;
+    for (int i = 0; i < 3; ++i) v[i] = (x[i] - out.back().x[i]) / (slip - out.back().slip);
     out.push_back({slip, x});
   }
   return out;
 }
 
-int census_cases() {
+/// The case indices to run.
+std::vector<int> census_cases() {
+  std::vector<int> out;
+  if (const char* only = std::getenv("TERRAWHEEL_CENSUS_ONLY")) {
+    for (char* end = nullptr;; only = end) {
+      const long c = std::strtol(only, &end, 10);
+      if (end == only) break;
+      out.push_back(static_cast<int>(c));
+      if (*end == ',') ++end;
+    }
+    return out;
+  }
   const char* env = std::getenv("TERRAWHEEL_CENSUS_CASES");
-  return env ? std::max(1, std::atoi(env)) : 1000;
+  out.resize(env ? std::max(1, std::atoi(env)) : 1000);
+  std::iota(out.begin(), out.end(), 0);
+  return out;
 }
 
 /// Relative singularity of dF/dx at a state: smallest over largest singular value.
@@ -99,7 +144,8 @@ double singularity(const Problem& p, double slip, const Vec3& x) {
 }  // namespace
 
 TEST_CASE("census: every way of asking returns the branch of a fixed-step continuation, or its located end") {
-  const int cases = census_cases();
+  const std::vector<int> indices = census_cases();
+  const int cases = static_cast<int>(indices.size());
   constexpr double top = 0.6;
   std::vector<double> slips;
   for (int k = 0; k <= 60; ++k) slips.push_back(0.01 * k);
@@ -109,7 +155,7 @@ TEST_CASE("census: every way of asking returns the branch of a fixed-step contin
   std::vector<int> failed_cases;  // cases with a SolverFailure or WorkLimit anywhere
   double slowest = 0.0;
   std::mt19937 shuffle_rng(7);
-  for (int c = 0; c < cases; ++c) {
+  for (int c : indices) {
     const int before = disagreements + bad_ends, failures_before = failures;
     const Problem p = census::make_case(1993, c);
     const double W = p.wheel.load;
@@ -242,9 +288,8 @@ TEST_CASE("census: every way of asking returns the branch of a fixed-step contin
   std::printf("\n  cases with a solver failure:");
   for (int c : failed_cases) std::printf(" %d", c);
   std::printf("\n");
-  // Open (docs/robustness.md): 7 of the first 1000 cases disagree or end on a condition that is not one of the named
-  // ends, 4 fail (no Newton convergence at slip 0 from the rest state, or a stalled start). The bounds keep those
-  // shares from growing; the target is 0.
-  CHECK(static_cast<double>(open_cases.size()) <= 0.008 * cases + 1);
-  CHECK(static_cast<double>(failed_cases.size()) <= 0.005 * cases + 1);
+  CHECK(open_cases.empty());
+  CHECK(failed_cases.empty());
+  // the converged share of the census before every end was named and located (docs/robustness.md), on the same cases
+  if (cases == 1000 && !std::getenv("TERRAWHEEL_CENSUS_ONLY")) CHECK(100.0 * converged / points >= 69.2);
 }

@@ -110,7 +110,7 @@ void register_result(py::module_& m) {
       .value("TRACTION_LIMIT", Status::TractionLimit, "past where Td reaches -W or +W (the bound |Td| < W)")
       .value("CONTACT_VANISHES", Status::ContactVanishes, "past where the entry angle falls to min_entry_angle")
       .value("SINKS_PAST_RADIUS", Status::SinksPastRadius, "the wheel sinks to its axle")
-      .value("NO_REST_STATE", Status::NoRestState, "no rest state exists, so there is no branch")
+      .value("NO_REST_STATE", Status::NoRestState, "no rest state, or no slip-0 equilibrium connected to it: no branch")
       .value("WORK_LIMIT", Status::WorkLimit, "the solve reached NumericalOptions.max_evaluations")
       .value("SOLVER_FAILURE", Status::SolverFailure, "KINSOL failed otherwise (see Result.reason)")
       .value("INVALID_INPUT", Status::InvalidInput, "slip, load or peripheral speed out of range")

@@ -17,7 +17,7 @@ enum class NoEquilibriumReason {
   TractionLimit,    ///< Td reaches -W or +W (the model's bound |Td| < W: the wheel cannot move without being pushed)
   ContactVanishes,  ///< the entry angle falls to zero: the wheel lifts off the soil
   SinksPastRadius,  ///< the wheel sinks to its axle
-  NoRestState,      ///< no rest state exists, so there is no branch at all
+  NoRestState,      ///< no rest state, or no slip-0 equilibrium connected to it: no branch at all
 };
 
 /// A solve found that no equilibrium exists.

@@ -19,7 +19,7 @@ enum class Status {
   TractionLimit,    ///< past where Td reaches -W or +W, the bound |Td| < W of the model
   ContactVanishes,  ///< past where the entry angle falls to min_entry_angle: the contact vanishes
   SinksPastRadius,  ///< the wheel sinks to its axle (at rest, or past where s0 + s_s reaches R along the branch)
-  NoRestState,      ///< no rest state (slip 0, alpha 0) exists, so there is no branch
+  NoRestState,      ///< no rest state (slip 0, alpha 0), or no slip-0 equilibrium connected to it: no branch
   WorkLimit,        ///< the solve reached NumericalOptions::max_evaluations
   SolverFailure,    ///< KINSOL failed for another reason (see Result::kinsol_flag and Result::reason)
   InvalidInput,     ///< slip, load or peripheral speed out of range (see Result::reason)

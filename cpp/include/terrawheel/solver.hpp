@@ -414,15 +414,10 @@ class Solver {
     branch_.start_reason = "";
     Vec3 rest{}, x{};
     if (!rest_state(rest)) return;
-    if (!correct({0.0, load, speed}, rest, rest, 0.0, 1.0, x, pb_.numerics.max_iterations)) {
-      // the distance check of correct() does not apply to this first solve
-      if (!(work_.flag >= 0 && x[0] >= min_entry_angle)) {
-        branch_.start = out_of_work() ? Status::WorkLimit : Status::SolverFailure;
-        branch_.start_reason = out_of_work() ? work_limit_message
-                                             : "no equilibrium at slip 0 near the rest state (KINSOL failed)";
-        return;
-      }
-    }
+    // the distance check of correct() does not apply to this first solve
+    if (!correct({0.0, load, speed}, rest, rest, 0.0, 1.0, x, pb_.numerics.max_iterations) &&
+        !(work_.flag >= 0 && x[0] >= min_entry_angle) && !rest_homotopy(rest, x))
+      return;
     detail::BranchPoint p;
     if (!make_point(0.0, x, p)) {
       branch_.start = Status::SolverFailure;
@@ -432,6 +427,66 @@ class Solver {
     branch_.sign = ws_.jacobian.determinant() > 0.0 ? 1.0 : -1.0;
     branch_.start = Status::Converged;
     push(p);
+  }
+
+  /// The slip-0 equilibrium connected to the rest state, where Newton from the rest state does not reach it: the
+  /// homotopy Td = h Td_model (eq. 35), h from 0 (the rest state: Td = 0, alpha = 0) to 1, in steps of h by Newton
+  /// with the exact Jacobian. Where the path leaves the domain there is no slip-0 equilibrium connected to rest
+  /// (Status::NoRestState); where it stalls inside, a SolverFailure.
+  bool rest_homotopy(const Vec3& rest, Vec3& x) noexcept {
+    ws_.op = {0.0, branch_.load, branch_.speed};
+    x = rest;
+    bool boundary = false;  // a trial since the last accepted step left the domain
+    double h = 0.0, dh = 0.125;
+    while (h < 1.0) {
+      if (out_of_work()) {
+        branch_.start = Status::WorkLimit;
+        branch_.start_reason = work_limit_message;
+        return false;
+      }
+      const double to = std::min(1.0, h + dh);
+      Vec3 y = x;
+      bool ok = false;
+      for (int it = 0; it < corrector_iterations && !ok; ++it) {
+        ++work_.evaluations;
+        const Dual3 td = Dual3::variable(y[2], 2) * ws_.op.load;
+        const BasicContactForces<Dual3> f = detail::evaluate_forces<Dual3, double>(
+            pb_.wheel, ws_.op, pb_.terrain, pb_.options, *rule_, Dual3::variable(y[0], 0), Dual3::variable(y[1], 1),
+            td);
+        if (f.domain != Domain::Inside) {
+          boundary = true;
+          break;
+        }
+        const std::array<Dual3, 3> r{f.residual[0], f.residual[1], (td - to * f.td_model) / ws_.op.load};
+        Eigen::Matrix3d j;
+        Eigen::Vector3d v;
+        for (int a = 0; a < 3; ++a) {
+          v[a] = r[a].v;
+          for (int b = 0; b < 3; ++b) j(a, b) = r[a].g[b];
+        }
+        ok = v.cwiseAbs().maxCoeff() <= pb_.numerics.tolerance;
+        if (ok) break;
+        const Eigen::Vector3d d = j.partialPivLu().solve(v);
+        if (!d.allFinite() || d.cwiseAbs().maxCoeff() > max_correction) break;  // a step off the path
+        for (int a = 0; a < 3; ++a) y[a] -= d[a];
+      }
+      if (ok && y[0] >= min_entry_angle) {
+        x = y, h = to;
+        dh = std::min(2.0 * dh, 0.25);
+        boundary = false;
+        continue;
+      }
+      dh *= 0.25;
+      if (dh < 1e-6) {
+        branch_.start = boundary ? Status::NoRestState : Status::SolverFailure;
+        branch_.start_reason = boundary ? "no equilibrium at slip 0 connected to the rest state: raising Td from 0 "
+                                         "to the model's, the state leaves the domain"
+                                       : "no equilibrium at slip 0 near the rest state (the homotopy from rest "
+                                         "stalled)";
+        return false;
+      }
+    }
+    return evaluate3(x.data(), nullptr);  // the Jacobian at the start, for the branch's sign
   }
 
   /// A branch point at a converged state: its tangent in slip and the depth.
@@ -497,6 +552,7 @@ class Solver {
   /// step. Returns the branch point there (g <= 1e-13).
   bool locate_event(const detail::BranchPoint& p, Status kind, detail::BranchPoint& at) noexcept {
     const bool upper = kind == Status::TractionLimit && p.x[2] > 0.0;
+    if (meet_condition(p, kind, upper, at)) return true;
     detail::BranchPoint base = p, trial;
     double step = -event_value(kind, p, upper) / event_slope(kind, p, upper);
     for (int it = 0; it < 60 && !out_of_work(); ++it) {
@@ -515,7 +571,49 @@ class Solver {
         at = trial;
         return g >= 0.0;
       }
+      if (meet_condition(trial, kind, upper, at)) return true;
       step = -g / event_slope(kind, trial, upper);
+    }
+    return false;
+  }
+
+  /// The end condition met exactly, for the ends on one unknown (Td/W = -+(1 - end_margin) for TractionLimit,
+  /// theta_f = min_entry_angle for ContactVanishes): Newton on F(x, slip) = 0 with that unknown fixed and the slip
+  /// free, from the tangent's prediction at p. Newton in slip alone converges only linearly there: its steps
+  /// overshoot into |Td| > W, outside the domain, wherever the branch steepens towards the condition. Accepted on
+  /// the branch only (ahead of p, det(dF/dx) of the branch's sign).
+  bool meet_condition(const detail::BranchPoint& p, Status kind, bool upper, detail::BranchPoint& at) noexcept {
+    if (kind != Status::TractionLimit && kind != Status::ContactVanishes) return false;
+    const int fixed = kind == Status::TractionLimit ? 2 : 0;
+    const double value = kind == Status::TractionLimit ? (upper ? 1.0 : -1.0) * (1.0 - end_margin) : min_entry_angle;
+    if (!(std::abs(p.dx[fixed]) > 0.0)) return false;
+    double slip = p.slip + (value - p.x[fixed]) / p.dx[fixed];
+    Vec3 x;
+    for (int k = 0; k < 3; ++k) x[k] = p.x[k] + p.dx[k] * (slip - p.slip);
+    x[fixed] = value;
+    for (int it = 0; it < corrector_iterations && !out_of_work(); ++it) {
+      if (!(slip > p.slip && slip < 1.0)) return false;
+      const detail::Linearisation<6> lin = linearise<6>({slip, branch_.load, branch_.speed}, x);
+      if (lin.forces.domain != Domain::Inside) return false;
+      Eigen::Matrix3d j;  // columns: the two free unknowns and the slip in the place of the fixed one
+      Eigen::Vector3d r;
+      for (int i = 0; i < 3; ++i) {
+        r[i] = lin.forces.residual[i].v;
+        for (int c = 0; c < 3; ++c) j(i, c) = c == fixed ? lin.fp(i, 0) : lin.fx(i, c);
+      }
+      if (r.cwiseAbs().maxCoeff() <= pb_.numerics.tolerance) {
+        if (!lin.ok || !(lin.fx.determinant() * branch_.sign > 0.0) || !(x[0] >= min_entry_angle) ||
+            !(std::abs(lin.forces.ed.v) < pb_.wheel.radius))
+          return false;
+        at.slip = slip;
+        at.x = x;
+        for (int k = 0; k < 3; ++k) at.dx[k] = lin.dxdp(k, 0);
+        depth_along(lin, at);
+        return true;
+      }
+      const Eigen::Vector3d d = j.partialPivLu().solve(r);
+      if (!d.allFinite()) return false;
+      for (int c = 0; c < 3; ++c) (c == fixed ? slip : x[c]) -= d[c];
     }
     return false;
   }
@@ -546,8 +644,10 @@ class Solver {
         next = std::min(next, cur.slip + std::max(0.5 * (e.slip - cur.slip), min_step));
       }
       if (cur.slip > 0.0 && steep(cur)) return follow_fold(cur, target, x);  // a turning point may be near
-      // at slip 0 with c2 < 1 the branch starts with an infinite slope (slip^c2): no tangent predicts it
-      const bool singular_start = cur.slip == 0.0 && pb_.terrain.c2 < 1.0;
+      // at slip 0 the slip sinkage grows as slip^c2: with c2 < 1 the branch leaves with an infinite slope, with
+      // 1 <= c2 < 2 its slope jumps from the tangent's at 0 to ~ slip^(c2-1) within any practical step; either way
+      // no tangent at 0 predicts the first step
+      const bool singular_start = cur.slip == 0.0 && pb_.terrain.c2 < 2.0;
       Vec3 xp, xc;
       for (int k = 0; k < 3; ++k) xp[k] = cur.x[k] + (singular_start ? 0.0 : cur.dx[k] * (next - cur.slip));
       const int before = work_.iterations;
@@ -679,7 +779,24 @@ class Solver {
         const double hi = std::min(ds, 2.0 * e.slip);
         Vec4 ye;
         const double sigma = locate_arc_event(y, t, hi, e.kind, ye);
-        if (std::isfinite(sigma)) return end_branch(e.kind, ye[3], {ye[0], ye[1], ye[2]});
+        if (std::isfinite(sigma)) {
+          Vec4 te;  // met past a turning point (the slip going back): the fold is the end
+          if (!arc_tangent(ye, t, te, p)) return end_branch(e.kind, ye[3], {ye[0], ye[1], ye[2]});
+          if (te[3] <= 0.0) return locate_fold(y, t, sigma);
+          // the bisection ends where the corrector stops reaching, near the condition: Newton in slip meets it
+          detail::BranchPoint at;
+          const bool met = locate_event(p, e.kind, at);
+          const Status end = met ? end_branch(e.kind, at.slip, at.x) : end_branch(e.kind, ye[3], {ye[0], ye[1], ye[2]});
+          if (branch_.end_slip < target) return end;
+          // the end lies beyond the target: the corrector in slip from the arc point below
+          Vec3 xp;
+          for (int k = 0; k < 3; ++k) xp[k] = y[k] + t[k] / t[3] * (target - y[3]);
+          if (target >= y[3] && correct({target, branch_.load, branch_.speed}, xp, {y[0], y[1], y[2]},
+                                        branch_.sign, (target - y[3]) / max_step, x))
+            return Status::Converged;
+          work_.reason = "the corrector in slip failed just before a located end of the branch";
+          return Status::SolverFailure;
+        }
         ds = hi;  // not crossed within hi after all
       }
       Vec4 yc, tc;
