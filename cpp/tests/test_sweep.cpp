@@ -273,3 +273,75 @@ TEST_CASE("8 threads, each with its own Solver, 200 random solves: identical to 
   MESSAGE(converged << " of " << jobs.size() << " random (slip, load) solves converged");
   CHECK(converged > static_cast<int>(jobs.size()) / 2);
 }
+
+namespace {
+
+/// 40 problems (the paper's terrain with tan_phi and c0 varied, every fifth also a wider wheel) at 3 slips each,
+/// consecutive cases of one problem, and one problem whose terrain is invalid.
+std::pair<std::vector<Problem>, std::vector<Case>> ensemble() {
+  std::vector<Problem> problems;
+  std::vector<Case> cases;
+  std::mt19937_64 random(7);
+  std::normal_distribution<double> spread(0.0, 0.05);
+  for (int p = 0; p < 40; ++p) {
+    Problem pb = paper;
+    pb.terrain.tan_phi *= 1.0 + spread(random);
+    pb.terrain.c0 *= 1.0 + spread(random);
+    if (p % 5 == 0) pb.wheel.width *= 1.2;
+    if (p == 17) pb.terrain.n1 = 2.5;  // out of range: its cases are invalid input, the others are solved
+    problems.push_back(pb);
+    for (double slip : {0.05, 0.2, 0.35})
+      cases.push_back({static_cast<std::size_t>(p), {slip, 1520.0 * (1.0 + 0.1 * (p % 3)), 0.0707}});
+  }
+  return {problems, cases};
+}
+
+}  // namespace
+
+TEST_CASE("solve_cases: identical for any thread count and any split at whole blocks, invalid cases kept") {
+  const auto [problems, cases] = ensemble();
+  const std::vector<Result> serial = solve_cases(problems, cases, 1, Sensitivities::All);
+  for (int threads : {2, 3, 8}) {
+    const std::vector<Result> parallel = solve_cases(problems, cases, threads, Sensitivities::All);
+    for (std::size_t k = 0; k < cases.size(); ++k) {
+      CHECK_MESSAGE(first_difference(serial[k], parallel[k]) == "", "case ", k, " threads ", threads);
+      for (int i = 0; i < output_count; ++i)
+        for (int j = 0; j < parameter_count; ++j)
+          CHECK(same_bits(serial[k].sensitivity[i][j], parallel[k].sensitivity[i][j]));
+    }
+  }
+  const std::size_t cut = 3 * sweep_block;  // a split at a whole number of blocks
+  const std::vector<Case> first(cases.begin(), cases.begin() + cut), second(cases.begin() + cut, cases.end());
+  std::vector<Result> split = solve_cases(problems, first, 2);
+  const std::vector<Result> rest = solve_cases(problems, second, 2);
+  split.insert(split.end(), rest.begin(), rest.end());
+  const std::vector<Result> whole = solve_cases(problems, cases, 2);
+  for (std::size_t k = 0; k < cases.size(); ++k) CHECK_MESSAGE(first_difference(whole[k], split[k]) == "", "case ", k);
+
+  int converged = 0;
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const Case& c = cases[k];
+    if (c.problem == 17) {
+      CHECK(serial[k].status == Status::InvalidInput);
+      CHECK(std::string(serial[k].reason) == invalid_problem_reason);
+      CHECK(serial[k].slip == c.point.slip);
+      continue;
+    }
+    // each case is the branch of its own problem followed from rest: what a new Solver of that problem gives
+    Solver fresh(problems[c.problem]);
+    const Result r = fresh.try_solve(c.point);
+    REQUIRE(r.status == serial[k].status);
+    if (!r.converged()) continue;
+    ++converged;
+    CHECK(serial[k].td == doctest::Approx(r.td).epsilon(1e-7));
+    CHECK(serial[k].s == doctest::Approx(r.s).epsilon(1e-7));
+    CHECK(serial[k].theta_f == doctest::Approx(r.theta_f).epsilon(1e-7));
+  }
+  CHECK(converged >= 100);
+}
+
+TEST_CASE("solve_cases: a problem index past the list is an error") {
+  const std::vector<Problem> problems{paper};
+  CHECK_THROWS_AS(solve_cases(problems, {{1, {0.1, 1520.0, 0.0707}}}), std::out_of_range);
+  CHECK(solve_cases(problems, {}).empty());
+}

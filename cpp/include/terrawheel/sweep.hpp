@@ -1,15 +1,17 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// \file sweep.hpp
-/// Sweeps over slip (and batches of slip/load pairs) on several threads, with results identical to a serial run,
+/// Sweeps over slip, batches of operating points and batches of cases (each with its own problem) on several threads, with results identical to a serial run,
 /// and the optimum slip (argmax E4) and the largest Td.
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -40,18 +42,19 @@ constexpr std::size_t sweep_block = 16;
 
 namespace detail {
 
-/// Runs work(block) for every block of n points on `threads` workers, each with its own Solver.
-template <class Work>
-void for_blocks(const Problem& pb, std::size_t n, int threads, Work&& work) {
+/// Runs work(state, begin, end) for every block [begin, end) of n points on `threads` workers, each with the state
+/// make_state() builds for it.
+template <class MakeState, class Work>
+void for_blocks_with(std::size_t n, int threads, MakeState&& make_state, Work&& work) {
   const std::size_t blocks = (n + sweep_block - 1) / sweep_block;
   std::atomic<std::size_t> next{0};
   std::mutex error_mutex;
   std::exception_ptr error;
   auto run = [&]() noexcept {
     try {
-      Solver solver(pb);
+      auto state = make_state();
       for (std::size_t b; (b = next.fetch_add(1)) < blocks;)
-        work(solver, b * sweep_block, std::min(n, (b + 1) * sweep_block));
+        work(state, b * sweep_block, std::min(n, (b + 1) * sweep_block));
     } catch (...) {  // e.g. std::bad_alloc building a Solver: stop all workers, report the first error
       next = blocks;
       const std::lock_guard<std::mutex> lock(error_mutex);
@@ -69,6 +72,14 @@ void for_blocks(const Problem& pb, std::size_t n, int threads, Work&& work) {
   run();
   for (auto& th : pool) th.join();
   if (error) std::rethrow_exception(error);
+}
+
+/// Runs work(solver, begin, end) for every block of n points on `threads` workers, each with its own Solver.
+template <class Work>
+void for_blocks(const Problem& pb, std::size_t n, int threads, Work&& work) {
+  for_blocks_with(
+      n, threads, [&] { return std::make_unique<Solver>(pb); },
+      [&](std::unique_ptr<Solver>& solver, std::size_t begin, std::size_t end) { work(*solver, begin, end); });
 }
 
 }  // namespace detail
@@ -111,6 +122,70 @@ inline std::vector<Result> solve_batch(const Problem& pb, const std::vector<Oper
     solver.reset();
     for (std::size_t k = begin; k < end; ++k) out[k] = solver.try_solve(ops[k], want);
   });
+  return out;
+}
+
+/// One case of a batch of cases: the index of its problem (wheel, terrain, options, numerics) in the batch's list
+/// of problems, and its operating point. The problem's wheel load and peripheral speed are not used: the point's
+/// are.
+struct Case {
+  std::size_t problem = 0;
+  OperatingPoint point{};
+};
+
+/// Reason of a case whose problem is invalid (validate(Problem) names the field).
+inline constexpr const char* invalid_problem_reason = "the wheel, terrain or options of the case are invalid";
+
+/// Solves cases that each have their own problem and operating point, e.g. the draws of a Monte Carlo ensemble or
+/// the points of a parameter study, on `threads` workers. Each case is the state of the equilibrium branch of its
+/// problem followed in slip from rest (as a new Solver gives it); consecutive cases of one problem share a Solver
+/// within a block of sweep_block cases, and every block starts from new Solvers, so the results do not depend on
+/// the thread count, nor on how the cases are split into calls at multiples of sweep_block. A case whose problem
+/// is invalid is Status::InvalidInput (invalid_problem_reason), as is an invalid operating point; the other cases
+/// are solved. Throws std::out_of_range for a problem index past the list.
+inline std::vector<Result> solve_cases(const std::vector<Problem>& problems, const std::vector<Case>& cases,
+                                       int threads = 1, Sensitivities want = Sensitivities::None) {
+  std::vector<char> valid(problems.size());
+  for (std::size_t p = 0; p < problems.size(); ++p) {
+    try {
+      validate(problems[p]);
+      valid[p] = 1;
+    } catch (const std::invalid_argument&) {
+      valid[p] = 0;
+    }
+  }
+  for (const Case& c : cases)
+    if (c.problem >= problems.size())
+      throw std::out_of_range("solve_cases: problem index " + std::to_string(c.problem) + " of a case is past the " +
+                              std::to_string(problems.size()) + " problems");
+  std::vector<Result> out(cases.size());
+  struct State {
+    std::unique_ptr<Solver> solver;
+    std::size_t problem = 0;
+  };
+  detail::for_blocks_with(
+      cases.size(), threads, [] { return State{}; },
+      [&](State& state, std::size_t begin, std::size_t end) {
+        state.solver.reset();  // every block starts from new Solvers
+        for (std::size_t k = begin; k < end; ++k) {
+          const Case& c = cases[k];
+          if (!valid[c.problem]) {
+            Result r;
+            r.status = Status::InvalidInput;
+            r.reason = invalid_problem_reason;
+            r.slip = c.point.slip;
+            r.load = c.point.load;
+            r.peripheral_speed = c.point.speed;
+            out[k] = r;
+            continue;
+          }
+          if (!state.solver || state.problem != c.problem) {
+            state.solver = std::make_unique<Solver>(problems[c.problem]);
+            state.problem = c.problem;
+          }
+          out[k] = state.solver->try_solve(c.point, want);
+        }
+      });
   return out;
 }
 
