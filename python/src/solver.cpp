@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The core Solver, its sweeps and batches.
+#include <cstring>
+#include <iterator>
 #include <optional>
 #include <thread>
 
@@ -182,6 +184,83 @@ py::dict solve_batch(const Solver& s, const py::object& slips, const py::object&
                        want != Sensitivities::None);
 }
 
+/// The wheel fields a case may set (its load and peripheral speed are the operating point's).
+constexpr std::pair<const char*, double Wheel::*> case_wheel_columns[] = {{"radius", &Wheel::radius},
+                                                                          {"width", &Wheel::width}};
+
+/// Names of the columns of a batch of cases: the operating point, the wheel's geometry, the terrain constants.
+py::tuple case_columns() {
+  py::list names;
+  for (const char* name : operating_parameter_names) names.append(name);
+  for (const auto& [name, member] : case_wheel_columns) names.append(name);
+  for (const char* name : terrain_constant_names) names.append(name);
+  return py::tuple(names);
+}
+
+/// Cases from columns: row k is the base problem with the row's wheel and terrain columns set, at the row's
+/// operating point. Consecutive rows with the same wheel and terrain share one problem.
+py::dict solve_cases(const Wheel& wheel, const Terrain& terrain, const ModelOptions& options,
+                     const NumericalOptions& numerics, const py::dict& columns, std::optional<int> threads,
+                     Sensitivities want, const py::object& progress) {
+  const py::tuple known = case_columns();
+  std::vector<std::vector<double>> values(known.size());
+  std::vector<bool> given(known.size(), false);
+  std::size_t n = 0;
+  bool first = true;
+  for (auto item : columns) {
+    const std::string name = py::str(item.first);
+    std::size_t index = known.size();
+    for (std::size_t j = 0; j < known.size(); ++j)
+      if (known[j].cast<std::string>() == name) index = j;
+    if (index == known.size())
+      throw py::value_error("cases: unknown column '" + name + "' (known: " + std::string(py::str(known)) + ")");
+    values[index] = double_vector(item.second, ("cases['" + name + "']").c_str());
+    given[index] = true;
+    if (!first && values[index].size() != n)
+      throw py::value_error("cases: column '" + name + "' has " + std::to_string(values[index].size()) +
+                            " rows, the columns before it " + std::to_string(n));
+    n = values[index].size();
+    first = false;
+  }
+  if (!given[0]) throw py::value_error("cases: the column 'slip' is required");
+  const std::size_t wheel_begin = operating_parameter_count, terrain_begin = wheel_begin + std::size(case_wheel_columns);
+  Problem base{wheel, terrain, options, numerics};
+  std::vector<Problem> problems;
+  std::vector<Case> cases(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    bool same = k > 0;
+    for (std::size_t j = wheel_begin; same && j < known.size(); ++j)
+      same = !given[j] || std::memcmp(&values[j][k], &values[j][k - 1], sizeof(double)) == 0;
+    if (!same) {
+      Problem pb = base;
+      for (std::size_t j = 0; j < std::size(case_wheel_columns); ++j)
+        if (given[wheel_begin + j]) pb.wheel.*case_wheel_columns[j].second = values[wheel_begin + j][k];
+      for (int j = 0; j < terrain_constant_count; ++j)
+        if (given[terrain_begin + j]) pb.terrain.*terrain_constants<double>[j] = values[terrain_begin + j][k];
+      problems.push_back(pb);
+    }
+    cases[k] = {problems.size() - 1,
+                {values[0][k], given[1] ? values[1][k] : wheel.load, given[2] ? values[2][k] : wheel.peripheral_speed}};
+  }
+  const int workers = thread_count(threads);
+  const std::size_t chunk = sweep_block * 4 * static_cast<std::size_t>(workers);
+  std::vector<Result> out;
+  out.reserve(n);
+  for (std::size_t begin = 0; begin < n; begin += chunk) {
+    const std::vector<Case> part_cases(cases.begin() + begin, cases.begin() + std::min(n, begin + chunk));
+    std::vector<Result> part;
+    {
+      // Safe: the workers read only the C++ copies above and build their own Solvers; no Python object is touched.
+      py::gil_scoped_release release;
+      part = terrawheel::solve_cases(problems, part_cases, workers, want);
+    }
+    out.insert(out.end(), part.begin(), part.end());
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    if (!progress.is_none()) progress(out.size(), n);
+  }
+  return result_arrays(out, want != Sensitivities::None);
+}
+
 }  // namespace
 
 void register_solver(py::module_& m) {
@@ -201,6 +280,13 @@ void register_solver(py::module_& m) {
              "derivatives with respect to slip, load and peripheral speed")
       .value("ALL", Sensitivities::All, "and with respect to the 15 terrain constants")
       .finalize();
+  m.attr("sweep_block") = sweep_block;
+  m.attr("case_columns") = case_columns();
+  m.def("solve_cases", &solve_cases, py::arg("wheel"), py::arg("terrain"), py::arg("options"), py::arg("numerics"),
+        py::arg("columns"), py::arg("threads") = py::none(), py::arg("sensitivities") = Sensitivities::None,
+        py::arg("progress") = py::none(),
+        "Solve a batch of cases, each the base problem with its own columns (terrawheel.cases.solve_cases documents "
+        "it).");
 
   // The core Solver: terrawheel.Solver (solver.py) documents and wraps each method once.
   py::class_<Solver>(m, "Solver")

@@ -219,6 +219,20 @@ min_entry_angle: float
 
 default_slip_speed: float
 
+sweep_block: int
+case_columns: Tuple[str, ...]
+
+def solve_cases(
+    wheel: Wheel,
+    terrain: Terrain,
+    options: ModelOptions,
+    numerics: NumericalOptions,
+    columns: Dict[str, npt.ArrayLike],
+    threads: Optional[int] = None,
+    sensitivities: Sensitivities = ...,
+    progress: _Progress = None,
+) -> Dict[str, Any]: ...
+
 def slip_ratio(vehicle_speed: float, peripheral_speed: float, v_eps: float = ...) -> float: ...
 
 class ResultField(NamedTuple):

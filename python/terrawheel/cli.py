@@ -18,7 +18,7 @@ import sys
 import numpy as np
 from tqdm import tqdm
 
-from . import __version__, presets, validation
+from . import __version__, cli_wheel, presets, validation
 from .identify import command as fit_command
 from ._core import ModelOptions, NoEquilibriumError, SolverError, Status, Warning, result_fields, status_text
 from .params import ParameterFileError, load_parameters
@@ -116,8 +116,8 @@ def build_parser():
     parser.add_argument("--version", action="version", version=f"terrawheel {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
 
-    common = argparse.ArgumentParser(add_help=False)
-    case = common.add_argument_group("wheel and terrain (default: the paper's case, Table 1)")
+    problem = argparse.ArgumentParser(add_help=False)
+    case = problem.add_argument_group("wheel and terrain (default: the paper's case, Table 1)")
     case.add_argument("--params", metavar="FILE", help="TOML parameter file with a [wheel] and a [terrain] table")
     case.add_argument("--wheel", metavar="FILE", help="the [wheel] table of a parameter file")
     case.add_argument("--terrain", metavar="FILE", help="the [terrain] table of a parameter file")
@@ -125,7 +125,8 @@ def build_parser():
     case.add_argument("--radius", type=float, metavar="M", help="wheel radius R [m]")
     case.add_argument("--width", type=float, metavar="M", help="wheel width B [m]")
     case.add_argument("--speed", type=float, metavar="M/S", help="peripheral speed R*omega [m/s]")
-    _add_model_options(common)
+    _add_model_options(problem)
+    common = argparse.ArgumentParser(add_help=False, parents=[problem])
     output = common.add_argument_group("output")
     output.add_argument("--paper-units", action="store_true",
                         help="kN, cm, kPa, kN cm/s, degrees and %% as in the paper (default: SI)")
@@ -170,6 +171,16 @@ def build_parser():
         "fit", help="terrain constants from plate-test CSV files, into a terrain file",
         description="Fit the plate tests (docs/identification.md) and write a terrain file: complete with all four "
                     "tests, else merged into --base."))
+    cli_wheel.add_calibrate_arguments(commands.add_parser(
+        "calibrate", parents=[problem], help="terrain constants from measured wheel data (Td, Qd, s, theta_f)",
+        description="Fit chosen terrain constants of the --terrain (or --params) file to wheel tests by least "
+                    "squares with the exact sensitivities; write the fitted terrain file and a JSON report with the "
+                    "covariance (docs/identification.md, 'Wheel-level calibration')."))
+    cli_wheel.add_uncertainty_arguments(commands.add_parser(
+        "uncertainty", parents=[problem], help="uncertainty bands of Td, s and the efficiency over slip",
+        description="Propagate the covariance of a fit (fit.json of terrawheel fit --report, or the --report of "
+                    "terrawheel calibrate) to Td, s and the efficiency over slip, by Monte Carlo (seeded) and by "
+                    "linearisation (docs/identification.md, 'Uncertainty')."))
     return parser
 
 
@@ -552,6 +563,8 @@ def main(argv=None):
         return _run_validate(args)
     if args.command == "fit":
         return fit_command.main(args)
+    if args.command in ("calibrate", "uncertainty"):
+        return cli_wheel.main(args)
     run = {"sweep": _run_sweep, "solve": _run_solve, "fields": _run_fields}[args.command]
     try:
         return run(args)

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""Figures of a sweep over slip and of the stress distributions along the rim (matplotlib, the ``plot`` extra).
+"""Figures of a sweep over slip, of uncertainty bands and of the stress distributions along the rim (matplotlib,
+the ``plot`` extra).
 
 >>> import terrawheel as tw
 >>> solver = tw.Solver(*tw.presets.muro1993())
@@ -138,6 +139,50 @@ def distribution(stresses, ax=None, label=None, paper_units=False):
     return ax
 
 
+def bands(*results, paper_units=False):
+    """Uncertainty bands of `terrawheel.uncertainty` against the slip, one panel per output.
+
+    Each Bands draws its outermost quantiles as a shaded band (Monte Carlo) or dashed lines (linearised) about
+    the nominal curve.
+
+    Parameters
+    ----------
+    *results : Bands
+        One or more, of the same outputs (e.g. the Monte Carlo and the linearised bands).
+    paper_units : bool, default False
+
+    Returns
+    -------
+    numpy.ndarray of matplotlib.axes.Axes
+        Shape (1, number of outputs).
+    """
+    if not results:
+        raise ValueError("bands: give at least one Bands")
+    outputs = results[0].outputs
+    axes = _figure(1, len(outputs), (4.0 * len(outputs), 3.6))
+    slip_unit, slip_factor = _scale(_FIELDS["slip"].unit, paper_units)
+    for ax, name in zip(axes.flat, outputs):
+        factor = _scale(_FIELDS[name].unit, paper_units)[1]
+        for k, b in enumerate(results):
+            x = np.asarray(b.slips) * slip_factor
+            low, high = b.quantiles[name][0] * factor, b.quantiles[name][-1] * factor
+            span = f"{b.levels[0]:g}-{b.levels[-1]:g}"
+            if k == 0:
+                ax.plot(x, b.nominal[name] * factor, color="k", lw=1.2, label="nominal")
+            if b.method == "monte-carlo":
+                ax.fill_between(x, low, high, color=f"C{k}", alpha=0.3, lw=0,
+                                label=f"Monte Carlo {span} ({b.draws} draws)")
+            else:
+                ax.plot(x, low, color=f"C{k}", ls="--", lw=1, label=f"linearised {span}")
+                ax.plot(x, high, color=f"C{k}", ls="--", lw=1)
+        ax.set_xlabel(f"slip i_d [{slip_unit}]")
+        ax.set_ylabel(_label(name, paper_units))
+        ax.set_title(_title(name), fontsize="medium")
+        ax.grid(True, alpha=0.3)
+    axes.flat[0].legend(fontsize="x-small")
+    return axes
+
+
 def save(axes, path, dpi=120):
     """Write the figure of `axes` (as returned by `sweep` or `distribution`) to an image file.
 
@@ -152,4 +197,4 @@ def save(axes, path, dpi=120):
     first.figure.savefig(path, dpi=dpi)
 
 
-__all__ = ["SWEEP_PANELS", "distribution", "save", "sweep"]
+__all__ = ["SWEEP_PANELS", "bands", "distribution", "save", "sweep"]

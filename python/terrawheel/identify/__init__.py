@@ -11,12 +11,14 @@ columns, or SI arrays by keyword), each returning the constants in SI with their
 
 `assemble_terrain` makes a `Terrain` of them (or merges them into a base terrain) with the joint covariance, and
 `TerrainFit.write` a TOML terrain file with a provenance note; `write_report` a Markdown report with figures.
-`synthetic` makes plate tests from known constants. Needs scipy (the ``identify`` extra); figures need matplotlib.
+`synthetic` makes plate tests from known constants. `calibrate` fits chosen constants to measured wheel data (Td,
+Qd, s or theta_f against slip at given loads) with the solver's exact sensitivities, and `rank_readings` ranks the
+readings of the paper by the cost each reaches. Needs scipy (the ``identify`` extra); figures need matplotlib.
 """
 
 from . import synthetic
 from .dynamic import DynamicFit, fit_dynamic
-from .errors import IdentificationError
+from .errors import IdentificationError, NotIdentifiableWarning
 from .fit import FitResult
 from .plate import PlateFit, fit_plate
 from .report import write_report
@@ -24,21 +26,28 @@ from .slip_sinkage import SlipSinkageFit, fit_slip_sinkage
 from .table import parse_quantity
 from .terrain import TerrainFit, assemble_terrain
 from .traction import TractionFit, fit_traction
+from .wheel import RankedReading, WheelCalibration, calibrate, load_wheel_data, rank_readings
 
 __all__ = [
     "DynamicFit",
     "FitResult",
     "IdentificationError",
+    "NotIdentifiableWarning",
     "PlateFit",
+    "RankedReading",
     "SlipSinkageFit",
     "TerrainFit",
     "TractionFit",
+    "WheelCalibration",
     "assemble_terrain",
+    "calibrate",
     "fit_dynamic",
     "fit_plate",
     "fit_slip_sinkage",
     "fit_traction",
+    "load_wheel_data",
     "parse_quantity",
+    "rank_readings",
     "synthetic",
     "write_report",
 ]

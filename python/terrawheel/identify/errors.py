@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""The error of test data that cannot determine the constants of a test."""
+"""The error of test data that cannot determine the constants of a test, and the warning of a wheel-level fit
+whose constants the data barely determine."""
 
 
 class IdentificationError(ValueError):
@@ -7,4 +8,9 @@ class IdentificationError(ValueError):
     cannot separate kc and kphi; a column without a unit; a NaN at a named row)."""
 
 
-__all__ = ["IdentificationError"]
+class NotIdentifiableWarning(UserWarning):
+    """A wheel-level calibration whose information matrix is near-singular: the data determine some combination
+    of the fitted constants only poorly (the message names them); their covariance is then unreliable."""
+
+
+__all__ = ["IdentificationError", "NotIdentifiableWarning"]

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""Synthetic plate tests: the curves a terrain's laws give, with Gaussian measurement errors.
+"""Synthetic plate tests and wheel tests: the curves a terrain's laws (or the wheel model) give, with Gaussian
+measurement errors.
 
 For round-trip tests of the fits, for planning a test (how many plates, speeds, points does a constant need), and
 for the example. Each function returns a table (a dict of ``name [unit]`` columns in SI) that every fit reads, and
@@ -155,6 +156,56 @@ def slip_sinkage_test(terrain, pressures=(20e3, 30e3, 45e3), displacement=(0.01,
     return {"displacement [m]": j, "sinkage [m]": s, "pressure [Pa]": p}
 
 
+def wheel_test(wheel, terrain, slips=(0.02, 0.05, 0.08, 0.12, 0.16, 0.2), loads=None, sigmas=None, options=None,
+               rng=None):
+    """Wheel tests: the outputs the wheel model gives at each slip and load, with normal errors of given sigmas.
+
+    Parameters
+    ----------
+    wheel : Wheel
+        The tested wheel (its load is the default of `loads`).
+    terrain : Terrain
+    slips : sequence of float
+        Slip ratios of each load.
+    loads : sequence of float, optional
+        Axle loads [N]; the wheel's if omitted.
+    sigmas : mapping of str to float, optional
+        Output (td, qd, s, theta_f) -> standard deviation of its errors (SI); default ``{"td": 2.0, "s": 2e-4}``.
+    options : ModelOptions, optional
+    rng : numpy.random.Generator, optional
+
+    Returns
+    -------
+    dict
+        ``slip [-]``, ``load [N]``, one column per output and its ``sigma <output>`` constant.
+
+    Raises
+    ------
+    ValueError
+        If the model has no equilibrium at one of the operating points.
+    """
+    from ..solver import Solver
+
+    rng = np.random.default_rng() if rng is None else rng
+    sigmas = {"td": 2.0, "s": 2e-4} if sigmas is None else dict(sigmas)
+    loads = (wheel.load,) if loads is None else tuple(loads)
+    slip = np.tile(np.asarray(slips, dtype=float), len(loads))
+    load = np.repeat(np.asarray(loads, dtype=float), len(slips))
+    solver = Solver(wheel, terrain) if options is None else Solver(wheel, terrain, options)
+    sweep = solver.solve_batch(slip, load, threads=1)
+    if not sweep.converged.all():
+        k = int(np.flatnonzero(~sweep.converged)[0])
+        raise ValueError(f"no equilibrium at slip {slip[k]:g}, load {load[k]:g} N ({sweep.status_text[k]}): choose "
+                         f"operating points on the branch")
+    units = {"td": "N", "qd": "N m", "s": "m", "theta_f": "rad"}
+    table = {"slip [-]": slip, "load [N]": load}
+    for name, sigma in sigmas.items():
+        label = name.replace("_", " ")
+        table[f"{label} [{units[name]}]"] = getattr(sweep, name) + rng.normal(0.0, sigma, slip.shape)
+        table[f"sigma {label} [{units[name]}]"] = float(sigma)
+    return table
+
+
 def write_csv(path, table, units=None, notes=(), digits=6):
     """Write a synthetic table as CSV: per-test constants as ``# name [unit] = value`` lines, then the columns.
 
@@ -192,4 +243,4 @@ def write_csv(path, table, units=None, notes=(), digits=6):
             writer.writerow([v if isinstance(v, str) else f"{float(v):.{digits}g}" for v in row])
 
 
-__all__ = ["dynamic_test", "plate_test", "slip_sinkage_test", "traction_test", "write_csv"]
+__all__ = ["dynamic_test", "plate_test", "slip_sinkage_test", "traction_test", "wheel_test", "write_csv"]

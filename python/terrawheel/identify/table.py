@@ -29,6 +29,10 @@ UNITS = {
     "length": {"m": 1.0, "cm": _units.cm, "mm": 1e-3},
     "stress": {"Pa": 1.0, "kPa": _units.kPa, "MPa": 1e6, "N/m^2": 1.0, "N/cm^2": 1e4},
     "speed": {"m/s": 1.0, "cm/s": _units.cm, "mm/s": 1e-3},
+    "force": {"N": 1.0, "kN": 1e3},
+    "torque": {"N m": 1.0, "N*m": 1.0, "N cm": _units.cm, "kN m": 1e3, "kN cm": 1e3 * _units.cm},
+    "angle": {"rad": 1.0, "deg": math.pi / 180.0},
+    "ratio": {"-": 1.0, "%": 0.01},
 }
 
 #: Column key -> (kind of quantity, SI unit, lower limit, whether the limit itself is allowed).
@@ -40,6 +44,18 @@ COLUMNS = {
     "normal_stress": ("stress", "Pa", 0.0, True),
     "shear_stress": ("stress", "Pa", -math.inf, True),
     "displacement": ("length", "m", 0.0, True),
+    # wheel tests (terrawheel.identify.calibrate): the operating point, the measured outputs and their errors
+    "slip": ("ratio", "-", 0.0, True),
+    "load": ("force", "N", 0.0, False),
+    "peripheral_speed": ("speed", "m/s", 0.0, False),
+    "td": ("force", "N", -math.inf, True),
+    "qd": ("torque", "N m", -math.inf, True),
+    "s": ("length", "m", -math.inf, True),
+    "theta_f": ("angle", "rad", -math.inf, True),
+    "sigma_td": ("force", "N", 0.0, False),
+    "sigma_qd": ("torque", "N m", 0.0, False),
+    "sigma_s": ("length", "m", 0.0, False),
+    "sigma_theta_f": ("angle", "rad", 0.0, False),
 }
 #: The optional column of curve labels (no unit).
 CURVE = "curve"

@@ -1,0 +1,257 @@
+# SPDX-License-Identifier: MIT
+"""``terrawheel calibrate`` and ``terrawheel uncertainty``: terrain constants from wheel tests, and uncertainty
+bands over slip from the covariance of a fit.
+
+    terrawheel calibrate wheel_tests.csv --terrain soil.toml --fit tan_phi,a,c0 -o fitted.toml --report fit.json
+    terrawheel uncertainty --fit fit.json --draws 2000 --seed 1 --csv bands.csv --plot bands.png
+
+Exit status: 0 when the command wrote its outputs, 2 for bad arguments, files or data.
+"""
+
+import csv
+import json
+import math
+import sys
+import warnings
+
+import numpy as np
+
+
+def _positive_int(text):
+    from .cli import _positive_int as positive
+
+    return positive(text)
+
+
+def add_calibrate_arguments(parser):
+    """The arguments of ``terrawheel calibrate`` (besides the wheel, terrain and model options)."""
+    parser.add_argument("data", nargs="+", metavar="CSV",
+                        help="wheel tests: slip, load, and td / qd / s / theta_f with units in the header, "
+                             "optionally their sigmas (docs/identification.md)")
+    parser.add_argument("--fit", required=True, metavar="NAMES",
+                        help="comma-separated terrain constants to fit, e.g. tan_phi,a,c0")
+    parser.add_argument("-o", "--output", required=True, metavar="FILE",
+                        help="the fitted terrain file to write (TOML, SI)")
+    parser.add_argument("--report", metavar="FILE",
+                        help="write the fit as JSON: the terrain, its covariance (the input of terrawheel "
+                             "uncertainty), correlations, condition number")
+    parser.add_argument("--start", action="append", default=[], metavar="NAME=VALUE",
+                        help="starting value (SI) of a fitted constant instead of the terrain's; may repeat")
+    parser.add_argument("--level", type=float, default=0.95, metavar="P",
+                        help="confidence level of the intervals (default 0.95)")
+    parser.add_argument("--threads", type=_positive_int, metavar="N", help="worker threads (default: all cores)")
+
+
+def add_uncertainty_arguments(parser):
+    """The arguments of ``terrawheel uncertainty`` (besides the wheel and model options)."""
+    parser.add_argument("--fit", required=True, metavar="FILE",
+                        help="JSON with the terrain and its covariance: fit.json of 'terrawheel fit --report' or "
+                             "the --report of 'terrawheel calibrate'")
+    grid = parser.add_argument_group("slip range (fractions)")
+    grid.add_argument("--slip-min", type=float, default=0.0, metavar="I", help="first slip (default 0)")
+    grid.add_argument("--slip-max", type=float, default=0.3, metavar="I", help="last slip (default 0.3)")
+    grid.add_argument("--slip-step", type=float, default=0.02, metavar="I", help="slip step (default 0.02)")
+    parser.add_argument("--method", choices=("both", "monte-carlo", "linearised"), default="both",
+                        help="Monte Carlo, linearised with the sensitivities, or both (default)")
+    parser.add_argument("--draws", type=_positive_int, default=1000, metavar="N",
+                        help="Monte Carlo draws (default 1000)")
+    parser.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the draws (default 0)")
+    parser.add_argument("--quantiles", default="0.05,0.5,0.95", metavar="P,...",
+                        help="probabilities of the band's quantiles (default 0.05,0.5,0.95)")
+    parser.add_argument("--outputs", default="td,s,efficiency", metavar="NAMES",
+                        help="comma-separated outputs (default td,s,efficiency)")
+    parser.add_argument("--threads", type=_positive_int, metavar="N", help="worker threads (default: all cores)")
+    parser.add_argument("--scheduler", metavar="ADDRESS",
+                        help="solve the draws on the dask.distributed cluster of this scheduler, e.g. "
+                             "tcp://host:8786 (needs terrawheel[cluster])")
+    parser.add_argument("--csv", metavar="FILE", help="write the bands as CSV ('-': stdout)")
+    parser.add_argument("--json", metavar="FILE", help="write the bands as JSON ('-': stdout)")
+    parser.add_argument("--plot", metavar="FILE", help="draw the bands into FILE (.png, .pdf, .svg; needs matplotlib)")
+
+
+def _names(text, what):
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    if not names:
+        raise ValueError(f"{what}: no names given")
+    return names
+
+
+def _start(items):
+    out = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            sep = ""
+        if not sep:
+            raise ValueError(f"--start {item!r}: expected NAME=VALUE with a number in SI")
+    return out
+
+
+def _calibrate(args, problem_of):
+    from .identify import NotIdentifiableWarning, calibrate
+    from .params import save_parameters
+
+    if not 0.0 < args.level < 1.0:
+        raise ValueError(f"--level = {args.level:g} is invalid: must be in (0, 1)")
+    wheel, terrain, options = problem_of(args)
+    names = _names(args.fit, "--fit")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", NotIdentifiableWarning)
+        result = calibrate(wheel, terrain, list(args.data), names, options, start=_start(args.start),
+                           threads=args.threads)
+    for warning in caught:
+        print(f"terrawheel calibrate: warning: {warning.message}", file=sys.stderr)
+    intervals = result.intervals(args.level)
+    notes = [f"calibrated by terrawheel.identify.calibrate on wheel tests {', '.join(result.table.sources)}: "
+             f"{result.residuals.size} values of {', '.join(result.outputs)}, {result.dof} dof, weighted residual "
+             f"std {result.residual_std:.4g}, condition number {result.condition_number:.3g}"]
+    notes += [f"  {n} = {result[n]:.6g} +- {result.standard_errors[n]:.3g}, {args.level:.0%} interval "
+              f"[{intervals[n][0]:.6g}, {intervals[n][1]:.6g}]" for n in result.names]
+    save_parameters(args.output, terrain=result.terrain, units="si", notes=notes)
+    if args.report:
+        with open(args.report, "w", encoding="utf-8") as stream:
+            json.dump(result.to_dict(), stream, indent=1, allow_nan=False)
+            stream.write("\n")
+    print(result.summary(args.level))
+    print(f"\nwrote {args.output}" + (f" and {args.report}" if args.report else ""))
+    return 0
+
+
+def read_fit(path):
+    """(Terrain, covariance, names) of a fit's JSON: 'names', 'values' (None: unknown) and 'covariance'.
+
+    Raises
+    ------
+    ValueError
+        Naming the file and what is missing or wrong.
+    """
+    from ._core import Terrain
+
+    try:
+        with open(path, encoding="utf-8") as stream:
+            document = json.load(stream)
+    except OSError as error:
+        raise ValueError(f"{path}: cannot read the file: {error.strerror}") from None
+    except json.JSONDecodeError as error:
+        raise ValueError(f"{path}: not JSON: {error}") from None
+    missing = [key for key in ("names", "values", "covariance") if key not in document]
+    if missing:
+        raise ValueError(f"{path}: no {', '.join(missing)}: expected the fit.json of 'terrawheel fit --report' or "
+                         f"the --report of 'terrawheel calibrate'")
+    values = {n: (math.nan if v is None else float(v)) for n, v in zip(document["names"], document["values"])}
+    try:
+        terrain = Terrain(**values)
+    except (TypeError, ValueError) as error:
+        raise ValueError(f"{path}: the terrain is invalid: {error}") from None
+    return terrain, np.asarray(document["covariance"], dtype=float), tuple(document["names"])
+
+
+def _write_bands_csv(target, results):
+    rows = [{"method": b.method, **row} for b in results for row in b.to_records()]
+    stream = sys.stdout if target == "-" else open(target, "w", encoding="utf-8", newline="")
+    try:
+        stream.write("# terrawheel uncertainty bands, SI units (td [N], s [m], efficiency [-]); "
+                     "q<p>: the quantile of probability p\n")
+        writer = csv.DictWriter(stream, fieldnames=list(rows[0]))
+        writer.writeheader()
+        for row in rows:
+            writer.writerow({k: ("" if isinstance(v, float) and math.isnan(v) else v) for k, v in row.items()})
+    finally:
+        if stream is not sys.stdout:
+            stream.close()
+
+
+def _uncertainty(args, problem_of):
+    from . import plot, uncertainty
+    from .cli import UsageError, _slips
+    from .solver import Solver
+
+    if args.terrain or args.params:
+        print("terrawheel uncertainty: warning: the terrain is that of --fit; the terrain of --params/--terrain "
+              "is not used", file=sys.stderr)
+    if args.csv == "-" and args.json == "-":
+        raise UsageError("--csv - and --json - would both write to stdout: give a file to one of them")
+    wheel, _, options = problem_of(args)
+    terrain, covariance, names = read_fit(args.fit)
+    slips = _slips(args)
+    levels = [float(q) for q in _names(args.quantiles, "--quantiles")]
+    outputs = _names(args.outputs, "--outputs")
+    solver = Solver(wheel, terrain, options)
+    results = []
+    if args.method in ("both", "monte-carlo"):
+        solve = None
+        if args.scheduler:
+            from . import cluster
+
+            try:
+                from dask.distributed import Client
+            except ImportError as error:
+                raise UsageError(f"--scheduler needs dask.distributed: pip install terrawheel[cluster] ({error})")
+            solve = cluster.Runner(Client(args.scheduler))
+        results.append(uncertainty.monte_carlo(solver, covariance, slips, names, args.draws, args.seed, levels,
+                                               outputs, args.threads, solve))
+    if args.method in ("both", "linearised"):
+        results.append(uncertainty.linearised(solver, covariance, slips, names, levels, outputs, args.threads))
+    if args.csv:
+        _write_bands_csv(args.csv, results)
+    if args.json:
+        document = {"fit": args.fit, "bands": [b.to_dict() for b in results]}
+        stream = sys.stdout if args.json == "-" else open(args.json, "w", encoding="utf-8")
+        try:
+            json.dump(document, stream, indent=1, allow_nan=False)
+            stream.write("\n")
+        finally:
+            if stream is not sys.stdout:
+                stream.close()
+    if args.plot:
+        try:
+            plot.save(plot.bands(*results), args.plot)
+        except ImportError as error:
+            raise UsageError(f"--plot needs matplotlib: pip install terrawheel[plot] ({error})") from None
+    if "-" not in (args.csv, args.json):
+        _print_bands(results, outputs)
+    return 0
+
+
+def _print_bands(results, outputs):
+    """Per slip and output: nominal, then mean +- std of each method."""
+    head = ["slip"] + [f"{o} {b.method}" for o in outputs for b in results]
+    print("  ".join(f"{h:>24}" if k else f"{h:>6}" for k, h in enumerate(head)))
+    for k, slip in enumerate(results[0].slips):
+        cells = [f"{slip:6.3f}"]
+        for o in outputs:
+            for b in results:
+                cells.append(f"{b.mean[o][k]:>12.5g} +- {b.std[o][k]:<9.3g}")
+        print("  ".join(cells))
+    for b in results:
+        if b.method == "monte-carlo":
+            print(f"\nMonte Carlo: {b.draws} draws (seed {b.seed}) of {', '.join(b.names)}; converged draws per "
+                  f"slip {int(b.converged.min())}-{int(b.converged.max())}")
+
+
+def main(args):
+    """Run ``terrawheel calibrate`` or ``terrawheel uncertainty`` on parsed arguments.
+
+    Returns
+    -------
+    int
+        0 when the outputs were written, 2 for bad arguments, files or data.
+    """
+    from .cli import UsageError, _problem
+    from .identify import IdentificationError
+    from .params import ParameterFileError
+
+    run = _calibrate if args.command == "calibrate" else _uncertainty
+    try:
+        return run(args, _problem)
+    except (UsageError, IdentificationError, ParameterFileError, ValueError, ImportError) as error:
+        print(f"terrawheel {args.command}: error: {error}", file=sys.stderr)
+        return 2
+    except OSError as error:
+        print(f"terrawheel {args.command}: error: cannot write {error.filename}: {error.strerror}", file=sys.stderr)
+        return 2
+
+
+__all__ = ["add_calibrate_arguments", "add_uncertainty_arguments", "main", "read_fit"]
