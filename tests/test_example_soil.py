@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""The example examples/python/soil_from_plate_tests.py runs from its shipped synthetic CSV files, and its data
-script makes exactly those files."""
+"""The examples examples/python/soil_from_plate_tests.py and calibrate_from_wheel_tests.py run from their shipped
+synthetic CSV files, and their data scripts make exactly those files."""
 
 import os
 import subprocess
@@ -34,6 +34,7 @@ def test_example_goes_from_csv_files_to_a_terrain_file_to_a_sweep(tmp_path):
     done = run(os.path.join(EXAMPLES, "soil_from_plate_tests.py"), "--output", str(tmp_path / "out"), cwd=tmp_path)
     assert done.returncode == 0, done.stderr
     assert "## plate test" in done.stdout and "optimum slip (max E4)" in done.stdout
+    assert "90 % bands: Monte Carlo (300 draws) | linearised" in done.stdout
     terrain = tw.load_terrain(tmp_path / "out" / "terrain.toml")
     made_up = tw.units.terrain_from_paper(tw.Terrain(  # the soil of make_synthetic_plate_tests.py
         kc1=8.0, kphi1=7.5, n1=0.95, kc2=30.0, kphi2=55.0, n2=0.62, lam=0.35, kappa=0.9, v0=0.05,
@@ -46,3 +47,22 @@ def test_example_goes_from_csv_files_to_a_terrain_file_to_a_sweep(tmp_path):
         (speeds.min() * tw.units.cm, speeds.max() * tw.units.cm), rel=1e-12)
     report = tmp_path / "out" / "report"
     assert {p.name for p in report.iterdir()} >= {"report.md", "fit.json", "plate.png", "dynamic.png"}
+    assert (tmp_path / "out" / "bands.png").stat().st_size > 0
+
+
+def test_shipped_wheel_tests_are_the_synthetic_ones_of_the_script(tmp_path):
+    done = run(os.path.join(DATA, "make_synthetic_wheel_tests.py"), "--output", str(tmp_path), cwd=DATA)
+    assert done.returncode == 0, done.stderr
+    with open(os.path.join(DATA, "wheel_tests.csv"), encoding="utf-8") as stream:
+        shipped = stream.read()
+    assert shipped.startswith("# SYNTHETIC DATA, not measurements")
+    assert (tmp_path / "wheel_tests.csv").read_text(encoding="utf-8") == shipped
+
+
+def test_calibration_example_recovers_the_soil_within_its_intervals(tmp_path):
+    done = run(os.path.join(EXAMPLES, "calibrate_from_wheel_tests.py"), "--output", str(tmp_path / "out"),
+               cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert "(truth outside)" not in done.stdout and "NOT identifiable" not in done.stdout
+    calibrated = tw.load_terrain(tmp_path / "out" / "calibrated.toml")
+    assert calibrated.tan_phi == pytest.approx(0.62, rel=0.02)  # the made-up soil's, from a start 25 % high
