@@ -90,7 +90,7 @@ def client():
     """A dask.distributed cluster of 2 worker processes on this machine."""
     from dask.distributed import Client, LocalCluster
 
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as local, \
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0") as local, \
             Client(local) as c:
         yield c
 
