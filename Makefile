@@ -62,7 +62,7 @@ test-python: $(INSTALL_STAMP)
 
 test: test-cpp test-python  ## all tests, C++ and Python
 
-bench: $(INSTALL_STAMP)  ## the benchmark suite: C++ vs SciPy baseline, results in bench/results/
+bench: $(INSTALL_STAMP)  ## the benchmark suite against bench/targets.toml, results in bench/results/
 	$(PY) -m pip install -q scipy
 	$(PY) bench/run.py
 

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
-# Benchmarks (TERRAWHEEL_BUILD_BENCHMARKS=ON). `python bench/run.py` configures, builds and runs all of them.
+# Benchmarks (TERRAWHEEL_BUILD_BENCHMARKS=ON). `python bench/run.py` configures, builds and runs all of them and
+# checks them against bench/targets.toml.
 find_package(benchmark REQUIRED)
 
 # Google Benchmark suite: cold, warm, sweeps, batches, one residual evaluation.
@@ -10,19 +11,25 @@ target_link_libraries(bench_solver PRIVATE terrawheel::terrawheel benchmark::ben
 add_executable(alloc_check cpp/alloc_check.cpp)
 target_link_libraries(alloc_check PRIVATE terrawheel::terrawheel)
 
-# Accuracy against a high-order reference vs the cost of a warm solve, per (quadrature_nodes, tolerance).
+# Accuracy against a converged reference vs the cost of a warm solve along the sweep to the branch end, per
+# (quadrature_nodes, tolerance); the default row is the warm-sweep target.
 add_executable(accuracy cpp/accuracy.cpp)
 target_link_libraries(accuracy PRIVATE terrawheel::terrawheel)
+
+# Cold solves over the census of random plausible cases (the generator of cpp/tests/census.hpp).
+add_executable(census_cold cpp/census_cold.cpp)
+target_include_directories(census_cold PRIVATE ${PROJECT_SOURCE_DIR}/cpp/tests)
+target_link_libraries(census_cold PRIVATE terrawheel::terrawheel)
 
 # JSON results of the baseline's cases, for the cross-check with the SciPy implementation.
 add_executable(cases cpp/cases.cpp)
 target_link_libraries(cases PRIVATE terrawheel::terrawheel)
 
-# Fixed work for callgrind (`python bench/run.py --profile`).
+# Fixed work for callgrind (`python bench/run.py --profile`, bench/profile.py).
 add_executable(profile_driver cpp/profile_driver.cpp)
 target_link_libraries(profile_driver PRIVATE terrawheel::terrawheel)
 
-foreach(target bench_solver alloc_check accuracy cases profile_driver)
+foreach(target bench_solver alloc_check accuracy census_cold cases profile_driver)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
 endforeach()
 

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
-// Accuracy vs cost of the engine on the paper's case.
+// Accuracy vs cost of the engine on the paper's case, along the warm sweep of the benchmark targets: slips 0, 0.01,
+// ... up to the end of the branch (located by a default Solver), one Solver, each point from the previous.
 //
 // For each quadrature_nodes in {8, 12, 16, 20, 24, 32, 48} and tolerance in {1e-6, 1e-8, 1e-10, 1e-11, 1e-12}:
-// the largest relative error of Td, theta_f, theta_r and s over a warm-started sweep (slips 0.02..0.30 in 2 %
-// steps, the SciPy baseline's case) against a reference (quadrature_nodes = 128, tolerance = 1e-14), and the
-// median time per warm solve over repeated sweeps (wall clock and thread CPU time). Two extra settings beyond
-// the grid (64 and 96 nodes at 1e-13) show the cost of matching an adaptive-quadrature baseline's accuracy.
-// The settings are timed in interleaved rounds so that a noisy machine spreads its noise over all of them.
-// Prints a table; writes JSON with --json.
+// the largest error of Td (relative, and |dTd|/W, which Td's zero crossing near slip 0.21 does not amplify),
+// theta_f, theta_r and s against a converged reference (quadrature_nodes = 128, tolerance = 1e-14), and the time
+// per warm solve (the points after the first) over repeated sweeps, wall clock and thread CPU time. The settings
+// are timed in interleaved rounds so that a noisy machine spreads its noise over all of them. The row of the
+// default NumericalOptions is the warm-sweep target's measurement. Prints a table; writes JSON with --json.
 //
 //   accuracy [--json out.json] [--rounds 15]
 
@@ -66,7 +66,6 @@ struct Setting {
   std::unique_ptr<tw::Solver> solver;
   Errors err;
   double evals_per_warm_solve = 0;
-  bool extra = false;                // beyond the grid of the study
   std::vector<double> per_solve_s;  // one entry per round: mean wall time of the warm solves of that round
   std::vector<double> per_solve_cpu_s;
 };
@@ -109,8 +108,15 @@ int main(int argc, char** argv) {
   }
   const tw::Wheel wheel = tw::presets::muro1993_wheel();
   const tw::Terrain terrain = tw::presets::muro1993_terrain();
+  // the branch end of the paper's case, as a default Solver locates it
+  const tw::Result end = tw::Solver(wheel, terrain).try_solve(0.99);
+  const double end_slip = end.converged() ? 0.99 : end.last_solved_slip;
+  if (!(end_slip > 0.0)) {
+    std::fprintf(stderr, "no branch end found (%s)\n", tw::to_string(end.status));
+    return 1;
+  }
   std::vector<double> slips;
-  for (int k = 1; k <= 15; ++k) slips.push_back(0.02 * k);
+  for (int k = 0; k / 100.0 <= end_slip; ++k) slips.push_back(k / 100.0);
 
   tw::NumericalOptions ref_numerics;
   ref_numerics.quadrature_nodes = 128;
@@ -131,17 +137,13 @@ int main(int argc, char** argv) {
   std::vector<std::pair<int, double>> grid;
   for (int nodes : {8, 12, 16, 20, 24, 32, 48})
     for (double tol : {1e-6, 1e-8, 1e-10, 1e-11, 1e-12}) grid.emplace_back(nodes, tol);
-  const std::size_t in_grid = grid.size();
-  grid.emplace_back(64, 1e-13);
-  grid.emplace_back(96, 1e-13);
   std::vector<Setting> settings;
-  for (std::size_t i = 0; i < grid.size(); ++i) {
-    const auto [nodes, tol] = grid[i];
+  for (const auto& [nodes, tol] : grid) {
     tw::NumericalOptions numerics;
     numerics.quadrature_nodes = nodes;
     numerics.tolerance = tol;
     Setting s{nodes, tol, std::make_unique<tw::Solver>(wheel, terrain, tw::ModelOptions{}, numerics),
-              {}, 0, i >= in_grid, {}, {}};
+              {}, 0, {}, {}};
     const std::vector<tw::Result> got = run_sweep(*s.solver, slips);
     s.err = compare(got, ref);
     long evals = 0;
@@ -166,17 +168,20 @@ int main(int argc, char** argv) {
       s.per_solve_cpu_s.push_back((c1 - c0) / n);
     }
 
-  std::printf("accuracy vs cost, paper case, warm sweep 0.02..0.30 (2 %% steps), %d rounds\n", rounds);
+  const tw::NumericalOptions defaults;
+  std::printf("accuracy vs cost, paper case, warm sweep 0..%.2f (1 %% steps; the branch ends at %.6f: %s), %d rounds\n",
+              slips.back(), end_slip, tw::to_string(end.status), rounds);
   std::printf("reference: 128 nodes, tol 1e-14 (96 nodes differ by Td %.1e, theta_f %.1e)\n", ref_err.td,
               ref_err.theta_f);
-  std::printf("%5s %7s %10s %10s %10s %10s %7s %9s %9s %9s %9s\n", "nodes", "tol", "Td err", "thf err", "thr err",
+  std::printf("%5s %7s %10s %10s %10s %10s %7s %9s %9s %9s %9s\n", "nodes", "tol", "|dTd|/W", "thf err", "thr err",
               "s err", "evals", "med [us]", "min [us]", "max [us]", "cpu [us]");
   for (const Setting& s : settings) {
+    const bool is_default = s.nodes == defaults.quadrature_nodes && s.tol == defaults.tolerance;
     std::printf("%5d %7.0e %10.2e %10.2e %10.2e %10.2e %7.2f %9.2f %9.2f %9.2f %9.2f%s%s\n", s.nodes, s.tol,
-                s.err.td, s.err.theta_f, s.err.theta_r, s.err.s, s.evals_per_warm_solve,
+                s.err.td_over_load, s.err.theta_f, s.err.theta_r, s.err.s, s.evals_per_warm_solve,
                 1e6 * quantile(s.per_solve_s, 0.5), 1e6 * quantile(s.per_solve_s, 0.0),
                 1e6 * quantile(s.per_solve_s, 1.0), 1e6 * quantile(s.per_solve_cpu_s, 0.5),
-                s.err.all_converged ? "" : "  (not all converged)", s.extra ? "  (beyond the grid)" : "");
+                s.err.all_converged ? "" : "  (not all converged)", is_default ? "  (default)" : "");
   }
 
   if (json_path) {
@@ -186,7 +191,10 @@ int main(int argc, char** argv) {
       return 1;
     }
     std::fprintf(f, "{\"SPDX-License-Identifier\": \"MIT\",\n");  // JSON has no comments: the licence is a key
-    std::fprintf(f, " \"case\": \"paper case, warm sweep of slips 0.02..0.30 in 2 %% steps\",\n");
+    std::fprintf(f, " \"case\": \"paper case, warm sweep of slips 0, 0.01, ... to the branch end\",\n");
+    std::fprintf(f, " \"branch_end\": {\"slip\": %.17g, \"status\": \"%s\"},\n", end_slip, tw::to_string(end.status));
+    std::fprintf(f, " \"defaults\": {\"quadrature_nodes\": %d, \"tolerance\": %g},\n", defaults.quadrature_nodes,
+                 defaults.tolerance);
     std::fprintf(f, " \"slips\": [");
     for (std::size_t k = 0; k < slips.size(); ++k) std::fprintf(f, "%s%.2f", k ? ", " : "", slips[k]);
     std::fprintf(f, "],\n \"reference\": {\"quadrature_nodes\": 128, \"tolerance\": 1e-14, "
@@ -197,8 +205,8 @@ int main(int argc, char** argv) {
     std::fprintf(f, "}},\n \"rounds\": %d,\n \"settings\": [", rounds);
     for (std::size_t i = 0; i < settings.size(); ++i) {
       const Setting& s = settings[i];
-      std::fprintf(f, "%s\n  {\"quadrature_nodes\": %d, \"tolerance\": %.0e, \"all_converged\": %s, \"extra\": %s",
-                   i ? "," : "", s.nodes, s.tol, s.err.all_converged ? "true" : "false", s.extra ? "true" : "false");
+      std::fprintf(f, "%s\n  {\"quadrature_nodes\": %d, \"tolerance\": %.0e, \"all_converged\": %s", i ? "," : "",
+                   s.nodes, s.tol, s.err.all_converged ? "true" : "false");
       const std::pair<const char*, double> fields[] = {
           {"td_rel_err", s.err.td},
           {"td_err_over_load", s.err.td_over_load},

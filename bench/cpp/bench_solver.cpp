@@ -6,9 +6,12 @@
 //   BM_ColdSolve_Construct  a new Solver each time (KINSOL memory, rest state, solve)
 //   BM_WarmSolve/step       slip alternating between 0.10 and 0.10 + step: each solve starts from the previous
 //   BM_WarmSolve_Load       slip and load both moving, warm-started
-//   BM_Sweep_0_60/_0_30     one Solver, 1 % steps, each point from the previous (the branch ends between 0.30
+//   BM_Sweep_0_60           one Solver, 1 % steps, each point from the previous (the branch ends between 0.30
 //                           and 0.60, where the equilibrium ceases to exist: the counter `converged` says where)
-//   BM_SweepAPI_0_60/_0_30  terrawheel::sweep (16-point blocks from rest, plus the optimum refinements)
+//   BM_SweepAPI_0_60        terrawheel::sweep of the CLI's default slips (the branch followed once, every point
+//                           from it, then the refinement of the optimum and of Td_max), 1 and 2 threads
+//   BM_PastBranchEnd        try_solve at a slip past the located end of the branch
+//   BM_InvalidInput         try_solve at an invalid slip: the input check and the Result
 //   BM_Batch10k/threads     terrawheel::solve_batch on 10,000 random (slip, load) pairs, 1 and 2 threads (and the
 //                           CPU time of all threads per point: equal for 1 and 2 threads = no parallel overhead)
 //   BM_Residual             one evaluate_forces at a converged state: the cost floor of any solve
@@ -163,12 +166,10 @@ void sweep_by_hand(benchmark::State& st, int last_percent) {
       benchmark::Counter(n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 void BM_Sweep_0_60(benchmark::State& st) { sweep_by_hand(st, 60); }
-void BM_Sweep_0_30(benchmark::State& st) { sweep_by_hand(st, 30); }
 BENCHMARK(BM_Sweep_0_60)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Sweep_0_30)->Unit(benchmark::kMicrosecond);
 
-// The library's sweep: 16-point blocks each from the rest state, then golden-section refinement of argmax E4
-// and argmax Td (extra solves, included: they are part of what sweep() returns).
+// The library's sweep: the branch followed once to the largest slip, every point solved from it, then Brent's
+// refinement of argmax E4 and argmax Td (extra solves, included: they are part of what sweep() returns).
 void sweep_api(benchmark::State& st, int last_percent) {
   const std::vector<double> slips = slip_grid(0, last_percent);
   const tw::Problem pb = paper_problem();
@@ -187,36 +188,35 @@ void sweep_api(benchmark::State& st, int last_percent) {
       benchmark::Counter(n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 void BM_SweepAPI_0_60(benchmark::State& st) { sweep_api(st, 60); }
-void BM_SweepAPI_0_30(benchmark::State& st) { sweep_api(st, 30); }
 BENCHMARK(BM_SweepAPI_0_60)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_SweepAPI_0_30)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
-// The SciPy baseline's sweep case: 0.02..0.30 in 2 % steps, from the rest state, each point from the previous.
-void BM_Sweep_Baseline(benchmark::State& st) {
-  std::vector<double> slips;
-  for (int k = 1; k <= 15; ++k) slips.push_back(0.02 * k);
+// ---- answers without a solve ------------------------------------------------------------------------------
+
+// A slip past the located end of the branch: answered from the branch, no residual evaluation.
+void BM_PastBranchEnd(benchmark::State& st) {
   tw::Solver solver(paper_wheel(), paper_terrain());
-  solver.try_solve(0.0);
-  long evals = 0, failures = 0;
+  solver.try_solve(0.6);  // follows the branch to its end
+  long evals = 0, converged = 0;
   for (auto _ : st) {
-    solver.reset();
-    for (double s : slips) {
-      const tw::Result r = solver.try_solve(s);
-      benchmark::DoNotOptimize(r);
-      evals += r.evaluations;
-      failures += !r.converged();
-    }
+    const tw::Result r = solver.try_solve(0.6);
+    benchmark::DoNotOptimize(r);
+    evals += r.evaluations;
+    converged += r.converged();
   }
-  const double n = static_cast<double>(slips.size());
-  st.SetItemsProcessed(static_cast<int64_t>(st.iterations() * slips.size()));
-  st.counters["points"] = n;
-  st.counters["evals_per_point"] =
-      benchmark::Counter(static_cast<double>(evals) / n, benchmark::Counter::kAvgIterations);
-  st.counters["s_per_point"] =
-      benchmark::Counter(n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  if (failures) st.SkipWithError("a baseline point did not converge");
+  set_per_solve_counters(st, evals, 0, 0);
+  if (converged) st.SkipWithError("slip 0.6 is expected past the end of the paper's branch");
 }
-BENCHMARK(BM_Sweep_Baseline)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PastBranchEnd);
+
+// An invalid slip: the input check and the Result, the floor of any call (the C++ side of the Python overhead).
+void BM_InvalidInput(benchmark::State& st) {
+  tw::Solver solver(paper_wheel(), paper_terrain());
+  for (auto _ : st) {
+    const tw::Result r = solver.try_solve(-1.0);
+    benchmark::DoNotOptimize(r);
+  }
+}
+BENCHMARK(BM_InvalidInput);
 
 // ---- batch ------------------------------------------------------------------------------------------------
 

@@ -1,0 +1,122 @@
+# SPDX-License-Identifier: MIT
+"""The measurements taken from Python (bench/run.py calls them): the package's sweep and per-call overhead, and
+the SciPy baseline's timings, accuracy and agreement with the engine."""
+
+import statistics
+import time
+
+import numpy as np
+
+import scipy_baseline
+
+
+def summary(values):
+    """median, min, max, quartiles and count of a list of numbers."""
+    v = sorted(values)
+    q = statistics.quantiles(v, n=4, method="inclusive") if len(v) > 1 else [v[0]] * 3
+    return {"median": statistics.median(v), "min": v[0], "max": v[-1], "q1": q[0], "q3": q[2], "n": len(v)}
+
+
+def timed(fn, repeats, calls=1):
+    """Wall time per call of fn over `calls` calls, `repeats` times."""
+    out = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        for _ in range(calls):
+            fn()
+        out.append((time.perf_counter() - t0) / calls)
+    return summary(out)
+
+
+def package(repeats, cxx_invalid_s, cxx_warm_s):
+    """The Python package: Solver.sweep of the CLI's default slips on one thread, and the per-call overhead of
+    Solver.try_solve. Returns (measurements, report lines)."""
+    import terrawheel as tw
+
+    wheel, terrain = tw.presets.muro1993()
+    slips = np.linspace(0.0, 0.6, 61)
+
+    def sweep(solver):
+        r = solver.sweep(slips, threads=1)
+        return r.optimum, r.td_max
+
+    sweep(tw.Solver(wheel, terrain))  # imports and caches (quadrature rules) out of the timing
+    m = {"python.sweep_61_new_solver_s": timed(lambda: sweep(tw.Solver(wheel, terrain)), repeats)}
+    solver = tw.Solver(wheel, terrain)
+    m["python.sweep_61_same_solver_s"] = timed(lambda: sweep(solver), repeats)
+    res = solver.sweep(slips, threads=1)
+    converged = int(np.count_nonzero(np.asarray(res.status) == tw.Status.CONVERGED))
+
+    # The overhead: a call at an invalid slip does no C++ work beyond the input check (BM_InvalidInput), so the
+    # Python time minus that C++ time is the binding's cost: the wrapper, argument conversion, the Result object.
+    calls = 2000
+    invalid = timed(lambda: solver.try_solve(-1.0), repeats, calls)
+    m["python.try_solve_invalid_s"] = invalid
+    m["python.try_solve_overhead_s"] = {k: (v - cxx_invalid_s if k != "n" else v) for k, v in invalid.items()}
+    core = solver._core  # the compiled object behind the Python wrapper
+    m["python.core_try_solve_invalid_s"] = timed(lambda: core.try_solve(-1.0, None, None, tw.Sensitivities.NONE),
+                                                 repeats, calls)
+    flip = [0.1, 0.101]
+    solver.try_solve(0.1)
+    k = iter(range(10**9))
+    warm = timed(lambda: solver.try_solve(flip[next(k) & 1]), repeats, 200)
+    m["python.try_solve_warm_s"] = warm
+    lines = [
+        "`Solver(...).sweep(np.linspace(0, 0.6, 61), threads=1)`, optimum and Td_max read: %s with a new Solver each "
+        "time, %s on the same Solver (median of %d); %d of the 61 points converge, the others lie past the branch end"
+        % (fmt_s(m["python.sweep_61_new_solver_s"]), fmt_s(m["python.sweep_61_same_solver_s"]), repeats, converged),
+        "`Solver.try_solve(-1.0)` (invalid slip, no solve): %s per call, of which C++ %s: overhead %s; through the "
+        "compiled object directly: %s" % (fmt_s(invalid), fmt_s(cxx_invalid_s),
+                                          fmt_s(m["python.try_solve_overhead_s"]),
+                                          fmt_s(m["python.core_try_solve_invalid_s"])),
+        "`Solver.try_solve` warm (slip 0.100 <-> 0.101): %s per call, C++ BM_WarmSolve/step_1e-4:10 %s: "
+        "difference %s (the same overhead with a converged Result, within the noise of two larger numbers)"
+        % (fmt_s(warm), fmt_s(cxx_warm_s), fmt_s(warm["median"] - cxx_warm_s) if cxx_warm_s else "-"),
+    ]
+    return m, lines
+
+
+def fmt_s(x):
+    v = x["median"] if isinstance(x, dict) else x
+    if v is None:
+        return "-"
+    for name, scale in (("s", 1.0), ("ms", 1e-3), ("us", 1e-6), ("ns", 1e-9)):
+        if abs(v) >= scale or name == "ns":
+            return "%.3g %s" % (v / scale, name)
+
+
+def worst(rows, ref, load):
+    """Largest |dtheta_f|, |dtheta_r| [rad], |dTd|/W and theta_f relative difference of two lists of solutions."""
+    e = {"theta_f_abs": 0.0, "theta_r_abs": 0.0, "td_over_load": 0.0, "theta_f": 0.0}
+    for a, b in zip(rows, ref):
+        e["theta_f_abs"] = max(e["theta_f_abs"], abs(a["theta_f"] - b["theta_f"]))
+        e["theta_r_abs"] = max(e["theta_r_abs"], abs(a["theta_r"] - b["theta_r"]))
+        e["td_over_load"] = max(e["td_over_load"], abs(a["td"] - b["td"]) / load)
+        e["theta_f"] = max(e["theta_f"], abs(a["theta_f"] - b["theta_f"]) / abs(b["theta_f"]))
+    return e
+
+
+def scipy(slips, repeats, cold_slip, cxx_default, cxx_reference):
+    """The baseline's warm sweep (per point, the cold first point excluded) and cold solve, its error against the
+    engine's converged reference and its agreement with the engine at the same nodes (both from bench/cpp/cases)."""
+    wheel, terrain = scipy_baseline.paper_case()
+    model = scipy_baseline.Model(wheel, terrain)
+    per_point, rows = [], None
+    for _ in range(repeats):
+        first = model.solve(slips[0])
+        t0 = time.perf_counter()
+        rows = [first] + model.sweep_from(first, slips[1:])
+        per_point.append((time.perf_counter() - t0) / (len(slips) - 1))
+    cold = timed(lambda: model.solve(cold_slip), repeats)
+    if any(r is None for r in rows):
+        raise RuntimeError("the SciPy baseline did not solve every slip of the sweep")
+    W = wheel["load"]
+    agree = worst(rows, cxx_default, W)
+    return {
+        "nodes": scipy_baseline.NODES,
+        "measurements": {"scipy.warm_per_point_s": summary(per_point), "scipy.cold_s": cold,
+                         "scipy.agreement": max(agree["theta_f_abs"], agree["theta_r_abs"], agree["td_over_load"])},
+        "agreement_parts": agree,
+        "error": worst(rows, cxx_reference, W),
+        "nfev_per_warm": statistics.mean(r["nfev"] for r in rows[1:]),
+    }
