@@ -34,7 +34,8 @@ def profile(bindir, outdir, cases=CASES):
         total, rows = parse_callgrind(text["no"])
         _, incl = parse_callgrind(text["yes"], inclusive=True)
         (outdir / ("profile_%s.txt" % case)).write_text(
-            "# SPDX-License-Identifier: MIT\n# callgrind, %s x %d (profile_driver), exclusive then inclusive\n\n%s\n\n%s"
+            "# SPDX-License-Identifier: MIT\n# callgrind, %s x %d (profile_driver), exclusive then inclusive\n\n%s\n\n"
+            "%s"
             % (case, count, text["no"], text["yes"]))
         cg.unlink()
         result["cases"][case] = {"count": count, "total_ir": total, "ir_per_call": total / count if total else None,

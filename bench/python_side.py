@@ -7,6 +7,7 @@ import time
 
 import numpy as np
 
+import report
 import scipy_baseline
 
 
@@ -30,7 +31,7 @@ def timed(fn, repeats, calls=1):
 
 def package(repeats, cxx_invalid_s, cxx_warm_s):
     """The Python package: Solver.sweep of the CLI's default slips on one thread, and the per-call overhead of
-    Solver.try_solve. Returns (measurements, report lines)."""
+    Solver.try_solve. Returns (measurements, report lines, the default options as the package prints them)."""
     import terrawheel as tw
 
     wheel, terrain = tw.presets.muro1993()
@@ -69,20 +70,15 @@ def package(repeats, cxx_invalid_s, cxx_warm_s):
         "compiled object directly: %s" % (fmt_s(invalid), fmt_s(cxx_invalid_s),
                                           fmt_s(m["python.try_solve_overhead_s"]),
                                           fmt_s(m["python.core_try_solve_invalid_s"])),
-        "`Solver.try_solve` warm (slip 0.100 <-> 0.101): %s per call, C++ BM_WarmSolve/step_1e-4:10 %s: "
-        "difference %s (the same overhead with a converged Result, within the noise of two larger numbers)"
-        % (fmt_s(warm), fmt_s(cxx_warm_s), fmt_s(warm["median"] - cxx_warm_s) if cxx_warm_s else "-"),
+        "`Solver.try_solve` warm (slip 0.100 <-> 0.101): %s per call; C++ BM_WarmSolve/step_1e-4:10: %s (their "
+        "difference is the same overhead with a converged Result, but lost in the noise of two larger numbers)"
+        % (fmt_s(warm), fmt_s(cxx_warm_s)),
     ]
-    return m, lines
+    return m, lines, {"model": repr(tw.ModelOptions()), "numerics": repr(tw.NumericalOptions())}
 
 
 def fmt_s(x):
-    v = x["median"] if isinstance(x, dict) else x
-    if v is None:
-        return "-"
-    for name, scale in (("s", 1.0), ("ms", 1e-3), ("us", 1e-6), ("ns", 1e-9)):
-        if abs(v) >= scale or name == "ns":
-            return "%.3g %s" % (v / scale, name)
+    return report.fmt(report.median(x), "s")
 
 
 def worst(rows, ref, load):

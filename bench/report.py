@@ -84,7 +84,7 @@ def target_table_md(rows):
     out = ["| target | what | measured (median) | min .. max (n) | limit | verdict |", "|---|---|---|---|---|---|"]
     for r in rows:
         out.append("| `%s` | %s | %s | %s | %s %s | **%s** |" % (
-            r["id"], r["description"], fmt(r["value"], r["unit"]), r["spread"], r["comparison"],
+            r["id"], r["description"].replace("|", "\\|"), fmt(r["value"], r["unit"]), r["spread"], r["comparison"],
             fmt(r["limit"], r["unit"]), r["verdict"]))
     return out
 
@@ -100,26 +100,25 @@ def machine_md(data):
         "- Python %s, NumPy %s, SciPy %s; engine commit %s%s" % (
             m.get("python"), m.get("numpy"), m.get("scipy"), m.get("git_commit"),
             " (with uncommitted changes)" if m.get("dirty") else ""),
-        "- defaults in force: NumericalOptions %s; ModelOptions: the defaults of cpp/include/terrawheel/options.hpp"
-        % data.get("defaults", {}).get("numerics"),
+        "- options in force, the defaults: `%s`, `%s`" % (data["defaults"]["model"], data["defaults"]["numerics"]),
     ]
 
 
 def accuracy_md(acc):
-    out = ["| nodes | tol | max abs(dTd)/W | theta_f rel. err | evals / solve | warm solve median | q1 .. q3 |",
-           "|---|---|---|---|---|---|---|"]
+    out = ["| nodes | tol | max abs(dTd)/W | theta_f rel. err | evals / solve | warm solve median | q1 .. q3 "
+           "| CPU median |",
+           "|---|---|---|---|---|---|---|---|"]
     d = acc["defaults"]
     for s in acc["settings"]:
         default = s["quadrature_nodes"] == d["quadrature_nodes"] and s["tolerance"] == d["tolerance"]
-        out.append("| %d | %.0e | %.1e | %.1e | %.2f | %s%s | %s .. %s |" % (
+        out.append("| %d | %.0e | %.1e | %.1e | %.2f | %s%s | %s .. %s | %s |" % (
             s["quadrature_nodes"], s["tolerance"], s["td_err_over_load"], s["theta_f_rel_err"],
             s["evals_per_warm_solve"], fmt(s["warm_solve_s_median"], "s"), " (default)" if default else "",
-            fmt(s["warm_solve_s_q1"], "s"), fmt(s["warm_solve_s_q3"], "s")))
+            fmt(s["warm_solve_s_q1"], "s"), fmt(s["warm_solve_s_q3"], "s"), fmt(s["warm_solve_cpu_s_median"], "s")))
     return out
 
 
 def details_md(data):
-    meas = data["measurements"]
     out = []
     acc = data.get("accuracy")
     if acc:
@@ -134,15 +133,12 @@ def details_md(data):
     if sp:
         out += ["## SciPy baseline (bench/scipy_baseline.py)", "",
                 "Fixed Gauss-Legendre, %d nodes per piece with the end-point map, vectorised; brentq for the rest "
-                "state, MINPACK hybr from a secant predictor. Same sweep as above." % sp["nodes"], "",
-                "| | SciPy | C++ | SciPy / C++ |", "|---|---|---|---|"]
-        for label, key, cxx_key, cxx_label in sp["rows"]:
-            out.append("| %s | %s | %s (%s) | %s |" % (label, fmt(median(meas.get(key)), "s"),
-                                                       fmt(median(meas.get(cxx_key)), "s"), cxx_label,
-                                                       fmt(sp["ratios"].get(key), "x")))
-        out += ["", "SciPy's own error against the reference: max abs(dTd)/W %.1e, theta_f %.1e; agreement with the "
-                "engine at the same nodes: %.1e; evaluations per warm solve: %.1f." % (
-                    sp["error"]["td_over_load"], sp["error"]["theta_f"], sp["agreement"], sp["nfev_per_warm"]), ""]
+                "state, MINPACK hybr from a secant predictor; the same warm sweep as above, %d repeats. Its error "
+                "against the reference: max abs(dTd)/W %.1e, theta_f %.1e; agreement with the engine at the same "
+                "nodes %.1e; %.1f evaluations per warm solve. Equal accuracy: the fastest setting of the table above "
+                "whose errors are at most twice SciPy's." % (
+                    sp["nodes"], data["settings"]["scipy"], sp["error"]["td_over_load"], sp["error"]["theta_f"],
+                    sp["agreement"], sp["nfev_per_warm"]), ""]
     py = data.get("python")
     if py:
         out += ["## Python package", ""] + ["- " + line for line in py["lines"]] + [""]
@@ -164,11 +160,27 @@ def details_md(data):
     return out
 
 
+def notes_md(data):
+    """The figures the targets do not show: threads (CPU-time ratio, load) and the SciPy ratios."""
+    out = []
+    if data.get("threads"):
+        out.append("- threads: " + data["threads"]["line"])
+    sp = data.get("scipy")
+    if sp:
+        meas = data["measurements"]
+        out.append("- SciPy baseline (bench/scipy_baseline.py, vectorised fixed Gauss-Legendre, %d nodes): "
+                   % sp["nodes"] + "; ".join("%s %s vs C++ %s (%s): %s" % (
+                       label, fmt(median(meas.get(key)), "s"), fmt(median(meas.get(cxx)), "s"), cxx_label,
+                       fmt(sp["ratios"].get(key), "x")) for label, key, cxx, cxx_label in sp["rows"]))
+    return out
+
+
 def results_md(data, rows):
     """bench/results/results.md: everything of one run."""
     out = ["<!-- SPDX-License-Identifier: MIT -->", "# Benchmark results", "",
            "`%s`, %s, %.0f s." % (data["command"], data["date"], data["run_seconds"]), ""]
-    out += machine_md(data) + ["", "## Targets", ""] + target_table_md(rows) + [""] + details_md(data)
+    out += machine_md(data) + ["", "## Targets", ""] + target_table_md(rows) + [""] + notes_md(data) + [""]
+    out += details_md(data)
     return "\n".join(out) + "\n"
 
 
@@ -184,5 +196,5 @@ def results_summary_md(data, rows, previous):
            "the profiles are in [results/results.md](results/results.md). The targets and their limits are in "
            "[targets.toml](targets.toml). The machine is shared: the load average says how busy it was." % (
                data["command"], data["date"], data["run_seconds"]), ""]
-    out += machine_md(data) + [""] + target_table_md(rows) + [""]
+    out += machine_md(data) + [""] + target_table_md(rows) + [""] + notes_md(data) + [""]
     return "\n".join(out) + "\n" + history

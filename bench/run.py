@@ -199,7 +199,6 @@ def main():
     acc = data["accuracy"] = json.loads(acc_path.read_text())
     acc_path.unlink()
     d = acc["defaults"]
-    data["defaults"] = {"numerics": "quadrature_nodes %d, tolerance %g" % (d["quadrature_nodes"], d["tolerance"])}
     default = next(s for s in acc["settings"] if s["quadrature_nodes"] == d["quadrature_nodes"]
                    and s["tolerance"] == d["tolerance"])
     meas["warm_sweep.per_point_s"] = {"median": default["warm_solve_s_median"], "min": default["warm_solve_s_min"],
@@ -218,8 +217,9 @@ def main():
 
     log("Python package")
     gb = "gbench.bench_solver."
-    pmeas, lines = python_side.package(reps["python"], meas[gb + "BM_InvalidInput.real_time"]["median"],
-                                       meas[gb + "BM_WarmSolve/step_1e-4:10.real_time"]["median"])
+    pmeas, lines, data["defaults"] = python_side.package(reps["python"],
+                                                         meas[gb + "BM_InvalidInput.real_time"]["median"],
+                                                         meas[gb + "BM_WarmSolve/step_1e-4:10.real_time"]["median"])
     meas.update(pmeas)
     data["python"] = {"lines": lines}
 

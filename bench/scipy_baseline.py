@@ -124,8 +124,8 @@ class Model:
         res = (load / W - 1.0, exit_res, (td - td_model) / W)
         if not all(math.isfinite(r) for r in res):
             return None
-        return {"slip": slip, "load": W, "theta_f": theta_f, "theta_r": theta_r, "td": td, "s": sinkage, "torque": torque,
-                "compaction": lcd, "ed": ed, "residual": res}
+        return {"slip": slip, "load": W, "theta_f": theta_f, "theta_r": theta_r, "td": td, "s": sinkage,
+                "torque": torque, "compaction": lcd, "ed": ed, "residual": res}
 
     def residual(self, slip, x):
         out = self.evaluate(slip, x[0], x[1], x[2] * self.w["load"])
