@@ -97,9 +97,9 @@ def machine_md(data):
            data.get("load_after")),
         "- %s; %s; build type %s, flags `%s`" % (m.get("os"), m.get("compiler"), m.get("build_type"),
                                                   m.get("cxx_flags")),
-        "- Python %s, NumPy %s, SciPy %s; engine commit %s%s" % (
-            m.get("python"), m.get("numpy"), m.get("scipy"), m.get("git_commit"),
-            " (with uncommitted changes)" if m.get("dirty") else ""),
+        "- Python %s, NumPy %s, SciPy %s; commit %s, engine headers (cpp/include) of %s%s" % (
+            m.get("python"), m.get("numpy"), m.get("scipy"), m.get("git_commit"), m.get("engine_commit"),
+            " with uncommitted changes" if m.get("dirty") else ""),
         "- options in force, the defaults: `%s`, `%s`" % (data["defaults"]["model"], data["defaults"]["numerics"]),
     ]
 
@@ -160,14 +160,21 @@ def details_md(data):
     return out
 
 
+CPU_TIMES = (("warm sweep per point", "warm_sweep.cpu_per_point_s"),
+             ("cold paper case", "gbench.bench_solver.BM_ColdSolve_Construct.cpu_time"),
+             ("past the branch end", "gbench.bench_solver.BM_PastBranchEnd.cpu_time"))
+
+
 def notes_md(data):
     """The figures the targets do not show: threads (CPU-time ratio, load) and the SciPy ratios."""
-    out = []
+    meas = data["measurements"]
+    cpu = [(label, meas.get(key)) for label, key in CPU_TIMES]
+    out = ["- CPU-time medians, which other tenants disturb least: " + ", ".join(
+        "%s %s" % (label, fmt(median(m), "s")) for label, m in cpu if m is not None)]
     if data.get("threads"):
         out.append("- threads: " + data["threads"]["line"])
     sp = data.get("scipy")
     if sp:
-        meas = data["measurements"]
         out.append("- SciPy baseline (bench/scipy_baseline.py, vectorised fixed Gauss-Legendre, %d nodes): "
                    % sp["nodes"] + "; ".join("%s %s vs C++ %s (%s): %s" % (
                        label, fmt(median(meas.get(key)), "s"), fmt(median(meas.get(cxx)), "s"), cxx_label,

@@ -77,6 +77,8 @@ def machine(build_dir):
     info["cxx_flags"] = " ".join(filter(None, (cache.get("CMAKE_CXX_FLAGS"), cache.get("CMAKE_CXX_FLAGS_RELEASE"))))
     git = ["git", "-C", ROOT]
     info["git_commit"] = run(git + ["rev-parse", "--short", "HEAD"], capture_output=True).stdout.strip()
+    info["engine_commit"] = run(git + ["log", "-1", "--format=%h", "--", "cpp/include"],
+                                capture_output=True).stdout.strip()
     info["dirty"] = bool(run(git + ["status", "--porcelain", "--", "cpp/include"], capture_output=True).stdout.strip())
     for mod in ("numpy", "scipy"):
         info[mod] = importlib.import_module(mod).__version__
@@ -120,7 +122,7 @@ def allocations(bindir):
 
 def cases(bindir, slips, nodes=None, tol=None):
     """The engine's warm sweep over `slips` (bench/cpp/cases.cpp) at the given numerical settings."""
-    cmd = [bindir / "cases", "--slips", ",".join(repr(s) for s in slips), "--cold", str(COLD_SLIP)]
+    cmd = [bindir / "cases", "--slips", ",".join(repr(s) for s in slips)]
     if nodes:
         cmd += ["--nodes", str(nodes), "--tol", repr(tol)]
     return json.loads(run(cmd, capture_output=True).stdout)["sweep"]
@@ -143,6 +145,69 @@ def gbench_rows(meas):
             base[len("gbench."):], report.fmt(rt["median"], "s"), report.fmt(rt["min"], "s"),
             report.fmt(rt["max"], "s"), report.fmt(ct["median"], "s"), "%.1f" % ev["median"] if ev else ""))
     return rows
+
+
+def threads(bindir, outdir, reps):
+    """solve_batch on 1 and 2 threads, in a run of its own so that the load average brackets it."""
+    log("threads: solve_batch, 1 and 2 threads")
+    load0 = os.getloadavg()[0]
+    batch = gbench(bindir / "bench_solver", outdir, reps["gbench"], reps["min_time"], "BM_Batch10k")
+    load1 = os.getloadavg()[0]
+    one, two = ("gbench.bench_solver.BM_Batch10k/threads:%d." % n for n in (1, 2))
+    speed = batch[two + "items_per_second"]["median"] / batch[one + "items_per_second"]["median"]
+    cpu = batch[two + "process_cpu_s_per_point"]["median"] / batch[one + "process_cpu_s_per_point"]["median"]
+    line = ("2 threads / 1 thread: throughput %.2fx, CPU time of all threads per point %.2fx (1.00 = no parallel "
+            "overhead; 2 idle cores would give %.2fx); results identical: %s; load average (1 min) %.2f before, %.2f "
+            "after, on %d CPUs" % (speed, cpu, 2.0 / cpu, batch[two + "identical_1_vs_2_threads"]["median"] == 1.0,
+                                   load0, load1, os.cpu_count()))
+    return dict(batch, **{"threads.speedup": speed, "threads.cpu_ratio": cpu}), {"line": line}
+
+
+def warm_sweep(bindir, outdir, rounds):
+    """The accuracy-vs-cost study along the warm sweep; its default row is the warm-sweep target."""
+    log("accuracy vs cost along the warm sweep (%d rounds)" % rounds)
+    path = outdir / "accuracy.json"
+    log(run([bindir / "accuracy", "--json", path, "--rounds", rounds], capture_output=True).stdout)
+    acc = json.loads(path.read_text())
+    path.unlink()
+    d = acc["defaults"]
+    s = next(s for s in acc["settings"] if s["quadrature_nodes"] == d["quadrature_nodes"]
+             and s["tolerance"] == d["tolerance"])
+    return {"warm_sweep.per_point_s": {"median": s["warm_solve_s_median"], "min": s["warm_solve_s_min"],
+                                       "max": s["warm_solve_s_max"], "n": rounds},
+            "warm_sweep.cpu_per_point_s": s["warm_solve_cpu_s_median"],
+            "warm_sweep.td_err_over_load": s["td_err_over_load"]}, acc
+
+
+def census(bindir, outdir, cases_):
+    log("cold solves over the census (%d cases)" % cases_)
+    path = outdir / "census.json"
+    log(run([bindir / "census_cold", "--cases", cases_, "--json", path], capture_output=True).stdout.rstrip())
+    c = json.loads(path.read_text())
+    path.unlink()
+    return {"census.median_s": {"median": c["median_s"], "min": c["min_s"], "max": c["max_s"],
+                                "n": c["cases"] - c["without_branch"]}}
+
+
+def scipy_comparison(bindir, acc, meas, repeats):
+    """The SciPy baseline on the warm sweep's slips; its ratios to the engine at equal accuracy (the cheapest
+    setting of the accuracy study) and for a cold solve (a new Solver). Adds to `meas`."""
+    log("SciPy baseline (%d sweeps)" % repeats)
+    slips, ref = acc["slips"], acc["reference"]
+    sp = python_side.scipy(slips, repeats, COLD_SLIP, cases(bindir, slips),
+                           cases(bindir, slips, ref["quadrature_nodes"], ref["tolerance"]))
+    meas.update(sp.pop("measurements"))
+    eq = cheapest_as_accurate(acc["settings"], sp["error"]["td_over_load"], sp["error"]["theta_f"])
+    meas["cxx.equal_accuracy_warm_s"] = eq["warm_solve_s_median"] if eq else None
+    eq_label = "%d nodes, tol %.0e" % (eq["quadrature_nodes"], eq["tolerance"]) if eq else "none as accurate"
+    sp["rows"] = [("warm solve along the sweep, per point", "scipy.warm_per_point_s", "cxx.equal_accuracy_warm_s",
+                   "at equal accuracy: " + eq_label),
+                  ("cold solve at slip %.1f" % COLD_SLIP, "scipy.cold_s",
+                   "gbench.bench_solver.BM_ColdSolve_Construct.real_time", "a new Solver")]
+    sp["ratios"] = {key: report.median(meas[key]) / report.median(meas[c]) for _, key, c, _ in sp["rows"]
+                    if meas.get(c)}
+    sp["agreement"] = meas["scipy.agreement"]
+    return sp
 
 
 def main():
@@ -177,43 +242,12 @@ def main():
     for other in sorted(bindir.glob("bench_*")):  # e.g. bench_tabulated, when it is built
         if other.name != "bench_solver" and os.access(other, os.X_OK) and other.is_file():
             meas.update(gbench(other, outdir, reps["gbench"], reps["min_time"]))
-    log("threads: solve_batch, 1 and 2 threads")
-    load0 = os.getloadavg()[0]
-    batch = gbench(bindir / "bench_solver", outdir, reps["gbench"], reps["min_time"], "BM_Batch10k")
-    load1 = os.getloadavg()[0]
-    meas.update(batch)
-    one, two = ("gbench.bench_solver.BM_Batch10k/threads:%d." % n for n in (1, 2))
-    speed = batch[two + "items_per_second"]["median"] / batch[one + "items_per_second"]["median"]
-    cpu = batch[two + "process_cpu_s_per_point"]["median"] / batch[one + "process_cpu_s_per_point"]["median"]
-    meas["threads.speedup"] = speed
-    meas["threads.cpu_ratio"] = cpu
-    data["threads"] = {"line": "2 threads / 1 thread: throughput %.2fx, CPU time of all threads per point %.2fx "
-                               "(1.00 = no parallel overhead; 2 idle cores would give %.2fx); results identical: %s; "
-                               "load average (1 min) %.2f before, %.2f after, on %d CPUs"
-                               % (speed, cpu, 2.0 / cpu, batch[two + "identical_1_vs_2_threads"]["median"] == 1.0,
-                                  load0, load1, os.cpu_count())}
-
-    log("accuracy vs cost along the warm sweep (%d rounds)" % reps["rounds"])
-    acc_path = outdir / "accuracy.json"
-    log(run([bindir / "accuracy", "--json", acc_path, "--rounds", reps["rounds"]], capture_output=True).stdout)
-    acc = data["accuracy"] = json.loads(acc_path.read_text())
-    acc_path.unlink()
-    d = acc["defaults"]
-    default = next(s for s in acc["settings"] if s["quadrature_nodes"] == d["quadrature_nodes"]
-                   and s["tolerance"] == d["tolerance"])
-    meas["warm_sweep.per_point_s"] = {"median": default["warm_solve_s_median"], "min": default["warm_solve_s_min"],
-                                      "max": default["warm_solve_s_max"], "n": acc["rounds"]}
-    meas["warm_sweep.cpu_per_point_s"] = default["warm_solve_cpu_s_median"]
-    meas["warm_sweep.td_err_over_load"] = default["td_err_over_load"]
-
-    log("cold solves over the census (%d cases)" % reps["census"])
-    census_path = outdir / "census.json"
-    log(run([bindir / "census_cold", "--cases", reps["census"], "--json", census_path],
-            capture_output=True).stdout.rstrip())
-    census = json.loads(census_path.read_text())
-    census_path.unlink()
-    meas["census.median_s"] = {"median": census["median_s"], "min": census["min_s"], "max": census["max_s"],
-                               "n": census["cases"] - census["without_branch"]}
+    meas_threads, data["threads"] = threads(bindir, outdir, reps)
+    meas.update(meas_threads)
+    meas_warm, acc = warm_sweep(bindir, outdir, reps["rounds"])
+    data["accuracy"] = acc
+    meas.update(meas_warm)
+    meas.update(census(bindir, outdir, reps["census"]))
 
     log("Python package")
     gb = "gbench.bench_solver."
@@ -222,23 +256,7 @@ def main():
                                                          meas[gb + "BM_WarmSolve/step_1e-4:10.real_time"]["median"])
     meas.update(pmeas)
     data["python"] = {"lines": lines}
-
-    log("SciPy baseline (%d sweeps)" % reps["scipy"])
-    slips = acc["slips"]
-    sp = python_side.scipy(slips, reps["scipy"], COLD_SLIP, cases(bindir, slips),
-                           cases(bindir, slips, acc["reference"]["quadrature_nodes"], acc["reference"]["tolerance"]))
-    meas.update(sp.pop("measurements"))
-    eq = cheapest_as_accurate(acc["settings"], sp["error"]["td_over_load"], sp["error"]["theta_f"])
-    eq_label = "%d nodes, tol %.0e" % (eq["quadrature_nodes"], eq["tolerance"]) if eq else "none as accurate"
-    meas["cxx.equal_accuracy_warm_s"] = eq["warm_solve_s_median"] if eq else None
-    sp["rows"] = [("warm solve along the sweep, per point", "scipy.warm_per_point_s", "cxx.equal_accuracy_warm_s",
-                   "at equal accuracy: " + eq_label),
-                  ("cold solve at slip %.1f" % COLD_SLIP, "scipy.cold_s", gb + "BM_ColdSolve_Construct.real_time",
-                   "a new Solver")]
-    sp["ratios"] = {key: report.median(meas[key]) / report.median(meas[c])
-                    for _, key, c, _ in sp["rows"] if meas.get(c)}
-    sp["agreement"] = meas["scipy.agreement"]
-    data["scipy"] = sp
+    data["scipy"] = scipy_comparison(bindir, acc, meas, reps["scipy"])
 
     if args.profile:
         log("callgrind profile")
