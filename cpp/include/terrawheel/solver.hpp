@@ -431,7 +431,7 @@ class Solver {
 
   /// The slip-0 equilibrium connected to the rest state, where Newton from the rest state does not reach it: the
   /// homotopy Td = h Td_model (eq. 35), h from 0 (the rest state: Td = 0, alpha = 0) to 1, in steps of h by Newton
-  /// with the exact Jacobian. Where the path leaves the domain there is no slip-0 equilibrium connected to rest
+  /// with the exact Jacobian (at most numerics.max_iterations per step). Where the path leaves the domain there is no slip-0 equilibrium connected to rest
   /// (Status::NoRestState); where it stalls inside, a SolverFailure.
   bool rest_homotopy(const Vec3& rest, Vec3& x) noexcept {
     ws_.op = {0.0, branch_.load, branch_.speed};
@@ -447,7 +447,7 @@ class Solver {
       const double to = std::min(1.0, h + dh);
       Vec3 y = x;
       bool ok = false;
-      for (int it = 0; it < corrector_iterations && !ok; ++it) {
+      for (int it = 0; it < std::min(corrector_iterations, pb_.numerics.max_iterations) && !ok; ++it) {
         ++work_.evaluations;
         const Dual3 td = Dual3::variable(y[2], 2) * ws_.op.load;
         const BasicContactForces<Dual3> f = detail::evaluate_forces<Dual3, double>(
@@ -481,8 +481,8 @@ class Solver {
         branch_.start = boundary ? Status::NoRestState : Status::SolverFailure;
         branch_.start_reason = boundary ? "no equilibrium at slip 0 connected to the rest state: raising Td from 0 "
                                          "to the model's, the state leaves the domain"
-                                       : "no equilibrium at slip 0 near the rest state (the homotopy from rest "
-                                         "stalled)";
+                                       : "no equilibrium at slip 0 near the rest state (KINSOL failed, and so "
+                                         "did the homotopy from rest)";
         return false;
       }
     }
@@ -577,32 +577,47 @@ class Solver {
     return false;
   }
 
-  /// The end condition met exactly, for the ends on one unknown (Td/W = -+(1 - end_margin) for TractionLimit,
-  /// theta_f = min_entry_angle for ContactVanishes): Newton on F(x, slip) = 0 with that unknown fixed and the slip
-  /// free, from the tangent's prediction at p. Newton in slip alone converges only linearly there: its steps
-  /// overshoot into |Td| > W, outside the domain, wherever the branch steepens towards the condition. Accepted on
-  /// the branch only (ahead of p, det(dF/dx) of the branch's sign).
+  /// The end condition g = 0 met exactly (Td/W = -+(1 - end_margin), theta_f = min_entry_angle, or s0 + s_s =
+  /// R (1 - end_margin)): Newton on the four equations F(x, slip) = 0, g(x, slip) = 0 in (x, slip), from the
+  /// tangent's prediction at p, with the exact Jacobian of both (one Dual<6> evaluation per iteration). Newton in
+  /// slip alone converges only linearly there: wherever the branch steepens towards the condition its steps overshoot
+  /// into the outside of the domain (|Td| > W, s0 + s_s > R). Accepted on the branch only (ahead of p, inside the
+  /// domain, det(dF/dx) of the branch's sign).
   bool meet_condition(const detail::BranchPoint& p, Status kind, bool upper, detail::BranchPoint& at) noexcept {
-    if (kind != Status::TractionLimit && kind != Status::ContactVanishes) return false;
-    const int fixed = kind == Status::TractionLimit ? 2 : 0;
-    const double value = kind == Status::TractionLimit ? (upper ? 1.0 : -1.0) * (1.0 - end_margin) : min_entry_angle;
-    if (!(std::abs(p.dx[fixed]) > 0.0)) return false;
-    double slip = p.slip + (value - p.x[fixed]) / p.dx[fixed];
+    const double slope = event_slope(kind, p, upper);
+    if (!(slope < 0.0)) return false;
+    double slip = p.slip - event_value(kind, p, upper) / slope;
     Vec3 x;
     for (int k = 0; k < 3; ++k) x[k] = p.x[k] + p.dx[k] * (slip - p.slip);
-    x[fixed] = value;
+    const double scale = kind == Status::SinksPastRadius ? pb_.wheel.radius : 1.0;
     for (int it = 0; it < corrector_iterations && !out_of_work(); ++it) {
       if (!(slip > p.slip && slip < 1.0)) return false;
       const detail::Linearisation<6> lin = linearise<6>({slip, branch_.load, branch_.speed}, x);
       if (lin.forces.domain != Domain::Inside) return false;
-      Eigen::Matrix3d j;  // columns: the two free unknowns and the slip in the place of the fixed one
-      Eigen::Vector3d r;
+      Eigen::Matrix4d j = Eigen::Matrix4d::Zero();
+      Eigen::Vector4d r;
       for (int i = 0; i < 3; ++i) {
         r[i] = lin.forces.residual[i].v;
-        for (int c = 0; c < 3; ++c) j(i, c) = c == fixed ? lin.fp(i, 0) : lin.fx(i, c);
+        for (int c = 0; c < 3; ++c) j(i, c) = lin.fx(i, c);
+        j(i, 3) = lin.fp(i, 0);
       }
-      if (r.cwiseAbs().maxCoeff() <= pb_.numerics.tolerance) {
-        if (!lin.ok || !(lin.fx.determinant() * branch_.sign > 0.0) || !(x[0] >= min_entry_angle) ||
+      switch (kind) {  // g >= 0 inside, as event_value
+        case Status::TractionLimit:
+          r[3] = upper ? 1.0 - end_margin - x[2] : x[2] + 1.0 - end_margin;
+          j(3, 2) = upper ? -1.0 : 1.0;
+          break;
+        case Status::ContactVanishes:
+          r[3] = x[0] - min_entry_angle;
+          j(3, 0) = 1.0;
+          break;
+        default: {
+          const auto depth = lin.forces.s0 + lin.forces.slip_sinkage;
+          r[3] = pb_.wheel.radius * (1.0 - end_margin) - depth.v;
+          for (int c = 0; c < 4; ++c) j(3, c) = -depth.g[c];
+        }
+      }
+      if (r.head<3>().cwiseAbs().maxCoeff() <= pb_.numerics.tolerance && std::abs(r[3]) <= 1e-13 * scale) {
+        if (!lin.ok || !(lin.fx.determinant() * branch_.sign > 0.0) || !(x[0] >= min_entry_angle - 1e-13) ||
             !(std::abs(lin.forces.ed.v) < pb_.wheel.radius))
           return false;
         at.slip = slip;
@@ -611,9 +626,10 @@ class Solver {
         depth_along(lin, at);
         return true;
       }
-      const Eigen::Vector3d d = j.partialPivLu().solve(r);
+      const Eigen::Vector4d d = j.partialPivLu().solve(r);
       if (!d.allFinite()) return false;
-      for (int c = 0; c < 3; ++c) (c == fixed ? slip : x[c]) -= d[c];
+      for (int k = 0; k < 3; ++k) x[k] -= d[k];
+      slip -= d[3];
     }
     return false;
   }
@@ -631,12 +647,15 @@ class Solver {
       if (e.slip <= next) {  // an end condition would be crossed within this step: locate it
         detail::BranchPoint at;
         if (locate_event(cur, e.kind, at)) {
-          if (at.slip >= target) {
-            next = target;  // the end lies beyond the target: step to the target within the located range
-          } else {
-            if (record) push(at);
-            return end_branch(e.kind, at.slip, at.x);
-          }
+          if (record) push(at);
+          const Status end = end_branch(e.kind, at.slip, at.x);
+          if (at.slip < target) return end;
+          // the end lies at or beyond the target: from the nearer point (steep near the end: from the end back)
+          const bool nearer_end = at.slip - target < target - cur.slip;
+          if (from_point(nearer_end ? at : cur, target, x) || from_point(nearer_end ? cur : at, target, x))
+            return Status::Converged;
+          record = false;  // the end is recorded: points stepped to the target now would not be in slip order
+          next = target;
         } else if (out_of_work()) {
           return Status::WorkLimit;
         }
@@ -782,19 +801,22 @@ class Solver {
         if (std::isfinite(sigma)) {
           Vec4 te;  // met past a turning point (the slip going back): the fold is the end
           if (!arc_tangent(ye, t, te, p)) return end_branch(e.kind, ye[3], {ye[0], ye[1], ye[2]});
-          if (te[3] <= 0.0) return locate_fold(y, t, sigma);
+          if (te[3] <= 0.0) {
+            double sigma_fold;
+            const Status end = locate_fold(y, t, sigma, sigma_fold);
+            if (branch_.end_slip < target) return end;
+            if (arc_to_target(y, t, sigma_fold, target, x)) return Status::Converged;
+            work_.reason = "the correctors failed just before a located fold of the branch";
+            return Status::SolverFailure;
+          }
           // the bisection ends where the corrector stops reaching, near the condition: Newton in slip meets it
           detail::BranchPoint at;
           const bool met = locate_event(p, e.kind, at);
           const Status end = met ? end_branch(e.kind, at.slip, at.x) : end_branch(e.kind, ye[3], {ye[0], ye[1], ye[2]});
           if (branch_.end_slip < target) return end;
-          // the end lies beyond the target: the corrector in slip from the arc point below
-          Vec3 xp;
-          for (int k = 0; k < 3; ++k) xp[k] = y[k] + t[k] / t[3] * (target - y[3]);
-          if (target >= y[3] && correct({target, branch_.load, branch_.speed}, xp, {y[0], y[1], y[2]},
-                                        branch_.sign, (target - y[3]) / max_step, x))
-            return Status::Converged;
-          work_.reason = "the corrector in slip failed just before a located end of the branch";
+          // the end lies at or beyond the target
+          if (arc_to_target(y, t, sigma, target, x) || (met && from_point(at, target, x))) return Status::Converged;
+          work_.reason = "the correctors failed just before a located end of the branch";
           return Status::SolverFailure;
         }
         ds = hi;  // not crossed within hi after all
@@ -809,7 +831,14 @@ class Solver {
         }
         continue;
       }
-      if (tc[3] <= 0.0) return locate_fold(y, t, ds);  // the slip turned back between y and yc
+      if (tc[3] <= 0.0) {  // the slip turned back between y and yc
+        double sigma_fold;
+        const Status end = locate_fold(y, t, ds, sigma_fold);
+        if (branch_.end_slip < target) return end;
+        if (arc_to_target(y, t, sigma_fold, target, x)) return Status::Converged;  // just before the fold
+        work_.reason = "the correctors failed just before a located fold of the branch";
+        return Status::SolverFailure;
+      }
       if (yc[3] >= target) {  // passed the target going forward: the corrector in slip from the arc point below
         Vec3 xp;
         for (int k = 0; k < 3; ++k) xp[k] = y[k] + t[k] / t[3] * (target - y[3]);
@@ -863,14 +892,16 @@ class Solver {
     return lo;
   }
 
-  /// The turning point between y (tangent slip component > 0) and the arc point at distance ds (< 0).
-  Status locate_fold(const Vec4& y, const Vec4& t, double ds) noexcept {
+  /// The turning point between y (tangent slip component > 0) and the arc point at distance ds (< 0), and its
+  /// arclength from y in sigma_fold.
+  Status locate_fold(const Vec4& y, const Vec4& t, double ds, double& sigma_fold) noexcept {
     Vec4 best = y;
+    sigma_fold = 0.0;
     auto component = [&](double sigma) -> double {
       Vec4 yc, tc;
       detail::BranchPoint pc;
       if (!arc_correct(y, t, sigma, yc) || !arc_tangent(yc, t, tc, pc)) return NAN;
-      if (yc[3] > best[3]) best = yc;
+      if (yc[3] > best[3]) best = yc, sigma_fold = sigma;
       return tc[3];
     };
     // near the turning point slip(sigma) = slip_fold - c (sigma - sigma*)^2: sigma* to 1e-5 ds gives the slip of
@@ -881,6 +912,32 @@ class Solver {
                        fa, fb, 1e-5 * ds, 30);
     }
     return end_branch(Status::Fold, best[3], {best[0], best[1], best[2]});
+  }
+
+  /// The state at `target` on the arc from y along t, where y[3] <= target <= slip(hi) and the slip grows along
+  /// [0, hi] (before a fold or a located end): regula falsi on slip(sigma) - target, then the corrector in slip.
+  bool arc_to_target(const Vec4& y, const Vec4& t, double hi, double target, Vec3& x) noexcept {
+    Vec4 best = y;
+    auto gap = [&](double sigma) -> double {
+      Vec4 yc;
+      if (!arc_correct(y, t, sigma, yc)) return NAN;
+      if (std::abs(yc[3] - target) < std::abs(best[3] - target)) best = yc;
+      return yc[3] - target;
+    };
+    const double fa = y[3] - target, fb = gap(hi);
+    if (!(fa <= 0.0) || !(fb >= 0.0)) return false;
+    if (fa < 0.0 && fb > 0.0)
+      detail::illinois([&](double sg) { const double v = gap(sg); return std::isfinite(v) ? v : 1.0; }, 0.0, hi, fa,
+                       fb, 1e-15 * (1.0 + hi), 60);
+    const Vec3 xp{best[0], best[1], best[2]};
+    return correct({target, branch_.load, branch_.speed}, xp, xp, branch_.sign, 1e-3, x);
+  }
+
+  /// The state at `slip` by the corrector from the branch point p and its tangent (either side of p).
+  bool from_point(const detail::BranchPoint& p, double slip, Vec3& x) noexcept {
+    Vec3 xp;
+    for (int k = 0; k < 3; ++k) xp[k] = p.x[k] + p.dx[k] * (slip - p.slip);
+    return correct({slip, branch_.load, branch_.speed}, xp, p.x, branch_.sign, std::abs(slip - p.slip) / max_step, x);
   }
 
   /// The state of the branch at `slip` (the branch of (load, speed) is current).
