@@ -47,6 +47,13 @@ class SolverError : public std::runtime_error {
   int flag_;
 };
 
+/// A table file (TabulatedWheel::save/load) could not be written or read: missing, truncated, corrupt, of another
+/// format version, or not a table file at all.
+class TableFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 namespace detail {
 
 /// Throws std::invalid_argument naming the parameter, its value (in the fewest digits that read back exactly:

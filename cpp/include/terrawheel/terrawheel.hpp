@@ -15,6 +15,7 @@
 #include "terrawheel/solver.hpp"
 #include "terrawheel/stress.hpp"
 #include "terrawheel/sweep.hpp"
+#include "terrawheel/tabulated_wheel.hpp"
 #include "terrawheel/units.hpp"
 #include "terrawheel/version.hpp"
 #include "terrawheel/wheel_slip.hpp"

@@ -1,0 +1,669 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// \file tabulated_wheel.hpp
+/// A table of the equilibrium branch over a box of slip x load x peripheral speed, for simulators that evaluate
+/// many wheels per step: Td, Qd and the total sinkage s with their derivatives in a fraction of a microsecond,
+/// built once from a Solver, saved to and loaded from a file (docs/model.md, "Tabulated wheel").
+///
+/// Layout. Load and speed enter through x = log W and y = log(R omega), each mapped to [-1, 1] and interpolated by
+/// Chebyshev polynomials on Chebyshev points (the rate factor 1 + lambda Vp^kappa is smooth, close to entire, in
+/// log V; the sinkage a power of W). Slip enters through the fraction u = i_d / i_top(W, V) of the tabulated slip
+/// range, i_top = the end of the branch i_end(W, V) when the branch ends within the box's slip_max (i_end is
+/// tabulated in (x, y) like every field), else slip_max; the end of the branch is a boundary of the box. In u the
+/// fields are piecewise cubic Hermite, from the values and the exact slip derivatives of Solver::try_solve with
+/// Sensitivities::OperatingPoint, on nodes graded towards u = 0 (the slip sinkage grows as i_d^c2, eq. 29: on the
+/// first interval the interpolant is a + b u + c u^c2, which carries that singularity) and uniform above.
+/// Near a fold the branch behaves as sqrt(i_end - i_d): there the Hermite variable is z = 1 - sqrt(1 - u), in which
+/// the branch is smooth, and the last node sits at u = 1 - 1e-6 (the solver's corrector is singular at the fold).
+///
+/// Evaluation is allocation-free and const (any number of threads may share one table); it never extrapolates:
+/// a slip past i_end(W, V) returns the end's Status, anything outside the box Status::InvalidInput.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <string_view>
+#include <thread>
+#include <vector>
+
+#include "terrawheel/errors.hpp"
+#include "terrawheel/results.hpp"
+#include "terrawheel/solver.hpp"
+#include "terrawheel/wheel_slip.hpp"
+
+namespace terrawheel {
+
+/// The box a TabulatedWheel covers. SI units. load_min = load_max (or speed_min = speed_max) tabulates one load
+/// (one speed); with lambda = 0 the speed does not enter the model and one speed node is used.
+struct TableBox {
+  double slip_max = 0.6;   ///< largest slip tabulated, in (0, 1); the branch's end bounds it where it is smaller
+  double load_min = NAN;   ///< smallest axle load W [N]
+  double load_max = NAN;   ///< largest axle load W [N]
+  double speed_min = NAN;  ///< smallest peripheral speed R omega [m/s]
+  double speed_max = NAN;  ///< largest peripheral speed R omega [m/s]
+};
+
+/// How finely a TabulatedWheel samples its box. Load and speed are split into panels of equal width in log W and
+/// log(R omega), each with its own Chebyshev points (shared with its neighbours); evaluation costs grow with
+/// load_nodes * speed_nodes, not with the panels; building, with the number of distinct points. The defaults meet
+/// 1e-6 of each field's scale on the paper's wheel over 0.9-1.1 W and 5-10 cm/s (cpp/tests/test_tabulated.cpp);
+/// a wider box needs more panels (docs/model.md, "Tabulated wheel").
+struct TableResolution {
+  int slip_intervals = 48;  ///< intervals in slip above the graded nodes, placed by the branch's curvature; [8, 1000]
+  int load_nodes = 7;       ///< Chebyshev points per load panel, in [1, 16]
+  int speed_nodes = 7;      ///< Chebyshev points per speed panel, in [1, 16]
+  int load_panels = 1;      ///< panels in log W, in [1, 64]
+  int speed_panels = 1;     ///< panels in log(R omega), in [1, 64]
+};
+
+/// One evaluation of a TabulatedWheel: Td, Qd, s and their derivatives with respect to (slip, load, peripheral
+/// speed), the columns of Result::sensitivity. NaN unless status is Status::Converged.
+struct TabulatedResult {
+  Status status = Status::InvalidInput;
+  const char* reason = "";        ///< why there is no value ("" when there is one); a static string
+  double td = NAN;                ///< effective driving force Td (eq. 35) [N]
+  double qd = NAN;                ///< driving torque Qd (eq. 22) [N m]
+  double s = NAN;                 ///< total sinkage (eq. 30) [m]
+  std::array<double, 3> dtd{{NAN, NAN, NAN}};  ///< dTd/d(slip, load, peripheral speed) [N, -, N s/m]
+  std::array<double, 3> dqd{{NAN, NAN, NAN}};  ///< dQd/d(slip, load, peripheral speed) [N m, m, N m s/m]
+  std::array<double, 3> ds{{NAN, NAN, NAN}};   ///< ds/d(slip, load, peripheral speed) [m, m/N, s]
+  double last_solved_slip = NAN;  ///< past the end of the branch: the tabulated end i_end(W, V)
+  bool ok() const noexcept { return status == Status::Converged; }
+};
+
+/// Td, Qd and s of one Problem tabulated over a TableBox (file header comment). Build once with build() or
+/// load(), then evaluate() from any thread.
+class TabulatedWheel {
+ public:
+  /// Version of the file format written by save().
+  static constexpr std::uint32_t file_version = 1;
+  /// Graded slip nodes below the others: z = 2/slip_intervals * ratio^-k, k = 1.., down to first_node.
+  static constexpr double grading_ratio = 1.5, first_node = 1e-5;
+  /// The last node before the end of the branch, as a fraction of it: the end itself is where the solver stops (at
+  /// a fold its corrector is singular); the last interval reaches the end.
+  static constexpr double end_margin = 1e-9, fold_margin = 1e-6;
+  static constexpr int max_nodes = 16;
+
+  /// Tabulates `problem` over `box`: at each (load, speed) point the branch's end from a Solver, then the branch at
+  /// the slip nodes. Throws std::invalid_argument for a bad box or resolution (naming the parameter, its value and
+  /// the valid range), or where the branch ends differently across the box (the end jumps there: the message says
+  /// the smallest end slip, for a slip_max below it); NoEquilibriumError where a load and speed of the box have no
+  /// branch, SolverError if a solve fails. `threads` workers (1 = serial).
+  static TabulatedWheel build(const Problem& problem, const TableBox& box, const TableResolution& resolution = {},
+                              int threads = 1) {
+    validate(problem);
+    check(box, resolution);
+    detail::require(threads >= 1 && threads <= 1024, "threads", threads, "an integer in [1, 1024]");
+    TabulatedWheel t;
+    t.problem_ = problem;
+    t.box_ = box;
+    t.resolution_ = resolution;
+    t.set_axes();
+    const int columns = t.w_.count() * t.v_.count();
+    auto load_of = [&](int c) { return t.w_.value(c / t.v_.count()); };
+    auto speed_of = [&](int c) { return t.v_.value(c % t.v_.count()); };
+
+    // the end of the branch at every (load, speed) point
+    std::vector<double> ends(static_cast<std::size_t>(columns));
+    std::vector<Status> kinds(static_cast<std::size_t>(columns));
+    parallel(problem, columns, threads, [&](Solver& solver, int c) {
+      const Result r = solver.try_solve(max_slip_ratio, load_of(c), speed_of(c));
+      if (r.converged()) {
+        kinds[c] = Status::Converged, ends[c] = INFINITY;
+      } else {
+        if (!no_equilibrium(r.status) || !std::isfinite(r.last_solved_slip)) throw_if_failed(r);
+        kinds[c] = r.status, ends[c] = r.last_solved_slip;
+      }
+    });
+    const int low = static_cast<int>(std::min_element(ends.begin(), ends.end()) - ends.begin());
+    t.end_ = Status::Converged;
+    if (ends[low] <= box.slip_max) {  // the end bounds the slip somewhere: tabulate every point up to its end
+      t.end_ = kinds[low];
+      for (int c = 0; c < columns; ++c) {
+        if (kinds[c] == t.end_) continue;
+        char buf[480];
+        std::snprintf(buf, sizeof buf,
+                      "TabulatedWheel: the equilibrium branch ends differently within the box (%s at slip %.6g, "
+                      "load %g N, speed %g m/s; %s at load %g N, speed %g m/s), and its end jumps between them. "
+                      "Take a smaller box, or box.slip_max below %.6g, the smallest end",
+                      to_string(t.end_), ends[low], load_of(low), speed_of(low), to_string(kinds[c]), load_of(c),
+                      speed_of(c), ends[low]);
+        throw std::invalid_argument(buf);
+      }
+    }
+    t.fold_ = t.end_ == Status::Fold;
+    t.top_.resize(static_cast<std::size_t>(columns));
+    for (int c = 0; c < columns; ++c) t.top_[c] = t.end_ == Status::Converged ? box.slip_max : ends[c];
+    t.top_coef_ = t.panel_coefficients(t.top_.data(), 1, 1);
+
+    // slip nodes from the curvature of the branch at the box's corners and centre
+    t.make_nodes(threads, load_of, speed_of);
+    const int nz = static_cast<int>(t.z_.size());
+    std::vector<double> values(static_cast<std::size_t>(columns) * nz * fields2);  // [m][column][field]
+    parallel(problem, columns, threads, [&](Solver& solver, int c) {
+      for (int m = 0; m < nz; ++m)
+        t.sample(solver, load_of(c), speed_of(c), t.top_[c], t.z_[m], &values[(std::size_t(m) * columns + c) * fields2]);
+    });
+    t.coef_ = t.panel_coefficients(values.data(), nz, fields2);
+    return t;
+  }
+
+  /// Td, Qd, s and their derivatives at (slip, load, peripheral speed). Never throws, never allocates.
+  TabulatedResult evaluate(double slip, double load, double speed) const noexcept {
+    TabulatedResult out;
+    if (!(slip >= 0.0 && slip <= box_.slip_max)) {
+      out.reason = slip > box_.slip_max ? "slip above the table's slip_max" : "slip must be finite and >= 0";
+      return out;
+    }
+    if (!(load >= box_.load_min && load <= box_.load_max)) {
+      out.reason = "load outside the table's [load_min, load_max]";
+      return out;
+    }
+    if (!(speed >= box_.speed_min && speed <= box_.speed_max)) {
+      out.reason = "peripheral speed outside the table's [speed_min, speed_max]";
+      return out;
+    }
+    const Place pl = place(load, speed);
+    double top[3];  // i_top and its x, y derivatives
+    contract(&top_coef_[static_cast<std::size_t>(pl.panel) * cells()], 1, pl, top);
+    if (end_ != Status::Converged && slip > top[0]) {
+      out.status = end_;
+      out.reason = "past the end of the equilibrium branch";
+      out.last_solved_slip = top[0];
+      return out;
+    }
+    const double u = std::min(slip / top[0], 1.0);
+    const double z = z_of_u(u);
+    const int nz = static_cast<int>(z_.size());
+    const int m = std::clamp(static_cast<int>(std::upper_bound(z_.begin(), z_.end(), z) - z_.begin()) - 1, 0, nz - 2);
+    // the 6 stored fields at both nodes of [z_m, z_m+1]: value, d/dx, d/dy
+    double g[2][3 * fields2];
+    const std::size_t block = cells() * fields2;
+    const double* panel = &coef_[static_cast<std::size_t>(pl.panel) * nz * block];
+    contract(panel + m * block, fields2, pl, g[0]);
+    contract(panel + (m + 1) * block, fields2, pl, g[1]);
+    double f[3][3], fs[3];  // f[field][value, d/dx, d/dy] at fixed z; fs = d/dslip
+    if (m == 0) {
+      first_interval(u, top[0], g, f, fs);
+    } else {
+      const double h = z_[m + 1] - z_[m], r = (z - z_[m]) / h;
+      const double h00 = (1 + 2 * r) * (1 - r) * (1 - r), h10 = r * (1 - r) * (1 - r) * h;
+      const double h01 = r * r * (3 - 2 * r), h11 = r * r * (r - 1) * h;
+      const double d00 = 6 * r * (r - 1) / h, d10 = (1 - r) * (1 - 3 * r), d01 = -d00, d11 = r * (3 * r - 2);
+      const double dz_dslip = 1.0 / (top[0] * du_dz(z));
+      for (int q = 0; q < 3; ++q) {
+        for (int a = 0; a < 3; ++a)  // a: value, d/dx, d/dy
+          f[q][a] = h00 * g[0][3 * q + a] + h10 * g[0][3 * (q + 3) + a] + h01 * g[1][3 * q + a] +
+                    h11 * g[1][3 * (q + 3) + a];
+        fs[q] = dz_dslip *
+                (d00 * g[0][3 * q] + d10 * g[0][3 * (q + 3)] + d01 * g[1][3 * q] + d11 * g[1][3 * (q + 3)]);
+      }
+    }
+    // d/dW at fixed slip = (d/dx at fixed u - d/dslip * u * di_top/dx) dx/dW, and alike for the speed
+    double* values[3] = {&out.td, &out.qd, &out.s};
+    std::array<double, 3>* derivatives[3] = {&out.dtd, &out.dqd, &out.ds};
+    for (int q = 0; q < 3; ++q) {
+      *values[q] = f[q][0];
+      (*derivatives[q])[0] = fs[q];
+      (*derivatives[q])[1] = (f[q][1] - fs[q] * u * top[1]) * pl.dx;
+      (*derivatives[q])[2] = (f[q][2] - fs[q] * u * top[2]) * pl.dy;
+    }
+    out.status = Status::Converged;
+    return out;
+  }
+
+  /// The problem tabulated, the box and the resolution it was built with.
+  const Problem& problem() const noexcept { return problem_; }
+  const TableBox& box() const noexcept { return box_; }
+  const TableResolution& resolution() const noexcept { return resolution_; }
+  /// How the branch ends within the box: Status::Converged when it reaches slip_max everywhere.
+  Status end() const noexcept { return end_; }
+  /// Largest slip with a value at (load, speed): min(slip_max, the tabulated end i_end(W, V)); NaN outside the box.
+  double top_slip(double load, double speed) const noexcept {
+    if (!(load >= box_.load_min && load <= box_.load_max && speed >= box_.speed_min && speed <= box_.speed_max))
+      return NAN;
+    const Place pl = place(load, speed);
+    double top[3];
+    contract(&top_coef_[static_cast<std::size_t>(pl.panel) * cells()], 1, pl, top);
+    return std::min(top[0], box_.slip_max);
+  }
+  /// Distinct (load, speed) points solved, and slip nodes per point.
+  int load_points() const noexcept { return w_.count(); }
+  int speed_points() const noexcept { return v_.count(); }
+  int slip_nodes() const noexcept { return static_cast<int>(z_.size()); }
+
+  /// Writes the table (format in docs/model.md, "Tabulated wheel"). Throws TableFileError if it cannot.
+  void save(const std::string& path) const {
+    const std::string bytes = serialise();
+    std::ofstream f(path, std::ios::binary | std::ios::trunc);
+    f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    f.close();
+    if (!f) throw TableFileError("TabulatedWheel::save: cannot write '" + path + "'");
+  }
+
+  /// Reads a table written by save(). Throws TableFileError for a missing, truncated or corrupt file, another
+  /// format version, or a table whose problem or box is invalid.
+  static TabulatedWheel load(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) throw TableFileError("TabulatedWheel::load: cannot open '" + path + "'");
+    const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    return deserialise(bytes, path);
+  }
+
+  /// The file's bytes (save() writes them), and a table from them (load() reads them; `name` for the messages).
+  std::string serialise() const {
+    Writer w;
+    w.raw(magic, sizeof magic);
+    w.u32(file_version);
+    for (double v : {problem_.wheel.load, problem_.wheel.radius, problem_.wheel.width, problem_.wheel.peripheral_speed})
+      w.f64(v);
+    for (int k = 0; k < terrain_constant_count; ++k) w.f64(problem_.terrain.*terrain_constants<double>[k]);
+    w.f64(problem_.terrain.rate_speed_min), w.f64(problem_.terrain.rate_speed_max);
+    const ModelOptions& o = problem_.options;
+    for (int v : {int(o.switch_point), int(o.velocity_effect), int(o.slip_sinkage), o.slip_sinkage_steps,
+                  int(o.compaction_speed), int(o.compaction_factor), int(o.rut_plate), int(o.eccentricity_moment),
+                  int(o.resultant_angle), int(o.corrected_entry)})
+      w.i32(v);
+    const NumericalOptions& n = problem_.numerics;
+    w.i32(n.quadrature_nodes), w.f64(n.tolerance), w.i32(n.max_iterations), w.i32(n.max_evaluations);
+    for (double v : {box_.slip_max, box_.load_min, box_.load_max, box_.speed_min, box_.speed_max}) w.f64(v);
+    const TableResolution& res = resolution_;
+    for (int v : {res.slip_intervals, res.load_nodes, res.speed_nodes, res.load_panels, res.speed_panels}) w.i32(v);
+    w.i32(static_cast<int>(end_)), w.i32(static_cast<int>(z_.size()));
+    for (double v : z_) w.f64(v);
+    for (double v : top_) w.f64(v);
+    for (double v : coef_) w.f64(v);
+    w.u64(fnv1a(w.bytes));
+    return w.bytes;
+  }
+
+  static TabulatedWheel deserialise(const std::string& bytes, const std::string& name = "<bytes>") {
+    Reader r{bytes, 0, name};
+    if (bytes.size() < sizeof magic + 12 || std::memcmp(bytes.data(), magic, sizeof magic) != 0)
+      throw TableFileError("TabulatedWheel::load: '" + name + "' is not a terrawheel table file");
+    r.at = sizeof magic;
+    const std::uint32_t version = r.u32();
+    if (version != file_version)
+      throw TableFileError("TabulatedWheel::load: '" + name + "' has format version " + std::to_string(version) +
+                           "; this terrawheel reads version " + std::to_string(file_version));
+    const std::size_t body = bytes.size() - 8;
+    Reader tail{bytes, body, name};
+    if (tail.u64() != fnv1a(std::string_view(bytes.data(), body)))
+      throw TableFileError("TabulatedWheel::load: '" + name + "' is corrupt (checksum mismatch)");
+    TabulatedWheel t;
+    Problem& p = t.problem_;
+    p.wheel.load = r.f64(), p.wheel.radius = r.f64(), p.wheel.width = r.f64(), p.wheel.peripheral_speed = r.f64();
+    for (int k = 0; k < terrain_constant_count; ++k) p.terrain.*terrain_constants<double>[k] = r.f64();
+    p.terrain.rate_speed_min = r.f64(), p.terrain.rate_speed_max = r.f64();
+    ModelOptions& o = p.options;
+    o.switch_point = SwitchPoint(r.i32()), o.velocity_effect = VelocityEffect(r.i32());
+    o.slip_sinkage = SlipSinkage(r.i32()), o.slip_sinkage_steps = r.i32();
+    o.compaction_speed = CompactionSpeed(r.i32()), o.compaction_factor = CompactionFactor(r.i32());
+    o.rut_plate = RutPlate(r.i32()), o.eccentricity_moment = EccentricityMoment(r.i32());
+    o.resultant_angle = ResultantAngle(r.i32()), o.corrected_entry = CorrectedEntry(r.i32());
+    NumericalOptions& n = p.numerics;
+    n.quadrature_nodes = r.i32(), n.tolerance = r.f64(), n.max_iterations = r.i32(), n.max_evaluations = r.i32();
+    TableBox& b = t.box_;
+    b.slip_max = r.f64(), b.load_min = r.f64(), b.load_max = r.f64(), b.speed_min = r.f64(), b.speed_max = r.f64();
+    TableResolution& res = t.resolution_;
+    res.slip_intervals = r.i32(), res.load_nodes = r.i32(), res.speed_nodes = r.i32();
+    res.load_panels = r.i32(), res.speed_panels = r.i32();
+    const int end = r.i32();
+    const int nz = r.i32();
+    try {
+      validate(p);
+      check(b, t.resolution_);
+      detail::require(end >= 0 && end < status_count, "end", end, "a Status value");
+      detail::require(nz >= 3 && nz <= 4096, "slip nodes", nz, "in [3, 4096]");
+    } catch (const std::invalid_argument& e) {
+      throw TableFileError("TabulatedWheel::load: '" + name + "' holds an invalid table: " + e.what());
+    }
+    t.set_axes();
+    const std::size_t columns = static_cast<std::size_t>(t.w_.count()) * t.v_.count();
+    const std::size_t coefficients = static_cast<std::size_t>(t.panels()) * nz * t.cells() * fields2;
+    if (r.at + 8 * (nz + columns + coefficients) != body)
+      throw TableFileError("TabulatedWheel::load: '" + name + "' has the wrong size for its table");
+    t.end_ = Status(end);
+    t.fold_ = t.end_ == Status::Fold;
+    t.z_.resize(static_cast<std::size_t>(nz));
+    for (double& v : t.z_) v = r.f64();
+    t.top_.resize(columns);
+    for (double& v : t.top_) v = r.f64();
+    t.coef_.resize(coefficients);
+    for (double& v : t.coef_) v = r.f64();
+    t.top_coef_ = t.panel_coefficients(t.top_.data(), 1, 1);
+    return t;
+  }
+
+ private:
+  static constexpr int fields = 3, fields2 = 6;  // Td, Qd, s; and their z-derivatives
+  static constexpr char magic[8] = {'T', 'W', 'T', 'A', 'B', 'L', 'E', '\0'};
+
+  TabulatedWheel() = default;
+
+  static void check(const TableBox& b, const TableResolution& r) {
+    detail::require(b.slip_max > 0.0 && b.slip_max < 1.0, "box.slip_max", b.slip_max, "in (0, 1)");
+    detail::require_positive("box.load_min", b.load_min);
+    detail::require(std::isfinite(b.load_max) && b.load_max >= b.load_min, "box.load_max", b.load_max,
+                    "finite and >= box.load_min");
+    detail::require_positive("box.speed_min", b.speed_min);
+    detail::require(std::isfinite(b.speed_max) && b.speed_max >= b.speed_min, "box.speed_max", b.speed_max,
+                    "finite and >= box.speed_min");
+    detail::require(r.slip_intervals >= 8 && r.slip_intervals <= 1000, "resolution.slip_intervals",
+                    r.slip_intervals, "an integer in [8, 1000]");
+    detail::require(r.load_nodes >= 1 && r.load_nodes <= max_nodes, "resolution.load_nodes", r.load_nodes,
+                    "an integer in [1, 16]");
+    detail::require(r.speed_nodes >= 1 && r.speed_nodes <= max_nodes, "resolution.speed_nodes", r.speed_nodes,
+                    "an integer in [1, 16]");
+    detail::require(r.load_panels >= 1 && r.load_panels <= 64, "resolution.load_panels", r.load_panels,
+                    "an integer in [1, 64]");
+    detail::require(r.speed_panels >= 1 && r.speed_panels <= 64, "resolution.speed_panels", r.speed_panels,
+                    "an integer in [1, 64]");
+  }
+
+  /// Runs work(solver, column) for every column on `threads` workers, each with its own Solver; rethrows the first
+  /// error.
+  template <class Work>
+  static void parallel(const Problem& pb, int columns, int threads, Work&& work) {
+    const int workers = std::clamp(threads, 1, std::max(columns, 1));
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(workers));
+    auto run = [&](int worker) {
+      try {
+        Solver solver(pb);
+        for (int c = worker; c < columns; c += workers) work(solver, c);
+      } catch (...) {
+        errors[worker] = std::current_exception();
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int k = 1; k < workers; ++k) pool.emplace_back(run, k);
+    run(0);
+    for (auto& th : pool) th.join();
+    for (const auto& e : errors)
+      if (e) std::rethrow_exception(e);
+  }
+
+  /// One of load and speed: log of the value mapped to panels of equal width, each with `nodes` Chebyshev points
+  /// (the ends of a panel shared with its neighbours).
+  struct Axis {
+    double lo = 0.0, range = 0.0;  ///< log of the smallest value, log of the largest less it
+    int nodes = 1, panels = 1;
+    int count() const noexcept { return nodes == 1 ? 1 : panels * (nodes - 1) + 1; }
+    /// Local Chebyshev point j of a panel in [-1, 1], increasing with j.
+    double point(int j) const noexcept { return nodes == 1 ? 0.0 : -std::cos(M_PI * j / (nodes - 1)); }
+    double value(int g) const noexcept {
+      if (nodes == 1) return std::exp(lo);
+      const int p = std::min(g / (nodes - 1), panels - 1), j = g - p * (nodes - 1);
+      return std::exp(lo + range * (p + 0.5 * (1.0 + point(j))) / panels);
+    }
+    /// The panel of v, the local coordinate in it and its derivative dx/dv.
+    void locate(double v, int& p, double& x, double& dx) const noexcept {
+      if (nodes == 1) {
+        p = 0, x = 0.0, dx = 0.0;
+        return;
+      }
+      const double X = (std::log(v) - lo) / range * panels;
+      p = std::clamp(static_cast<int>(X), 0, panels - 1);
+      x = std::clamp(2.0 * (X - p) - 1.0, -1.0, 1.0);
+      dx = 2.0 * panels / (range * v);
+    }
+  };
+
+  void set_axes() {
+    const bool one_load = box_.load_min == box_.load_max;
+    const bool one_speed = box_.speed_min == box_.speed_max || problem_.terrain.lam == 0.0;
+    w_ = {std::log(box_.load_min), std::log(box_.load_max) - std::log(box_.load_min),
+          one_load ? 1 : resolution_.load_nodes, one_load ? 1 : resolution_.load_panels};
+    v_ = {std::log(box_.speed_min), std::log(box_.speed_max) - std::log(box_.speed_min),
+          one_speed ? 1 : resolution_.speed_nodes, one_speed ? 1 : resolution_.speed_panels};
+    if (w_.nodes == 1) w_.panels = 1;
+    if (v_.nodes == 1) v_.panels = 1;
+  }
+  int panels() const noexcept { return w_.panels * v_.panels; }
+  std::size_t cells() const noexcept { return static_cast<std::size_t>(w_.nodes) * v_.nodes; }
+
+  /// Where (load, speed) is: its panel, dx/dW and dy/dV, T_a(x), T_a'(x), T_b(y), T_b'(y).
+  struct Place {
+    int panel = 0;
+    double dx = 0.0, dy = 0.0;
+    std::array<double, max_nodes> tx, dtx, ty, dty;
+  };
+  Place place(double load, double speed) const noexcept {
+    Place pl;
+    int pw, pv;
+    double x, y;
+    w_.locate(load, pw, x, pl.dx);
+    v_.locate(speed, pv, y, pl.dy);
+    pl.panel = pw * v_.panels + pv;
+    basis(x, w_.nodes, pl.tx.data(), pl.dtx.data());
+    basis(y, v_.nodes, pl.ty.data(), pl.dty.data());
+    return pl;
+  }
+
+  /// z(u): u, or 1 - sqrt(1 - u) before a fold; and its inverse and du/dz.
+  double z_of_u(double u) const noexcept { return fold_ ? 1.0 - std::sqrt(1.0 - u) : u; }
+  double u_of_z(double z) const noexcept { return fold_ ? 1.0 - (1.0 - z) * (1.0 - z) : z; }
+  double du_dz(double z) const noexcept { return fold_ ? 2.0 * (1.0 - z) : 1.0; }
+
+  /// Td, Qd, s and their z-derivatives at node z of the column (load, speed) whose slips end at top.
+  void sample(Solver& solver, double load, double speed, double top, double z, double* v) const {
+    const Result r = solver.try_solve(u_of_z(z) * top, load, speed, Sensitivities::OperatingPoint);
+    throw_if_failed(r);
+    const double dslip_dz = z == 0.0 ? 0.0 : top * du_dz(z);  // at z = 0 unused: the first interval is not Hermite
+    v[0] = r.td, v[1] = r.qd, v[2] = r.s;
+    v[3] = r.derivative(Output::Td, 0) * dslip_dz;
+    v[4] = r.derivative(Output::Qd, 0) * dslip_dz;
+    v[5] = r.derivative(Output::S, 0) * dslip_dz;
+    if (z == 0.0) v[3] = v[4] = v[5] = 0.0;  // infinite slope at slip 0 when c2 < 1
+  }
+
+  /// Nodes in z: 0, the graded nodes up to z_g = 2/slip_intervals, then slip_intervals - 2 intervals up to the end
+  /// (before a fold at u = 1 - fold_margin) placed where the branch bends: the cubic Hermite error of an interval
+  /// h is h^4 |f| / 384, so the nodes equidistribute |f|^(1/4), the largest over the three fields (each
+  /// over its scale) at the box's corners and centre, from a fine sample (4 points per interval).
+  template <class LoadOf, class SpeedOf>
+  void make_nodes(int threads, LoadOf load_of, SpeedOf speed_of) {
+    const int n = resolution_.slip_intervals, fine = 4 * (n - 2);
+    const double zg = 2.0 / n, last = end_ == Status::Converged ? 1.0 : z_of_u(1.0 - (fold_ ? fold_margin : end_margin));
+    z_.assign(1, 0.0);
+    std::vector<double> graded;
+    for (double g = zg / grading_ratio; g > first_node; g /= grading_ratio) graded.push_back(g);
+    z_.insert(z_.end(), graded.rbegin(), graded.rend());
+    // probe columns: the corners and the centre of the box
+    const int gw = w_.count(), gv = v_.count();
+    std::vector<int> probes;
+    for (int j : {0, gw / 2, gw - 1})
+      for (int k : {0, gv / 2, gv - 1}) {
+        const bool corner_or_centre = (j == gw / 2) == (k == gv / 2);
+        const int c = j * gv + k;
+        if (corner_or_centre && std::find(probes.begin(), probes.end(), c) == probes.end()) probes.push_back(c);
+      }
+    const double h = (last - zg) / fine;
+    std::vector<double> samples(probes.size() * (fine + 1) * fields2);
+    parallel(problem_, static_cast<int>(probes.size()), threads, [&](Solver& solver, int p) {
+      const int c = probes[p];
+      for (int k = 0; k <= fine; ++k)
+        sample(solver, load_of(c), speed_of(c), top_[c], zg + h * k, &samples[(p * (fine + 1) + k) * fields2]);
+    });
+    // third derivative of the Hermite cubic on each fine interval, per probe and field over its scale
+    std::vector<double> density(static_cast<std::size_t>(fine), 0.0);
+    for (std::size_t p = 0; p < probes.size(); ++p) {
+      const double W = load_of(probes[p]), R = problem_.wheel.radius, scale[3] = {W, W * R, R};
+      for (int q = 0; q < fields; ++q) {
+        std::vector<double> c3(static_cast<std::size_t>(fine));
+        for (int k = 0; k < fine; ++k) {
+          const double* a = &samples[(p * (fine + 1) + k) * fields2];
+          const double* b = a + fields2;
+          c3[k] = (6.0 * (a[q + 3] + b[q + 3]) / (h * h) - 12.0 * (b[q] - a[q]) / (h * h * h)) / scale[q];
+        }
+        for (int k = 0; k < fine; ++k) {
+          const double f4 = std::abs(c3[std::min(k + 1, fine - 1)] - c3[std::max(k - 1, 0)]) /
+                            (h * (std::min(k + 1, fine - 1) - std::max(k - 1, 0)));
+          density[k] = std::max(density[k], std::pow(f4, 0.25));
+        }
+      }
+    }
+    // a floor keeps the intervals of flat parts from growing without bound
+    double total = 0.0;
+    for (double d : density) total += d;
+    const double floor = 0.25 * total / fine;
+    std::vector<double> cumulative(static_cast<std::size_t>(fine) + 1, 0.0);
+    for (int k = 0; k < fine; ++k) cumulative[k + 1] = cumulative[k] + std::max(density[k], floor);
+    const int intervals = n - 2;
+    z_.push_back(zg);
+    for (int i = 1; i < intervals; ++i) {
+      const double target = cumulative[fine] * i / intervals;
+      const int k = static_cast<int>(std::upper_bound(cumulative.begin(), cumulative.end(), target) -
+                                     cumulative.begin()) - 1;
+      const double frac = (target - cumulative[k]) / (cumulative[k + 1] - cumulative[k]);
+      z_.push_back(zg + h * (k + frac));
+    }
+    z_.push_back(last);
+  }
+
+  /// Chebyshev coefficients of every panel from values at the distinct points, `width` interleaved fields,
+  /// `layers` layers (slip nodes): values [layer][column][field] in, [panel][layer][a][b][field] out.
+  std::vector<double> panel_coefficients(const double* values, int layers, int width) const {
+    auto transform = [](const Axis& axis) {  // M[a][j]: coefficient a from the panel's point j
+      const int n = axis.nodes;
+      std::vector<double> M(static_cast<std::size_t>(n) * n, 1.0);
+      if (n == 1) return M;
+      for (int a = 0; a < n; ++a)
+        for (int j = 0; j < n; ++j) {
+          const double w = (j == 0 || j == n - 1 ? 0.5 : 1.0) * (a == 0 || a == n - 1 ? 0.5 : 1.0);
+          M[a * n + j] = 2.0 / (n - 1) * w * std::cos(a * std::acos(axis.point(j)));
+        }
+      return M;
+    };
+    const std::vector<double> A = transform(w_), B = transform(v_);
+    const int nw = w_.nodes, nv = v_.nodes, gv = v_.count(), columns = w_.count() * gv;
+    std::vector<double> out(static_cast<std::size_t>(panels()) * layers * cells() * width, 0.0);
+    for (int pw = 0; pw < w_.panels; ++pw)
+      for (int pv = 0; pv < v_.panels; ++pv)
+        for (int m = 0; m < layers; ++m) {
+          double* o = &out[((static_cast<std::size_t>(pw) * v_.panels + pv) * layers + m) * cells() * width];
+          for (int a = 0; a < nw; ++a)
+            for (int b = 0; b < nv; ++b)
+              for (int j = 0; j < nw; ++j)
+                for (int k = 0; k < nv; ++k) {
+                  const int column = (pw * (nw - 1) + j) * gv + pv * (nv - 1) + k;
+                  const double* in = &values[(static_cast<std::size_t>(m) * columns + column) * width];
+                  for (int q = 0; q < width; ++q) o[(a * nv + b) * width + q] += A[a * nw + j] * B[b * nv + k] * in[q];
+                }
+        }
+    return out;
+  }
+
+  /// T_a(x) and T_a'(x), a < n.
+  static void basis(double x, int n, double* t, double* dt) noexcept {
+    t[0] = 1.0, dt[0] = 0.0;
+    if (n > 1) t[1] = x, dt[1] = 1.0;
+    for (int a = 2; a < n; ++a) {
+      t[a] = 2.0 * x * t[a - 1] - t[a - 2];
+      dt[a] = 2.0 * t[a - 1] + 2.0 * x * dt[a - 1] - dt[a - 2];
+    }
+  }
+
+  /// out[3 q + (0, 1, 2)] = sum c_ab T_a(x) T_b(y) and its x and y derivatives, for each of `width` fields.
+  void contract(const double* c, int width, const Place& pl, double* out) const noexcept {
+    double acc[3 * fields2] = {};
+    const int nw = w_.nodes, nv = v_.nodes;
+    for (int a = 0; a < nw; ++a) {
+      double row[fields2] = {}, row_y[fields2] = {};
+      const double* ca = c + static_cast<std::size_t>(a) * nv * width;
+      for (int b = 0; b < nv; ++b)
+        for (int q = 0; q < width; ++q) {
+          row[q] += pl.ty[b] * ca[b * width + q];
+          row_y[q] += pl.dty[b] * ca[b * width + q];
+        }
+      for (int q = 0; q < width; ++q) {
+        acc[3 * q] += pl.tx[a] * row[q];
+        acc[3 * q + 1] += pl.dtx[a] * row[q];
+        acc[3 * q + 2] += pl.tx[a] * row_y[q];
+      }
+    }
+    std::copy(acc, acc + 3 * width, out);
+  }
+
+  /// On [0, u_1]: f = A + B u + C u^c2 through f(0), f(u_1) and f'(u_1), which carries the slip sinkage's i_d^c2
+  /// (eq. 29) at i_d = 0 (a quadratic where c2 = 1). In r = u/u_1 and D = u_1 f'(u_1):
+  /// f = f0 (1 - r + phi) + f1 (r - phi) + D phi, phi = (r^e - r)/(e - 1). Values and their x, y derivatives alike;
+  /// fs is d/dslip.
+  void first_interval(double u, double top, const double (&g)[2][3 * fields2], double (&f)[3][3],
+                      double (&fs)[3]) const noexcept {
+    const double u1 = u_of_z(z_[1]), r = u / u1, c2 = problem_.terrain.c2;
+    const double e = std::abs(c2 - 1.0) > 1e-6 ? c2 : 2.0;
+    const double phi = (std::pow(r, e) - r) / (e - 1.0), dphi = (e * std::pow(r, e - 1.0) - 1.0) / (e - 1.0);
+    const double d_scale = u1 / du_dz(z_[1]);  // D = u1 df/du = u1 (df/dz) / (du/dz) at u1
+    for (int q = 0; q < 3; ++q) {
+      for (int a = 0; a < 3; ++a) {
+        const double f0 = g[0][3 * q + a], f1 = g[1][3 * q + a], D = d_scale * g[1][3 * (q + 3) + a];
+        f[q][a] = f0 * (1.0 - r + phi) + f1 * (r - phi) + D * phi;
+        if (a == 0) fs[q] = ((f1 - f0) + dphi * (D - (f1 - f0))) / (u1 * top);
+      }
+    }
+  }
+
+  struct Writer {
+    std::string bytes;
+    void raw(const char* p, std::size_t n) { bytes.append(p, n); }
+    void u64(std::uint64_t v) {
+      for (int k = 0; k < 8; ++k) bytes.push_back(static_cast<char>((v >> (8 * k)) & 0xff));
+    }
+    void u32(std::uint32_t v) {
+      for (int k = 0; k < 4; ++k) bytes.push_back(static_cast<char>((v >> (8 * k)) & 0xff));
+    }
+    void i32(int v) { u32(static_cast<std::uint32_t>(v)); }
+    void f64(double v) {
+      std::uint64_t u;
+      std::memcpy(&u, &v, 8);
+      u64(u);
+    }
+  };
+  struct Reader {
+    const std::string& bytes;
+    std::size_t at;
+    const std::string& name;
+    std::uint64_t take(int n) {
+      if (at + n > bytes.size()) throw TableFileError("TabulatedWheel::load: '" + name + "' is truncated");
+      std::uint64_t v = 0;
+      for (int k = 0; k < n; ++k) v |= std::uint64_t(static_cast<unsigned char>(bytes[at + k])) << (8 * k);
+      at += n;
+      return v;
+    }
+    std::uint64_t u64() { return take(8); }
+    std::uint32_t u32() { return static_cast<std::uint32_t>(take(4)); }
+    int i32() { return static_cast<int>(u32()); }
+    double f64() {
+      const std::uint64_t u = take(8);
+      double v;
+      std::memcpy(&v, &u, 8);
+      return v;
+    }
+  };
+  static std::uint64_t fnv1a(std::string_view s) noexcept {
+    std::uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+    return h;
+  }
+
+  Problem problem_{};
+  TableBox box_{};
+  TableResolution resolution_{};
+  Status end_ = Status::Converged;
+  bool fold_ = false;
+  Axis w_, v_;                    ///< log load, log speed
+  std::vector<double> z_;         ///< slip nodes in z
+  std::vector<double> top_;       ///< i_top at the distinct (load, speed) points, [load][speed]
+  std::vector<double> top_coef_;  ///< its Chebyshev coefficients, [panel][a][b]
+  std::vector<double> coef_;      ///< [panel][m][a][b][field]: Td, Qd, s, dTd/dz, dQd/dz, ds/dz
+};
+
+}  // namespace terrawheel

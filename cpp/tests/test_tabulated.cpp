@@ -1,0 +1,257 @@
+// SPDX-License-Identifier: MIT
+// TabulatedWheel against the Solver it is built from, on seeded random points off the build grid over the whole
+// box: values to 1e-6 of each field's scale (W for Td, W R for Qd, R for s), derivatives against the solver's
+// sensitivities and against differences of the table itself, the end of the branch as the box's boundary, the file
+// round trip and the errors.
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+#include <doctest/doctest.h>
+
+#include <terrawheel/presets.hpp>
+#include <terrawheel/tabulated_wheel.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <optional>
+#include <string>
+
+#include "census.hpp"
+
+using namespace terrawheel;
+
+namespace {
+
+Problem paper() { return {presets::muro1993_wheel(), presets::muro1993_terrain(), {}, {}}; }
+
+/// The box the defaults are made for: the wheel's load and speed within 10 % and a factor sqrt 2.
+TableBox box_around(const Wheel& w, double slip_max = 0.6) {
+  const double v = w.peripheral_speed;
+  return {slip_max, 0.9 * w.load, 1.1 * w.load, v / std::sqrt(2.0), v * std::sqrt(2.0)};
+}
+
+struct Errors {
+  double value[3] = {0, 0, 0};          ///< largest |table - solver| / scale: Td, Qd, s
+  double derivative[3][3] = {};         ///< largest |d table - d solver| * parameter / scale
+  int points = 0;
+};
+
+/// Compares the table with a fresh Solver at `n` seeded random points of the box: slips uniform up to the end and
+/// log-uniform near 0 (one point in five), loads and speeds log-uniform.
+Errors compare(const TabulatedWheel& t, int n, std::uint64_t seed) {
+  const Problem& p = t.problem();
+  const TableBox& b = t.box();
+  Solver solver(p);
+  census::Random rng(seed);
+  Errors e;
+  const Output outputs[3] = {Output::Td, Output::Qd, Output::S};
+  for (int k = 0; k < n; ++k) {
+    const double W = rng.log_uniform(b.load_min, b.load_max), V = rng.log_uniform(b.speed_min, b.speed_max);
+    const double top = t.top_slip(W, V);
+    const double slip = k % 5 == 0 ? top * rng.log_uniform(1e-7, 1e-2) : rng.uniform(0.0, top);
+    const TabulatedResult a = t.evaluate(slip, W, V);
+    const Result r = solver.try_solve(slip, W, V, Sensitivities::OperatingPoint);
+    REQUIRE(a.ok());
+    REQUIRE(r.converged());
+    const double scale[3] = {W, W * p.wheel.radius, p.wheel.radius}, parameter[3] = {1.0, W, V};
+    const double got[3] = {a.td, a.qd, a.s}, want[3] = {r.td, r.qd, r.s};
+    const std::array<double, 3>* d[3] = {&a.dtd, &a.dqd, &a.ds};
+    for (int q = 0; q < 3; ++q) {
+      e.value[q] = std::max(e.value[q], std::abs(got[q] - want[q]) / scale[q]);
+      for (int j = 0; j < 3; ++j)
+        e.derivative[q][j] = std::max(e.derivative[q][j], std::abs((*d[q])[j] - r.derivative(outputs[q], j)) *
+                                                              parameter[j] / scale[q]);
+    }
+    ++e.points;
+  }
+  return e;
+}
+
+void report(const char* name, const TabulatedWheel& t, const Errors& e) {
+  std::printf("%s: %d x %d x %d nodes, end %s; max error / scale over %d points: Td %.2e, Qd %.2e, s %.2e; "
+              "derivatives (slip, load, speed) Td %.1e %.1e %.1e\n",
+              name, t.load_points(), t.speed_points(), t.slip_nodes(), to_string(t.end()), e.points, e.value[0],
+              e.value[1], e.value[2], e.derivative[0][0], e.derivative[0][1], e.derivative[0][2]);
+}
+
+/// The paper's table, built once for all subcases.
+const TabulatedWheel& paper_table() {
+  static const TabulatedWheel table = TabulatedWheel::build(paper(), box_around(paper().wheel));
+  return table;
+}
+
+std::string temp_path(const char* name) { return std::string("tabulated_") + name + ".twt"; }
+
+}  // namespace
+
+TEST_CASE("the paper's wheel: every field within 1e-6 of its scale off the grid, the end a boundary") {
+  const Problem p = paper();
+  const TabulatedWheel& t = paper_table();
+
+  SUBCASE("values and derivatives against the solver") {
+    CHECK(t.end() == Status::TractionLimit);
+    const Errors e = compare(t, 400, 11);
+    report("paper", t, e);
+    for (double v : e.value) CHECK(v <= 1e-6);
+    // the derivatives: in slip from the Hermite pieces, in load and speed from the Chebyshev sums
+    for (int q = 0; q < 3; ++q) {
+      CHECK(e.derivative[q][0] <= 2e-3);
+      CHECK(e.derivative[q][1] <= 5e-4);
+      CHECK(e.derivative[q][2] <= 5e-4);
+    }
+  }
+
+  SUBCASE("past the end: the branch's status and where it ends") {
+    Solver solver(p);
+    const double W = 1.05 * p.wheel.load, V = 0.9 * p.wheel.peripheral_speed;
+    const Result past = solver.try_solve(0.59, W, V);
+    REQUIRE(past.status == Status::TractionLimit);
+    CHECK(t.top_slip(W, V) == doctest::Approx(past.last_solved_slip).epsilon(1e-6));
+    const TabulatedResult a = t.evaluate(past.last_solved_slip + 1e-4, W, V);
+    CHECK(a.status == Status::TractionLimit);
+    CHECK(std::isnan(a.td));
+    CHECK(a.last_solved_slip == doctest::Approx(past.last_solved_slip).epsilon(1e-6));
+    CHECK(t.evaluate(past.last_solved_slip - 1e-4, W, V).ok());
+  }
+
+  SUBCASE("the derivatives are those of the interpolant (central differences of the table)") {
+    census::Random rng(5);
+    for (int k = 0; k < 50; ++k) {
+      const double W = rng.uniform(0.92, 1.08) * p.wheel.load, V = rng.uniform(0.75, 1.3) * p.wheel.peripheral_speed;
+      const double slip = rng.uniform(0.01, 0.95) * t.top_slip(W, V);
+      const TabulatedResult a = t.evaluate(slip, W, V);
+      const double h[3] = {1e-6, 1e-5 * W, 1e-5 * V};
+      for (int j = 0; j < 3; ++j) {
+        double x[3] = {slip, W, V}, y[3] = {slip, W, V};
+        x[j] += h[j], y[j] -= h[j];
+        const TabulatedResult ap = t.evaluate(x[0], x[1], x[2]), am = t.evaluate(y[0], y[1], y[2]);
+        const double scale_j = j == 0 ? 1.0 : x[j];
+        CHECK(std::abs((ap.td - am.td) / (2 * h[j]) - a.dtd[j]) * scale_j / W < 1e-6);
+        CHECK(std::abs((ap.qd - am.qd) / (2 * h[j]) - a.dqd[j]) * scale_j / (W * p.wheel.radius) < 1e-6);
+        CHECK(std::abs((ap.s - am.s) / (2 * h[j]) - a.ds[j]) * scale_j / p.wheel.radius < 1e-6);
+      }
+    }
+  }
+
+  SUBCASE("outside the box: invalid input, never an extrapolation") {
+    const double W = p.wheel.load, V = p.wheel.peripheral_speed;
+    for (const TabulatedResult& a : {t.evaluate(0.1, 0.8 * W, V), t.evaluate(0.1, W, 0.5 * V), t.evaluate(-0.1, W, V),
+                                     t.evaluate(NAN, W, V), t.evaluate(0.1, NAN, V), t.evaluate(0.1, W, INFINITY)}) {
+      CHECK(a.status == Status::InvalidInput);
+      CHECK(std::string(a.reason).size() > 0);
+      CHECK(std::isnan(a.td));
+    }
+  }
+
+  SUBCASE("saved and loaded: the same bytes, the same answers, the problem reported") {
+    const std::string path = temp_path("paper");
+    t.save(path);
+    const TabulatedWheel back = TabulatedWheel::load(path);
+    CHECK(back.serialise() == t.serialise());
+    CHECK(back.problem().terrain.c2 == p.terrain.c2);
+    CHECK(back.problem().wheel.radius == p.wheel.radius);
+    CHECK(back.box().load_max == t.box().load_max);
+    census::Random rng(9);
+    for (int k = 0; k < 20; ++k) {
+      const double W = rng.uniform(0.9, 1.1) * p.wheel.load, V = p.wheel.peripheral_speed, s = rng.uniform(0, 0.5);
+      const TabulatedResult a = t.evaluate(s, W, V), b = back.evaluate(s, W, V);
+      CHECK(std::memcmp(&a.td, &b.td, sizeof a.td) == 0);
+      CHECK(std::memcmp(a.dqd.data(), b.dqd.data(), sizeof a.dqd) == 0);
+      CHECK(a.status == b.status);
+    }
+    std::remove(path.c_str());
+  }
+
+  SUBCASE("a corrupt, truncated, foreign or newer file is a TableFileError saying which") {
+    std::string bytes = t.serialise();
+    auto message = [](const std::string& b) {
+      try {
+        TabulatedWheel::deserialise(b, "f");
+      } catch (const TableFileError& e) {
+        return std::string(e.what());
+      }
+      return std::string("no error");
+    };
+    std::string flipped = bytes;
+    flipped[flipped.size() / 2] ^= 0x10;
+    CHECK(message(flipped).find("corrupt") != std::string::npos);
+    CHECK(message(bytes.substr(0, bytes.size() / 3)).find("corrupt") != std::string::npos);
+    CHECK(message("not a table at all").find("not a terrawheel table") != std::string::npos);
+    std::string newer = bytes;
+    newer[8] = 2;
+    CHECK(message(newer).find("version 2") != std::string::npos);
+    CHECK_THROWS_AS(TabulatedWheel::load("no/such/table.twt"), TableFileError);
+  }
+}
+
+TEST_CASE("random plausible wheels and soils: every field within 1e-6 of its scale") {
+  int built = 0;
+  for (int index = 0; index < 40 && built < 3; ++index) {
+    const Problem p = census::make_case(20240611, index);
+    std::optional<TabulatedWheel> table;
+    try {
+      table.emplace(TabulatedWheel::build(p, box_around(p.wheel, 0.3)));
+    } catch (const std::invalid_argument&) {  // the branch's end jumps within the box: another case
+      continue;
+    } catch (const NoEquilibriumError&) {  // no branch at some load and speed of the box
+      continue;
+    }
+    const TabulatedWheel& t = *table;
+    ++built;
+    const Errors e = compare(t, 150, 100 + index);
+    char name[32];
+    std::snprintf(name, sizeof name, "census case %d", index);
+    report(name, t, e);
+    for (double v : e.value) CHECK(v <= 1e-6);
+  }
+  CHECK(built == 3);
+}
+
+TEST_CASE("bad boxes and resolutions name the parameter, its value and the valid range") {
+  const Problem p = paper();
+  const TableBox good = box_around(p.wheel);
+  auto message = [&](TableBox b, TableResolution r = {}) {
+    try {
+      TabulatedWheel::build(p, b, r);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  TableBox b = good;
+  b.load_max = 0.5 * b.load_min;
+  CHECK(message(b).find("box.load_max = ") == 0);
+  CHECK(message(b).find(">= box.load_min") != std::string::npos);
+  b = good, b.load_min = 0.0;
+  CHECK(message(b).find("box.load_min = 0 is invalid: must be finite and > 0") == 0);
+  b = good, b.speed_min = NAN;
+  CHECK(message(b).find("box.speed_min = nan") == 0);
+  b = good, b.slip_max = 1.0;
+  CHECK(message(b).find("box.slip_max = 1 is invalid: must be in (0, 1)") == 0);
+  TableResolution r;
+  r.load_nodes = 40;
+  CHECK(message(good, r).find("resolution.load_nodes = 40") == 0);
+  r = {}, r.slip_intervals = 2;
+  CHECK(message(good, r).find("resolution.slip_intervals = 2") == 0);
+  // a box over which the branch ends by a fold at small loads and at the traction limit at large ones
+  b = {0.7, 800.0, 1600.0, 0.05, 0.1};
+  const std::string jump = message(b);
+  CHECK(jump.find("ends differently within the box") != std::string::npos);
+  CHECK(jump.find("box.slip_max below") != std::string::npos);
+}
+
+TEST_CASE("one load and one speed, and lambda = 0: the degenerate dimensions have one point") {
+  Problem p = paper();
+  p.terrain.lam = 0.0;
+  TableBox b = box_around(p.wheel, 0.3);
+  b.load_max = b.load_min;
+  const TabulatedWheel t = TabulatedWheel::build(p, b);
+  CHECK(t.load_points() == 1);
+  CHECK(t.speed_points() == 1);
+  Solver solver(p);
+  for (double slip : {0.0, 0.013, 0.17, 0.29}) {
+    const TabulatedResult a = t.evaluate(slip, b.load_min, 0.07);
+    const Result r = solver.try_solve(slip, b.load_min, 0.07, Sensitivities::OperatingPoint);
+    CHECK(std::abs(a.td - r.td) <= 1e-6 * b.load_min);
+    CHECK(a.dtd[2] == 0.0);
+  }
+}
