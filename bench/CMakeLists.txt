@@ -6,6 +6,10 @@ find_package(benchmark REQUIRED)
 add_executable(bench_solver cpp/bench_solver.cpp)
 target_link_libraries(bench_solver PRIVATE terrawheel::terrawheel benchmark::benchmark)
 
+# Google Benchmark cases of TabulatedWheel: evaluation, and the build of the paper's table.
+add_executable(bench_tabulated cpp/bench_tabulated.cpp)
+target_link_libraries(bench_tabulated PRIVATE terrawheel::terrawheel benchmark::benchmark)
+
 # Zero allocations per steady-state solve (a plain executable; exit status 0 = pass).
 add_executable(alloc_check cpp/alloc_check.cpp)
 target_link_libraries(alloc_check PRIVATE terrawheel::terrawheel)
@@ -22,7 +26,7 @@ target_link_libraries(cases PRIVATE terrawheel::terrawheel)
 add_executable(profile_driver cpp/profile_driver.cpp)
 target_link_libraries(profile_driver PRIVATE terrawheel::terrawheel)
 
-foreach(target bench_solver alloc_check accuracy cases profile_driver)
+foreach(target bench_solver bench_tabulated alloc_check accuracy cases profile_driver)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
 endforeach()
 

@@ -12,7 +12,8 @@ pybind11_add_module(_core
   src/result.cpp
   src/laws.cpp
   src/presets.cpp
-  src/solver.cpp)
+  src/solver.cpp
+  src/tabulated.cpp)
 target_link_libraries(_core PRIVATE terrawheel::terrawheel)
 target_compile_options(_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
 

@@ -67,6 +67,13 @@
 // last converged forces (state 2, counted; none occur in these runs). On a slope steeper than the wheels can climb
 // (e.g. --slope 25) they dig to the end of their branch and spin, and the rover does not move.
 //
+// Tabulated wheels (--tabulated, or --table FILE to load a saved table, building and saving it if FILE is missing):
+// the four wheels share one terrawheel::TabulatedWheel of the rover's wheel over slip up to 0.95 (the end of the
+// branch, where the contact vanishes, is the table's boundary), loads 0.75-1.25 times the static front and rear
+// wheel loads and rim speeds v_eps-1.2 times the no-load rim speed, and each step evaluates it instead of solving:
+// the same Td, Qd, s and derivatives to about 1e-5 of their scales (checked against the solver every 100th step,
+// printed), in a fraction of a microsecond per wheel. The table has no loading speed, so none is printed.
+//
 // Usage: rover_on_sand [options] [out.csv]   (default out.csv: rover_on_sand.csv)
 //   --slope deg         slope climbed (default 15; 25 is too steep for the wheels)
 //   --mass kg (100)     --gravity m/s2 (9.81)   --inertia kg_m2 per wheel (0.5)
@@ -74,6 +81,7 @@
 //   --rim-speed m/s     no-load rim speed at full voltage (0.06)       --ramp s   voltage ramp from 0 (2)
 //   --cg-height m (0.3)  --wheelbase m (0.8)  --cg-to-front m (wheelbase / 2)
 //   --duration s (10)    --rate Hz (1000)     --v-eps m/s (0.001)
+//   --tabulated          the forces from a TabulatedWheel   --table FILE   the same, the table loaded from FILE
 // The CSV has one row per step: t, V, a, u, then per wheel (fl, fr, rl, rr) omega, slip, W, T, Td, Qd, s (rut
 // depth, eq. 30), state; the state at t, the forces acting over the step and the acceleration they give. The
 // program prints the landmarks of the branches at the static loads, the state once a second, and a summary: final
@@ -94,6 +102,7 @@
 
 #include <terrawheel/presets.hpp>
 #include <terrawheel/solver.hpp>
+#include <terrawheel/tabulated_wheel.hpp>
 #include <terrawheel/wheel_slip.hpp>
 
 namespace {
@@ -121,6 +130,8 @@ struct Config {
   double duration = 10.0;      // [s]
   double rate = 1000.0;        // [Hz]
   double v_eps = 1e-3;         // [m/s]
+  bool tabulated = false;      // forces from a TabulatedWheel
+  std::string table;           // its file ("" : built, not saved)
   std::string csv = "rover_on_sand.csv";
 };
 
@@ -131,9 +142,11 @@ enum class WheelState { OnBranch = 0, BranchEnd = 1, Held = 2 };
 
 /// One wheel: its solver, its spin, and the forces applied in the current step with their slopes.
 struct Corner {
-  Corner(const terrawheel::Wheel& wheel, const terrawheel::Terrain& terrain) : solver(wheel, terrain) {}
+  Corner(const terrawheel::Wheel& wheel, const terrawheel::Terrain& terrain, const terrawheel::TabulatedWheel* t)
+      : solver(wheel, terrain), table(t) {}
 
   terrawheel::Solver solver;
+  const terrawheel::TabulatedWheel* table;  // if set, the forces come from the table
   double omega = 0.0;  // [rad/s]
   double load = 0.0;   // W [N]
   double slip = 0.0;   // kinematic slip i_d of this step
@@ -148,8 +161,27 @@ struct Corner {
 
   Result solve(double at_slip) {
     ++solves;
-    const Result r = solver.try_solve(at_slip, load, rim, Sensitivities::OperatingPoint);
+    const Result r = table ? from_table(at_slip) : solver.try_solve(at_slip, load, rim, Sensitivities::OperatingPoint);
     no_equilibrium_reports += terrawheel::no_equilibrium(r.status);
+    return r;
+  }
+
+  /// The table's Td, Qd, s and their derivatives as a Result (the fields this program reads).
+  Result from_table(double at_slip) const {
+    // past slip_max, but past the branch's end too: the table's answer at slip_max is that end
+    const double top = table->top_slip(load, rim), slip_max = table->box().slip_max;
+    const bool past_end = at_slip > slip_max && top < slip_max;
+    const terrawheel::TabulatedResult t = table->evaluate(past_end ? slip_max : at_slip, load, rim);
+    Result r;
+    r.status = t.status;
+    r.slip = at_slip, r.load = load, r.peripheral_speed = rim;
+    r.last_solved_slip = t.last_solved_slip;
+    r.td = t.td, r.qd = t.qd, r.s = t.s;
+    for (int j = 0; j < 3; ++j) {
+      r.sensitivity[static_cast<int>(Output::Td)][j] = t.dtd[j];
+      r.sensitivity[static_cast<int>(Output::Qd)][j] = t.dqd[j];
+      r.sensitivity[static_cast<int>(Output::S)][j] = t.ds[j];
+    }
     return r;
   }
 
@@ -239,7 +271,7 @@ void usage(FILE* out) {
                "usage: rover_on_sand [--slope deg] [--mass kg] [--gravity m/s2] [--inertia kg_m2]\n"
                "                     [--stall-torque N_m] [--rim-speed m/s] [--ramp s] [--cg-height m]\n"
                "                     [--wheelbase m] [--cg-to-front m] [--duration s] [--rate Hz] [--v-eps m/s]\n"
-               "                     [out.csv]\n"
+               "                     [--tabulated] [--table FILE] [out.csv]\n"
                "A four-wheel rover climbing a slope of the sand of Muro (1993); writes one CSV row per step.\n"
                "Defaults: --slope 15 (25 is too steep) --mass 100 --gravity 9.81 --inertia 0.5 --stall-torque 50\n"
                "--rim-speed 0.06 --ramp 2 --cg-height 0.3 --wheelbase 0.8 --cg-to-front 0.4 --duration 10\n"
@@ -279,6 +311,15 @@ Config parse(int argc, char** argv) {
     else if (a == "--duration") c.duration = value();
     else if (a == "--rate") c.rate = value();
     else if (a == "--v-eps") c.v_eps = value();
+    else if (a == "--tabulated") c.tabulated = true;
+    else if (a == "--table") {
+      if (k + 1 >= argc) {
+        std::fprintf(stderr, "rover_on_sand: --table needs a file name\n");
+        std::exit(2);
+      }
+      c.table = argv[++k];
+      c.tabulated = true;
+    }
     else if (!a.empty() && a[0] != '-' && !have_csv) {
       c.csv = a;
       have_csv = true;
@@ -325,13 +366,53 @@ int main(int argc, char** argv) {
   const double static_front = front_axle(0.0), static_rear = normal - static_front;
   const terrawheel::Wheel wheel{0.5 * static_front, R, wheel_width, cfg.rim_speed};
 
+  // the table of the tabulated run: one for the four wheels, over their loads and rim speeds (header comment)
+  std::unique_ptr<terrawheel::TabulatedWheel> table;
+  if (cfg.tabulated) {
+    const terrawheel::TableBox box{0.95, 0.75 * 0.5 * static_front, 1.25 * 0.5 * static_rear, cfg.v_eps,
+                                   1.2 * cfg.rim_speed};
+    terrawheel::TableResolution resolution;
+    resolution.slip_intervals = 96;
+    resolution.speed_panels = 2;  // rim speeds over a factor of 70
+    const auto start = std::chrono::steady_clock::now();
+    std::string origin = "built";
+    try {
+      std::FILE* f = cfg.table.empty() ? nullptr : std::fopen(cfg.table.c_str(), "rb");
+      if (f) {
+        std::fclose(f);
+        table = std::make_unique<terrawheel::TabulatedWheel>(terrawheel::TabulatedWheel::load(cfg.table));
+        origin = "loaded from " + cfg.table;
+      } else {
+        table = std::make_unique<terrawheel::TabulatedWheel>(
+            terrawheel::TabulatedWheel::build({wheel, terrain, {}, {}}, box, resolution));
+        if (!cfg.table.empty()) table->save(cfg.table), origin = "built and saved to " + cfg.table;
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "rover_on_sand: no table: %s\n", e.what());
+      return 1;
+    }
+    const terrawheel::TableBox& b = table->box();
+    if (!(b.load_min <= box.load_min && b.load_max >= box.load_max && b.speed_min <= box.speed_min &&
+          b.speed_max >= box.speed_max && table->problem().wheel.radius == R &&
+          table->problem().wheel.width == wheel_width)) {
+      std::fprintf(stderr, "rover_on_sand: the table in %s is not of this rover's wheel and loads\n",
+                   cfg.table.c_str());
+      return 1;
+    }
+    std::printf("table: %d loads x %d rim speeds x %d slips, slip <= %.2f (end: %s), W %.1f-%.1f N, R omega "
+                "%.4f-%.4f m/s; %s in %.2f s\n",
+                table->load_points(), table->speed_points(), table->slip_nodes(), b.slip_max,
+                to_string(table->end()), b.load_min, b.load_max, b.speed_min, b.speed_max,
+                origin.c_str(),
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
   std::array<std::unique_ptr<Corner>, wheel_count> wheels;
-  for (auto& c : wheels) c = std::make_unique<Corner>(wheel, terrain);
+  for (auto& c : wheels) c = std::make_unique<Corner>(wheel, terrain, table.get());
   for (int k = 0; k < wheel_count; ++k) {  // the state at rest: the forces a wheel holds until it turns
     Corner& c = *wheels[k];
     c.load = 0.5 * (k < 2 ? static_front : static_rear);
     c.rim = cfg.v_eps;
-    c.solve_learning(terrawheel::max_slip_ratio);  // where the branch ends at the static load
+    c.solve_learning(table ? table->box().slip_max : terrawheel::max_slip_ratio);  // where the branch ends
     c.slip = 0.0;
     c.solve_step(0);
     c.solves = c.no_equilibrium_reports = 0;
@@ -360,6 +441,8 @@ int main(int argc, char** argv) {
   step_us.reserve(static_cast<std::size_t>(steps));
   double V = 0.0, accel = 0.0, distance = 0.0, cpu_seconds = 0.0, max_loading_speed = 0.0;
   long branch_end_steps = 0;  // steps in which at least one wheel was past the end of its branch
+  double table_td_error = 0.0, table_qd_error = 0.0;  // largest |table - solver| / scale (tabulated run)
+  long table_checks = 0;
   bool finite = true;
   const auto run_start = std::chrono::steady_clock::now();
   std::printf("rover_on_sand: m = %.0f kg, g = %.2f m/s^2, slope %.1f deg (static wheel loads %.1f N front, %.1f N "
@@ -453,6 +536,16 @@ int main(int argc, char** argv) {
     distance += 0.5 * (V_old + V) * dt;
     step_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - step_start).count());
     cpu_seconds += static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+    if (table && n % 100 == 0) {  // the table against the solver at the forces just applied (not timed)
+      for (const auto& c : wheels) {
+        if (!c->forces.converged()) continue;
+        const Result r = c->solver.try_solve(c->forces.slip, c->forces.load, c->forces.peripheral_speed);
+        if (!r.converged()) continue;
+        ++table_checks;
+        table_td_error = std::max(table_td_error, std::abs(r.td - c->forces.td) / c->forces.load);
+        table_qd_error = std::max(table_qd_error, std::abs(r.qd - c->forces.qd) / (c->forces.load * R));
+      }
+    }
 
     // output: the state at t, the forces that act over the step and the acceleration they give
     std::fprintf(csv, "%.4f,%.9g,%.9g,%.6g", t, V_old, accel, u);
@@ -493,13 +586,18 @@ int main(int argc, char** argv) {
               branch_end_steps, step_us.size());
   std::printf("solves that reported no equilibrium: %ld; wheel steps with forces held after a failure: %ld\n", reports,
               held);
-  std::printf("largest loading speed Vp of the rate law: %.4f m/s\n", max_loading_speed);
+  if (table)
+    std::printf("table against the solver at %ld wheel steps: largest |dTd|/W %.2e, |dQd|/(W R) %.2e\n",
+                table_checks, table_td_error, table_qd_error);
+  else
+    std::printf("largest loading speed Vp of the rate law: %.4f m/s\n", max_loading_speed);
   double sum = 0.0;
   for (double x : step_us) sum += x;
-  std::printf("wall time per step (4 wheels): median %.1f us, mean %.1f us, max %.1f us; %.2f solves per step\n",
+  std::printf("wall time per step (4 wheels%s): median %.1f us, mean %.1f us, max %.1f us; %.2f %s per step\n",
+              table ? ", tabulated" : "",
               median(step_us), sum / static_cast<double>(step_us.size()),
               *std::max_element(step_us.begin(), step_us.end()),
-              static_cast<double>(solves) / static_cast<double>(step_us.size()));
+              static_cast<double>(solves) / static_cast<double>(step_us.size()), table ? "evaluations" : "solves");
   std::printf("total: %.3f s wall for %zu steps (%.3f s wall and %.3f s CPU in the steps, the rest CSV output)\n",
               total, step_us.size(), 1e-6 * sum, cpu_seconds);
   std::printf("CSV: %s\n", cfg.csv.c_str());

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// NoEquilibriumError and SolverError, raised with their attributes set. std::invalid_argument becomes
-// ValueError (pybind11's own translation).
+// NoEquilibriumError and SolverError, raised with their attributes set; TableFileError (an OSError).
+// std::invalid_argument becomes ValueError (pybind11's own translation).
 #include <pybind11/gil_safe_call_once.h>
 
 #include "prelude.hpp"
@@ -47,6 +47,10 @@ void register_errors(py::module_& m) {
     type.attr("message") = "";
     return type;
   });
+
+  py::register_exception<TableFileError>(m, "TableFileError", PyExc_OSError)
+      .attr("__doc__") = "A table file (TabulatedWheel.save/load) could not be written or read: missing, truncated, "
+                         "corrupt, of another format version, or not a table file.";
 
   py::register_exception_translator([](std::exception_ptr p) {
     try {

@@ -14,4 +14,5 @@ PYBIND11_MODULE(_core, m) {
   register_laws(m);
   register_presets(m);
   register_solver(m);
+  register_tabulated(m);
 }

@@ -27,6 +27,7 @@ void register_result(py::module_& m);
 void register_laws(py::module_& m);
 void register_presets(py::module_& m);
 void register_solver(py::module_& m);
+void register_tabulated(py::module_& m);
 
 /// (vertical force /W, exit condition /R, Td consistency /W) as a tuple.
 inline py::tuple residual_tuple(const std::array<double, 3>& r) { return py::make_tuple(r[0], r[1], r[2]); }

@@ -29,6 +29,9 @@ from ._core import (
     Sensitivities,
     SolverError,
     Status,
+    TableBox,
+    TableFileError,
+    TableResolution,
     Warning,
     SwitchPoint,
     Terrain,
@@ -46,6 +49,7 @@ from ._core import (
 from .params import ParameterFileError, load_parameters, load_terrain, load_wheel, save_parameters
 from .solver import Solver
 from .sweep import Optimum, SweepResult
+from .tabulated import TabulatedValues, TabulatedWheel
 
 __version__ = _core.__version__
 
@@ -71,6 +75,11 @@ __all__ = [
     "SolverError",
     "Status",
     "SweepResult",
+    "TableBox",
+    "TableFileError",
+    "TableResolution",
+    "TabulatedValues",
+    "TabulatedWheel",
     "SwitchPoint",
     "Terrain",
     "Warning",

@@ -40,6 +40,8 @@ class SolverError(RuntimeError):
     flag: int
     message: str
 
+class TableFileError(OSError): ...
+
 class Wheel:
     fields: ClassVar[Tuple[str, ...]]
     units: ClassVar[Dict[str, str]]
@@ -336,3 +338,80 @@ class Solver:
         sensitivities: Sensitivities = ...,
         progress: _Progress = None,
     ) -> Dict[str, Any]: ...
+
+class TableBox:
+    fields: ClassVar[Tuple[str, ...]]
+    units: ClassVar[Dict[str, str]]
+    paper_units: ClassVar[Dict[str, str]]
+    slip_max: float
+    load_min: float
+    load_max: float
+    speed_min: float
+    speed_max: float
+    def __init__(
+        self, *, slip_max: float = 0.6, load_min: float, load_max: float, speed_min: float, speed_max: float
+    ) -> None: ...
+    def to_dict(self) -> Dict[str, float]: ...
+    @staticmethod
+    def from_dict(mapping: Mapping[str, float]) -> TableBox: ...
+    def validate(self) -> None: ...
+
+class TableResolution:
+    fields: ClassVar[Tuple[str, ...]]
+    slip_intervals: int
+    load_nodes: int
+    speed_nodes: int
+    load_panels: int
+    speed_panels: int
+    def __init__(
+        self,
+        *,
+        slip_intervals: int = 48,
+        load_nodes: int = 7,
+        speed_nodes: int = 7,
+        load_panels: int = 1,
+        speed_panels: int = 1,
+    ) -> None: ...
+    def to_dict(self) -> Dict[str, int]: ...
+    @staticmethod
+    def from_dict(mapping: Mapping[str, int]) -> TableResolution: ...
+    def validate(self) -> None: ...
+
+class TabulatedWheel:
+    @staticmethod
+    def build(
+        solver: Solver, box: TableBox, resolution: TableResolution = ..., threads: int = 1
+    ) -> TabulatedWheel: ...
+    @staticmethod
+    def load(path: str) -> TabulatedWheel: ...
+    def save(self, path: str) -> None: ...
+    def to_bytes(self) -> bytes: ...
+    @staticmethod
+    def from_bytes(data: bytes) -> TabulatedWheel: ...
+    def evaluate(
+        self,
+        slips: npt.NDArray[np.float64],
+        loads: npt.NDArray[np.float64],
+        peripheral_speeds: npt.NDArray[np.float64],
+    ) -> Dict[str, npt.NDArray[Any]]: ...
+    def top_slip(self, load: float, peripheral_speed: float) -> float: ...
+    @property
+    def wheel(self) -> Wheel: ...
+    @property
+    def terrain(self) -> Terrain: ...
+    @property
+    def options(self) -> ModelOptions: ...
+    @property
+    def numerics(self) -> NumericalOptions: ...
+    @property
+    def box(self) -> TableBox: ...
+    @property
+    def resolution(self) -> TableResolution: ...
+    @property
+    def end(self) -> Status: ...
+    @property
+    def load_points(self) -> int: ...
+    @property
+    def speed_points(self) -> int: ...
+    @property
+    def slip_nodes(self) -> int: ...

@@ -63,6 +63,31 @@ struct TableResolution {
   int speed_panels = 1;     ///< panels in log(R omega), in [1, 64]
 };
 
+/// Throws std::invalid_argument naming the first invalid field, its value and the valid range.
+inline void validate(const TableBox& b) {
+  detail::require(b.slip_max > 0.0 && b.slip_max < 1.0, "box.slip_max", b.slip_max, "in (0, 1)");
+  detail::require_positive("box.load_min", b.load_min);
+  detail::require(std::isfinite(b.load_max) && b.load_max >= b.load_min, "box.load_max", b.load_max,
+                  "finite and >= box.load_min");
+  detail::require_positive("box.speed_min", b.speed_min);
+  detail::require(std::isfinite(b.speed_max) && b.speed_max >= b.speed_min, "box.speed_max", b.speed_max,
+                  "finite and >= box.speed_min");
+}
+
+/// Throws std::invalid_argument naming the first invalid field, its value and the valid range.
+inline void validate(const TableResolution& r) {
+  detail::require(r.slip_intervals >= 8 && r.slip_intervals <= 1000, "resolution.slip_intervals", r.slip_intervals,
+                  "an integer in [8, 1000]");
+  detail::require(r.load_nodes >= 1 && r.load_nodes <= 16, "resolution.load_nodes", r.load_nodes,
+                  "an integer in [1, 16]");
+  detail::require(r.speed_nodes >= 1 && r.speed_nodes <= 16, "resolution.speed_nodes", r.speed_nodes,
+                  "an integer in [1, 16]");
+  detail::require(r.load_panels >= 1 && r.load_panels <= 64, "resolution.load_panels", r.load_panels,
+                  "an integer in [1, 64]");
+  detail::require(r.speed_panels >= 1 && r.speed_panels <= 64, "resolution.speed_panels", r.speed_panels,
+                  "an integer in [1, 64]");
+}
+
 /// One evaluation of a TabulatedWheel: Td, Qd, s and their derivatives with respect to (slip, load, peripheral
 /// speed), the columns of Result::sensitivity. NaN unless status is Status::Converged.
 struct TabulatedResult {
@@ -89,7 +114,7 @@ class TabulatedWheel {
   /// The last node before the end of the branch, as a fraction of it: the end itself is where the solver stops (at
   /// a fold its corrector is singular); the last interval reaches the end.
   static constexpr double end_margin = 1e-9, fold_margin = 1e-6;
-  static constexpr int max_nodes = 16;
+  static constexpr int max_nodes = 16;  ///< the largest TableResolution::load_nodes and speed_nodes
 
   /// Tabulates `problem` over `box`: at each (load, speed) point the branch's end from a Solver, then the branch at
   /// the slip nodes. Throws std::invalid_argument for a bad box or resolution (naming the parameter, its value and
@@ -172,7 +197,7 @@ class TabulatedWheel {
     }
     const Place pl = place(load, speed);
     double top[3];  // i_top and its x, y derivatives
-    contract(&top_coef_[static_cast<std::size_t>(pl.panel) * cells()], 1, pl, top);
+    contract<1>(&top_coef_[static_cast<std::size_t>(pl.panel) * cells()], pl, top);
     if (end_ != Status::Converged && slip > top[0]) {
       out.status = end_;
       out.reason = "past the end of the equilibrium branch";
@@ -187,8 +212,8 @@ class TabulatedWheel {
     double g[2][3 * fields2];
     const std::size_t block = cells() * fields2;
     const double* panel = &coef_[static_cast<std::size_t>(pl.panel) * nz * block];
-    contract(panel + m * block, fields2, pl, g[0]);
-    contract(panel + (m + 1) * block, fields2, pl, g[1]);
+    contract<fields2>(panel + m * block, pl, g[0]);
+    contract<fields2>(panel + (m + 1) * block, pl, g[1]);
     double f[3][3], fs[3];  // f[field][value, d/dx, d/dy] at fixed z; fs = d/dslip
     if (m == 0) {
       first_interval(u, top[0], g, f, fs);
@@ -231,7 +256,7 @@ class TabulatedWheel {
       return NAN;
     const Place pl = place(load, speed);
     double top[3];
-    contract(&top_coef_[static_cast<std::size_t>(pl.panel) * cells()], 1, pl, top);
+    contract<1>(&top_coef_[static_cast<std::size_t>(pl.panel) * cells()], pl, top);
     return std::min(top[0], box_.slip_max);
   }
   /// Distinct (load, speed) points solved, and slip nodes per point.
@@ -349,23 +374,8 @@ class TabulatedWheel {
   TabulatedWheel() = default;
 
   static void check(const TableBox& b, const TableResolution& r) {
-    detail::require(b.slip_max > 0.0 && b.slip_max < 1.0, "box.slip_max", b.slip_max, "in (0, 1)");
-    detail::require_positive("box.load_min", b.load_min);
-    detail::require(std::isfinite(b.load_max) && b.load_max >= b.load_min, "box.load_max", b.load_max,
-                    "finite and >= box.load_min");
-    detail::require_positive("box.speed_min", b.speed_min);
-    detail::require(std::isfinite(b.speed_max) && b.speed_max >= b.speed_min, "box.speed_max", b.speed_max,
-                    "finite and >= box.speed_min");
-    detail::require(r.slip_intervals >= 8 && r.slip_intervals <= 1000, "resolution.slip_intervals",
-                    r.slip_intervals, "an integer in [8, 1000]");
-    detail::require(r.load_nodes >= 1 && r.load_nodes <= max_nodes, "resolution.load_nodes", r.load_nodes,
-                    "an integer in [1, 16]");
-    detail::require(r.speed_nodes >= 1 && r.speed_nodes <= max_nodes, "resolution.speed_nodes", r.speed_nodes,
-                    "an integer in [1, 16]");
-    detail::require(r.load_panels >= 1 && r.load_panels <= 64, "resolution.load_panels", r.load_panels,
-                    "an integer in [1, 64]");
-    detail::require(r.speed_panels >= 1 && r.speed_panels <= 64, "resolution.speed_panels", r.speed_panels,
-                    "an integer in [1, 64]");
+    validate(b);
+    validate(r);
   }
 
   /// Runs work(solver, column) for every column on `threads` workers, each with its own Solver; rethrows the first
@@ -571,25 +581,26 @@ class TabulatedWheel {
     }
   }
 
-  /// out[3 q + (0, 1, 2)] = sum c_ab T_a(x) T_b(y) and its x and y derivatives, for each of `width` fields.
-  void contract(const double* c, int width, const Place& pl, double* out) const noexcept {
-    double acc[3 * fields2] = {};
+  /// out[3 q + (0, 1, 2)] = sum c_ab T_a(x) T_b(y) and its x and y derivatives, for each of Width fields.
+  template <int Width>
+  void contract(const double* c, const Place& pl, double* out) const noexcept {
+    double acc[3 * Width] = {};
     const int nw = w_.nodes, nv = v_.nodes;
     for (int a = 0; a < nw; ++a) {
-      double row[fields2] = {}, row_y[fields2] = {};
-      const double* ca = c + static_cast<std::size_t>(a) * nv * width;
+      double row[Width] = {}, row_y[Width] = {};
+      const double* ca = c + static_cast<std::size_t>(a) * nv * Width;
       for (int b = 0; b < nv; ++b)
-        for (int q = 0; q < width; ++q) {
-          row[q] += pl.ty[b] * ca[b * width + q];
-          row_y[q] += pl.dty[b] * ca[b * width + q];
+        for (int q = 0; q < Width; ++q) {
+          row[q] += pl.ty[b] * ca[b * Width + q];
+          row_y[q] += pl.dty[b] * ca[b * Width + q];
         }
-      for (int q = 0; q < width; ++q) {
+      for (int q = 0; q < Width; ++q) {
         acc[3 * q] += pl.tx[a] * row[q];
         acc[3 * q + 1] += pl.dtx[a] * row[q];
         acc[3 * q + 2] += pl.tx[a] * row_y[q];
       }
     }
-    std::copy(acc, acc + 3 * width, out);
+    std::copy(acc, acc + 3 * Width, out);
   }
 
   /// On [0, u_1]: f = A + B u + C u^c2 through f(0), f(u_1) and f'(u_1), which carries the slip sinkage's i_d^c2

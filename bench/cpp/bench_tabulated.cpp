@@ -1,0 +1,111 @@
+// SPDX-License-Identifier: MIT
+// Google Benchmark cases of TabulatedWheel on the paper's wheel over the box its defaults are made for
+// (0.9-1.1 W, 7.07 cm/s / sqrt 2 to x sqrt 2, slip up to the end of the branch).
+//
+//   BM_TableEvaluate          one evaluate() at a random (slip, load, speed) of the box: Td, Qd, s and their 9
+//                             derivatives (1024 points cycled, so the table is cache-warm as in a simulator)
+//   BM_TableEvaluate_Coherent the four wheels of a vehicle step: small moves of slip, load and speed per call
+//   BM_WarmSolve_Reference    the solver's warm-started try_solve with Sensitivities::OperatingPoint along the path
+//                             of one wheel of the coherent case, for comparison
+//   BM_TableBuild             TabulatedWheel::build with the default resolution, one thread
+//
+// Counters: per_wheel_s = time per wheel evaluation (coherent case); points = distinct (load, speed) points x slip
+// nodes of the table (BM_TableBuild).
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <vector>
+
+#include <terrawheel/terrawheel.hpp>
+
+#include "../../cpp/tests/census.hpp"
+
+namespace tw = terrawheel;
+
+namespace {
+
+tw::Problem paper_problem() { return {tw::presets::muro1993_wheel(), tw::presets::muro1993_terrain(), {}, {}}; }
+
+tw::TableBox paper_box() {
+  const tw::Wheel w = tw::presets::muro1993_wheel();
+  return {0.6, 0.9 * w.load, 1.1 * w.load, w.peripheral_speed / std::sqrt(2.0), w.peripheral_speed * std::sqrt(2.0)};
+}
+
+const tw::TabulatedWheel& paper_table() {
+  static const tw::TabulatedWheel t = tw::TabulatedWheel::build(paper_problem(), paper_box());
+  return t;
+}
+
+struct Points {
+  std::vector<double> slip, load, speed;
+};
+
+/// n random operating points of the box, below the end of the branch.
+Points random_points(const tw::TabulatedWheel& t, int n) {
+  census::Random rng(42);
+  Points p;
+  const tw::TableBox& b = t.box();
+  for (int k = 0; k < n; ++k) {
+    const double W = rng.log_uniform(b.load_min, b.load_max), V = rng.log_uniform(b.speed_min, b.speed_max);
+    p.load.push_back(W), p.speed.push_back(V), p.slip.push_back(rng.uniform(0.0, t.top_slip(W, V)));
+  }
+  return p;
+}
+
+void BM_TableEvaluate(benchmark::State& st) {
+  const tw::TabulatedWheel& t = paper_table();
+  const Points p = random_points(t, 1024);
+  std::size_t k = 0;
+  for (auto _ : st) {
+    const tw::TabulatedResult r = t.evaluate(p.slip[k], p.load[k], p.speed[k]);
+    benchmark::DoNotOptimize(r);
+    k = (k + 1) & 1023;
+  }
+}
+BENCHMARK(BM_TableEvaluate);
+
+void BM_TableEvaluate_Coherent(benchmark::State& st) {
+  const tw::TabulatedWheel& t = paper_table();
+  const double W = tw::presets::muro1993_wheel().load, V = tw::presets::muro1993_wheel().peripheral_speed;
+  long step = 0;
+  for (auto _ : st) {
+    const double phase = 1e-3 * static_cast<double>(step++ % 1000);
+    for (int wheel = 0; wheel < 4; ++wheel) {
+      const tw::TabulatedResult r =
+          t.evaluate(0.1 + 0.2 * phase, W * (0.95 + 0.02 * wheel + 0.01 * phase), V * (1.0 + 0.1 * phase));
+      benchmark::DoNotOptimize(r);
+    }
+  }
+  st.counters["per_wheel_s"] = benchmark::Counter(4.0, benchmark::Counter::kIsIterationInvariantRate |
+                                                           benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_TableEvaluate_Coherent);
+
+void BM_WarmSolve_Reference(benchmark::State& st) {
+  const tw::Wheel w = tw::presets::muro1993_wheel();
+  tw::Solver solver(paper_problem());
+  long step = 0;
+  for (auto _ : st) {  // the path of one wheel of BM_TableEvaluate_Coherent: each call near the previous
+    const double phase = 1e-3 * static_cast<double>(step++ % 1000);
+    const tw::Result r = solver.try_solve(0.1 + 0.2 * phase, w.load * (0.95 + 0.01 * phase),
+                                          w.peripheral_speed * (1.0 + 0.1 * phase), tw::Sensitivities::OperatingPoint);
+    benchmark::DoNotOptimize(r);
+  }
+}
+BENCHMARK(BM_WarmSolve_Reference);
+
+void BM_TableBuild(benchmark::State& st) {
+  int points = 0;
+  for (auto _ : st) {
+    const tw::TabulatedWheel t = tw::TabulatedWheel::build(paper_problem(), paper_box());
+    points = t.load_points() * t.speed_points() * t.slip_nodes();
+    benchmark::DoNotOptimize(t);
+  }
+  st.counters["points"] = points;
+}
+BENCHMARK(BM_TableBuild)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+
+BENCHMARK_MAIN();
