@@ -47,10 +47,12 @@ sweep: $(INSTALL_STAMP)  ## the paper's case, 0-60 % slip
 validate: $(INSTALL_STAMP)  ## the paper's figures and tables, into validation-output/
 	$(VENV)/bin/terrawheel validate --output validation-output
 
-examples: $(BUILD)/build.ninja $(INSTALL_STAMP)  ## the rover simulation, C++ and Python
+examples: $(BUILD)/build.ninja $(INSTALL_STAMP)  ## the rover simulation, C++ and Python, solved and tabulated
 	cmake --build $(BUILD) -j $(JOBS) --target rover_on_sand
 	$(BUILD)/examples/cpp/rover_on_sand rover_on_sand.csv
+	$(BUILD)/examples/cpp/rover_on_sand --tabulated rover_on_sand_tabulated.csv
 	$(PY) examples/python/rover_on_sand.py
+	$(PY) examples/python/rover_on_sand.py --tabulated --csv rover_on_sand_py_tabulated.csv
 
 test-cpp: $(BUILD)/build.ninja  ## C++ tests, example smoke runs, and a consumer of the installed package
 	cmake --build $(BUILD) -j $(JOBS)

@@ -21,6 +21,8 @@ target_compile_options(rover_on_sand PRIVATE -Wall -Wextra -Wpedantic)
 if(TERRAWHEEL_BUILD_TESTS)
   add_test(NAME example_rover_on_sand_climb
     COMMAND rover_on_sand --duration 3 ${CMAKE_CURRENT_BINARY_DIR}/rover_on_sand_climb.csv)
+  add_test(NAME example_rover_on_sand_tabulated
+    COMMAND rover_on_sand --tabulated --duration 3 ${CMAKE_CURRENT_BINARY_DIR}/rover_on_sand_tabulated.csv)
   add_test(NAME example_rover_on_sand_too_steep
     COMMAND rover_on_sand --slope 25 --ramp 1 --duration 3 ${CMAKE_CURRENT_BINARY_DIR}/rover_on_sand_too_steep.csv)
 endif()

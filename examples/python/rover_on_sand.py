@@ -25,6 +25,11 @@ runs ahead of a wheel. Past the end of a wheel's equilibrium branch (the contact
 0.76 rear; the rover climbs up to about 23 degrees) the wheel takes the forces of the branch end at its current load
 and rim speed.
 
+With --tabulated (or --table FILE, which loads a saved table, or builds and saves it if FILE is missing) the four
+wheels share one tw.TabulatedWheel of the rover's wheel, built as the C++ example builds it, and each step evaluates
+it for the four wheels in one vectorised call instead of solving: the same forces to about 1e-5 of their scales
+(checked against the solver every 100th step, printed).
+
 Usage: python examples/python/rover_on_sand.py [--slope 15] [--duration 10] [--csv out.csv] [--plot out.png]
 (--help lists every option; the defaults are those of the C++ example)
 """
@@ -33,6 +38,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import time
 
 import numpy as np
@@ -58,6 +64,7 @@ class Corner:
         self.end = self.end_load = self.end_rim = math.nan  # the end of the branch (less a margin), where found
         self.last_probe = -1000000  # step of the last look for an end that moved up
         self.end_steps = self.held_steps = self.solves = self.no_equilibrium_reports = 0
+        self.checks, self.td_error, self.qd_error = 0, 0.0, 0.0  # the table against the solver (tabulated run)
 
     def solve(self, slip):
         self.solves += 1
@@ -86,8 +93,11 @@ class Corner:
         if clamped and moved and step - self.last_probe >= 100:  # the end may have moved up
             clamped = False
             self.last_probe = step
-        r = self.solve_learning(self.end if clamped else self.slip)
-        if not r.converged:  # keep the last converged forces
+        self.apply(self.solve_learning(self.end if clamped else self.slip))
+
+    def apply(self, r):
+        """Takes the forces of `r` (a solver's Result, or TableForces; None: none) for this step, with their slopes."""
+        if r is None or not r.converged:  # keep the last converged forces
             self.state = HELD
             self.held_steps += 1
             self.dqd_di = self.dtd_di = self.dqd_dv = self.dtd_dv = 0.0
@@ -104,6 +114,40 @@ class Corner:
         else:
             self.dqd_di = r.derivative("qd", "slip")
             self.dtd_di = r.derivative("td", "slip")
+
+
+class TableForces:
+    """A wheel's forces from a TabulatedWheel, read as this program reads the solver's Result."""
+
+    COLUMNS = {"slip": 0, "load": 1, "peripheral_speed": 2}
+
+    def __init__(self, values, k, slip):
+        self.converged = True
+        self.slip = slip
+        self.td, self.qd, self.s = float(values.td[k]), float(values.qd[k]), float(values.s[k])
+        self.max_loading_speed = math.nan  # not tabulated
+        self._rows = {"td": values.dtd[k], "qd": values.dqd[k], "s": values.ds[k]}
+
+    def derivative(self, output, wrt):
+        return float(self._rows[output][self.COLUMNS[wrt]])
+
+
+def tabulated_step(table, wheels):
+    """Every wheel's forces from the table in one vectorised call, at the slip, load and rim speed of the step; a
+    wheel past the end of its branch takes the forces of the end less 2e-4 in slip, as Corner.solve_step does."""
+    slips = np.array([c.slip for c in wheels])
+    loads, rims = np.array([c.load for c in wheels]), np.array([c.rim for c in wheels])
+    # past slip_max the table answers for slip_max, which is past the branch's end in this rover's box
+    values = table.evaluate(np.minimum(slips, table.box.slip_max), loads, rims)
+    past = np.array([tw.no_equilibrium(tw.Status(int(s))) for s in values.status])
+    at = np.where(past, np.maximum(values.last_solved_slip - 2e-4, 0.0), slips)
+    if past.any():
+        values = table.evaluate(np.minimum(at, table.box.slip_max), loads, rims)
+    for k, c in enumerate(wheels):
+        c.solves += 1 + int(past[k])
+        c.no_equilibrium_reports += int(past[k])
+        converged = values.status[k] == int(tw.Status.CONVERGED)
+        c.apply(TableForces(values, k, float(at[k])) if converged else None)
 
 
 def describe_branch(name, wheel, terrain, load, rim, slope):
@@ -131,6 +175,32 @@ def describe_branch(name, wheel, terrain, load, rim, slope):
           f"Td/W = {last.td / load:.3f} (Qd {last.qd:.2f} N m)")
 
 
+def make_table(cfg, wheel, terrain, static_front, static_rear):
+    """The rover's table (module docstring): built, or loaded from cfg.table, or built and saved there."""
+    box = tw.TableBox(slip_max=0.95, load_min=0.75 * 0.5 * static_front, load_max=1.25 * 0.5 * static_rear,
+                      speed_min=cfg.v_eps, speed_max=1.2 * cfg.rim_speed)
+    start = time.perf_counter()
+    if cfg.table and os.path.exists(cfg.table):
+        table, origin = tw.TabulatedWheel.load(cfg.table), f"loaded from {cfg.table}"
+        b = table.box
+        if not (b.load_min <= box.load_min and b.load_max >= box.load_max and b.speed_min <= box.speed_min
+                and b.speed_max >= box.speed_max and table.wheel.radius == wheel.radius
+                and table.wheel.width == wheel.width):
+            raise SystemExit(f"rover_on_sand: the table in {cfg.table} is not of this rover's wheel and loads")
+    else:
+        # rim speeds over a factor of 70: two speed panels
+        resolution = tw.TableResolution(slip_intervals=96, speed_panels=2)
+        table, origin = tw.TabulatedWheel.build(tw.Solver(wheel, terrain), box, resolution), "built"
+        if cfg.table:
+            table.save(cfg.table)
+            origin = f"built and saved to {cfg.table}"
+    b, (loads, speeds, slips) = table.box, table.shape
+    print(f"table: {loads} loads x {speeds} rim speeds x {slips} slips, slip <= {b.slip_max:.2f} (end: "
+          f"{tw.status_text(table.end)}), W {b.load_min:.1f}-{b.load_max:.1f} N, R omega {b.speed_min:.4f}-"
+          f"{b.speed_max:.4f} m/s; {origin} in {time.perf_counter() - start:.2f} s")
+    return table
+
+
 def simulate(cfg, csv):
     """Integrates the rover, writes one CSV row per step to the open file `csv`; returns time series and counters."""
     terrain = tw.presets.muro1993_terrain()
@@ -148,13 +218,19 @@ def simulate(cfg, csv):
     static_front = front_axle(0.0)
     static_rear = normal - static_front
     wheel = tw.Wheel(load=0.5 * static_front, radius=radius, width=WHEEL_WIDTH, peripheral_speed=cfg.rim_speed)
+    table = make_table(cfg, wheel, terrain, static_front, static_rear) if cfg.tabulated else None
     wheels = [Corner(wheel, terrain) for _ in NAMES]
     for k, c in enumerate(wheels):  # the state at rest: the forces a wheel holds until it turns
         c.load = 0.5 * (static_front if k < 2 else static_rear)
         c.rim = v_eps
-        c.solve_learning(MAX_SLIP)  # where the branch ends at the static load
+        if table is None:
+            c.solve_learning(MAX_SLIP)  # where the branch ends at the static load
         c.slip = 0.0
-        c.solve_step(0)
+        if table is None:
+            c.solve_step(0)
+    if table is not None:
+        tabulated_step(table, wheels)
+    for c in wheels:
         c.solves = c.no_equilibrium_reports = 0
         if c.forces is None or not c.forces.converged:
             raise SystemExit(f"rover_on_sand: no equilibrium at zero slip for a wheel load of {c.load:.1f} N")
@@ -188,10 +264,14 @@ def simulate(cfg, csv):
         any_end = False
         for k, c in enumerate(wheels):
             c.load = max(0.5 * (front if k < 2 else normal - front), 0.01 * 0.25 * normal)
+            c.slip = tw.slip_ratio(speed, radius * c.omega, v_eps)
+            c.rim = max(radius * c.omega, v_eps)
+            if table is None:
+                c.solve_step(n)
+        if table is not None:
+            tabulated_step(table, wheels)
+        for k, c in enumerate(wheels):
             r_omega = radius * c.omega
-            c.slip = tw.slip_ratio(speed, r_omega, v_eps)
-            c.rim = max(r_omega, v_eps)
-            c.solve_step(n)
             any_end |= c.state == BRANCH_END
             max_loading_speed = max(max_loading_speed, c.forces.max_loading_speed)
 
@@ -249,6 +329,13 @@ def simulate(cfg, csv):
         distance += 0.5 * (speed_old + speed) * dt
         walls.append(time.perf_counter() - tick)
         cpu_seconds += time.process_time() - cpu_tick
+        if table is not None and n % 100 == 0:  # the table against the solver at the forces just applied
+            for c in wheels:
+                r = c.solver.try_solve(c.forces.slip, c.load, c.rim)
+                if c.state != HELD and r.converged:
+                    c.checks += 1
+                    c.td_error = max(c.td_error, abs(r.td - c.forces.td) / c.load)
+                    c.qd_error = max(c.qd_error, abs(r.qd - c.forces.qd) / (c.load * radius))
 
         # output: the state at t, the forces that act over the step and the acceleration they give
         row = "%.4f,%.9g,%.9g,%.6g" % (t, speed_old, accel, u)
@@ -277,10 +364,15 @@ def simulate(cfg, csv):
           f"{branch_end_steps} of {steps}")
     print(f"solves that reported no equilibrium: {sum(c.no_equilibrium_reports for c in wheels)}; wheel steps with "
           f"forces held after a failure: {sum(c.held_steps for c in wheels)}")
-    print(f"largest loading speed Vp of the rate law: {max_loading_speed:.4f} m/s")
+    if table is None:
+        print(f"largest loading speed Vp of the rate law: {max_loading_speed:.4f} m/s")
+    else:
+        print(f"table against the solver at {sum(c.checks for c in wheels)} wheel steps: largest |dTd|/W "
+              f"{max(c.td_error for c in wheels):.2e}, |dQd|/(W R) {max(c.qd_error for c in wheels):.2e}")
     walls_us = 1e6 * np.array(walls)
-    print(f"wall time per step (4 wheels): median {np.median(walls_us):.1f} us, mean {walls_us.mean():.1f} us, "
-          f"max {walls_us.max():.1f} us; {sum(c.solves for c in wheels) / steps:.2f} solves per step")
+    print(f"wall time per step (4 wheels{', tabulated' if table is not None else ''}): median "
+          f"{np.median(walls_us):.1f} us, mean {walls_us.mean():.1f} us, max {walls_us.max():.1f} us; "
+          f"{sum(c.solves for c in wheels) / steps:.2f} {'evaluations' if table is not None else 'solves'} per step")
     print(f"CPU time in the steps: {cpu_seconds:.3f} s")
     return out
 
@@ -307,9 +399,12 @@ def parse(argv=None):
                             help=text + ("" if default is None else f" (default {default:g})"))
     parser.add_argument("--csv", default="rover_on_sand_py.csv", help="output CSV (the C++ example's columns)")
     parser.add_argument("--plot", default="rover_on_sand.png", help="speed and slip plot (PNG; needs matplotlib)")
+    parser.add_argument("--tabulated", action="store_true", help="the forces from a TabulatedWheel")
+    parser.add_argument("--table", default="", help="as --tabulated, the table loaded from (or saved to) this file")
     cfg = parser.parse_args(argv)
     if cfg.cg_to_front is None:
         cfg.cg_to_front = 0.5 * cfg.wheelbase
+    cfg.tabulated = cfg.tabulated or bool(cfg.table)
     checks = [
         ("--slope", cfg.slope, 0.0 <= cfg.slope < 60.0, "in [0, 60) degrees"),
         ("--mass", cfg.mass, cfg.mass > 0.0, "> 0"),
