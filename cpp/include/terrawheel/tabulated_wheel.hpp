@@ -5,14 +5,14 @@
 /// many wheels per step: Td, Qd and the total sinkage s with their derivatives in a fraction of a microsecond,
 /// built once from a Solver, saved to and loaded from a file (docs/model.md, "Tabulated wheel").
 ///
-/// Layout. Load and speed enter through x = log W and y = log(R omega), each mapped to [-1, 1] and interpolated by
-/// Chebyshev polynomials on Chebyshev points (the rate factor 1 + lambda Vp^kappa is smooth, close to entire, in
-/// log V; the sinkage a power of W). Slip enters through the fraction u = i_d / i_top(W, V) of the tabulated slip
-/// range, i_top = the end of the branch i_end(W, V) when the branch ends within the box's slip_max (i_end is
-/// tabulated in (x, y) like every field), else slip_max; the end of the branch is a boundary of the box. In u the
-/// fields are piecewise cubic Hermite, from the values and the exact slip derivatives of Solver::try_solve with
-/// Sensitivities::OperatingPoint, on nodes graded towards u = 0 (the slip sinkage grows as i_d^c2, eq. 29: on the
-/// first interval the interpolant is a + b u + c u^c2, which carries that singularity) and uniform above.
+/// Layout. Load and speed enter through log W and log(R omega), split into panels with Chebyshev points each
+/// (the sinkage is a power of W, the rate factor 1 + lambda Vp^kappa nearly entire in log V). Slip enters through
+/// the fraction u = i_d / i_top(W, V) of the tabulated slip range, i_top = the end of the branch i_end(W, V) when
+/// the branch ends within the box's slip_max (i_end is tabulated over (W, V) like every field), else slip_max: the
+/// end of the branch is a boundary of the box. In u the fields are piecewise cubic Hermite, from the values and the
+/// exact slip derivatives of Solver::try_solve with Sensitivities::OperatingPoint, on nodes graded towards u = 0 (the
+/// slip sinkage grows as i_d^c2, eq. 29: on the first interval the interpolant is a + b u + c u^c2, which carries
+/// that singularity) and placed by the branch's curvature above.
 /// Near a fold the branch behaves as sqrt(i_end - i_d): there the Hermite variable is z = 1 - sqrt(1 - u), in which
 /// the branch is smooth, and the last node sits at u = 1 - 1e-6 (the solver's corrector is singular at the fold).
 ///
