@@ -17,7 +17,7 @@ class TabulatedValues:
     load, peripheral speed), the columns of `Result.sensitivity`. NaN where ``status`` is not CONVERGED.
     """
 
-    status: np.ndarray  #: int codes of `Status`: CONVERGED, the end of the branch past it, INVALID_INPUT outside the box
+    status: np.ndarray  #: `Status` codes: CONVERGED, the branch's end past it, INVALID_INPUT outside the box
     td: np.ndarray  #: effective driving force Td [N]
     qd: np.ndarray  #: driving torque Qd [N m]
     s: np.ndarray  #: total sinkage s [m]

@@ -14,7 +14,8 @@
 /// slip sinkage grows as i_d^c2, eq. 29: on the first interval the interpolant is a + b u + c u^c2, which carries
 /// that singularity) and placed by the branch's curvature above.
 /// Near a fold the branch behaves as sqrt(i_end - i_d): there the Hermite variable is z = 1 - sqrt(1 - u), in which
-/// the branch is smooth, and the last node sits at u = 1 - 1e-6 (the solver's corrector is singular at the fold).
+/// the branch is smooth, and the last node sits at u = 1 - 1e-4 (z = 0.99; within that the solver's corrector is
+/// nearly singular, and may not converge), the last interval reaching the fold.
 ///
 /// Evaluation is allocation-free and const (any number of threads may share one table); it never extrapolates:
 /// a slip past i_end(W, V) returns the end's Status, anything outside the box Status::InvalidInput.
@@ -113,7 +114,7 @@ class TabulatedWheel {
   static constexpr double grading_ratio = 1.5, first_node = 1e-5;
   /// The last node before the end of the branch, as a fraction of it: the end itself is where the solver stops (at
   /// a fold its corrector is singular); the last interval reaches the end.
-  static constexpr double end_margin = 1e-9, fold_margin = 1e-6;
+  static constexpr double end_margin = 1e-9, fold_margin = 1e-4;
   static constexpr int max_nodes = 16;  ///< the largest TableResolution::load_nodes and speed_nodes
 
   /// Tabulates `problem` over `box`: at each (load, speed) point the branch's end from a Solver, then the branch at
@@ -153,12 +154,13 @@ class TabulatedWheel {
       t.end_ = kinds[low];
       for (int c = 0; c < columns; ++c) {
         if (kinds[c] == t.end_) continue;
+        const char* other = kinds[c] == Status::Converged ? "no end before slip 1" : to_string(kinds[c]);
         char buf[480];
         std::snprintf(buf, sizeof buf,
                       "TabulatedWheel: the equilibrium branch ends differently within the box (%s at slip %.6g, "
                       "load %g N, speed %g m/s; %s at load %g N, speed %g m/s), and its end jumps between them. "
                       "Take a smaller box, or box.slip_max below %.6g, the smallest end",
-                      to_string(t.end_), ends[low], load_of(low), speed_of(low), to_string(kinds[c]), load_of(c),
+                      to_string(t.end_), ends[low], load_of(low), speed_of(low), other, load_of(c),
                       speed_of(c), ends[low]);
         throw std::invalid_argument(buf);
       }
@@ -166,16 +168,18 @@ class TabulatedWheel {
     t.fold_ = t.end_ == Status::Fold;
     t.top_.resize(static_cast<std::size_t>(columns));
     for (int c = 0; c < columns; ++c) t.top_[c] = t.end_ == Status::Converged ? box.slip_max : ends[c];
-    t.top_coef_ = t.panel_coefficients(t.top_.data(), 1, 1);
 
     // slip nodes from the curvature of the branch at the box's corners and centre
     t.make_nodes(threads, load_of, speed_of);
     const int nz = static_cast<int>(t.z_.size());
     std::vector<double> values(static_cast<std::size_t>(columns) * nz * fields2);  // [m][column][field]
     parallel(problem, columns, threads, [&](Solver& solver, int c) {
+      t.top_[c] = t.branch_top(solver, load_of(c), speed_of(c));
       for (int m = 0; m < nz; ++m)
-        t.sample(solver, load_of(c), speed_of(c), t.top_[c], t.z_[m], &values[(std::size_t(m) * columns + c) * fields2]);
+        t.sample(solver, load_of(c), speed_of(c), t.top_[c], t.z_[m],
+                 &values[(static_cast<std::size_t>(m) * columns + c) * fields2]);
     });
+    t.top_coef_ = t.panel_coefficients(t.top_.data(), 1, 1);
     t.coef_ = t.panel_coefficients(values.data(), nz, fields2);
     return t;
   }
@@ -462,6 +466,15 @@ class TabulatedWheel {
   double u_of_z(double z) const noexcept { return fold_ ? 1.0 - (1.0 - z) * (1.0 - z) : z; }
   double du_dz(double z) const noexcept { return fold_ ? 2.0 * (1.0 - z) : 1.0; }
 
+  /// The slip range of the column (load, speed) on the branch `solver` follows next: slip_max, or the end as this
+  /// solver locates it (a fold is located to about 1e-7 relative; the nodes near it must lie on the same following).
+  double branch_top(Solver& solver, double load, double speed) const {
+    if (end_ == Status::Converged) return box_.slip_max;
+    const Result r = solver.try_solve(max_slip_ratio, load, speed);
+    if (r.status != end_ || !std::isfinite(r.last_solved_slip)) throw_if_failed(r);
+    return r.last_solved_slip;
+  }
+
   /// Td, Qd, s and their z-derivatives at node z of the column (load, speed) whose slips end at top.
   void sample(Solver& solver, double load, double speed, double top, double z, double* v) const {
     const Result r = solver.try_solve(u_of_z(z) * top, load, speed, Sensitivities::OperatingPoint);
@@ -476,12 +489,14 @@ class TabulatedWheel {
 
   /// Nodes in z: 0, the graded nodes up to z_g = 2/slip_intervals, then slip_intervals - 2 intervals up to the end
   /// (before a fold at u = 1 - fold_margin) placed where the branch bends: the cubic Hermite error of an interval
-  /// h is h^4 |f| / 384, so the nodes equidistribute |f|^(1/4), the largest over the three fields (each
-  /// over its scale) at the box's corners and centre, from a fine sample (4 points per interval).
+  /// h is h^4 |f4| / 384 (f4 the fourth derivative), so the nodes equidistribute |f4|^(1/4), the largest over the
+  /// three fields (each over its scale) at the box's corners and centre, from a fine sample (4 points per interval;
+  /// f4 from the jumps of the third derivatives of its Hermite cubics).
   template <class LoadOf, class SpeedOf>
   void make_nodes(int threads, LoadOf load_of, SpeedOf speed_of) {
     const int n = resolution_.slip_intervals, fine = 4 * (n - 2);
-    const double zg = 2.0 / n, last = end_ == Status::Converged ? 1.0 : z_of_u(1.0 - (fold_ ? fold_margin : end_margin));
+    const double zg = 2.0 / n;
+    const double last = end_ == Status::Converged ? 1.0 : z_of_u(1.0 - (fold_ ? fold_margin : end_margin));
     z_.assign(1, 0.0);
     std::vector<double> graded;
     for (double g = zg / grading_ratio; g > first_node; g /= grading_ratio) graded.push_back(g);
@@ -499,8 +514,9 @@ class TabulatedWheel {
     std::vector<double> samples(probes.size() * (fine + 1) * fields2);
     parallel(problem_, static_cast<int>(probes.size()), threads, [&](Solver& solver, int p) {
       const int c = probes[p];
+      const double top = branch_top(solver, load_of(c), speed_of(c));
       for (int k = 0; k <= fine; ++k)
-        sample(solver, load_of(c), speed_of(c), top_[c], zg + h * k, &samples[(p * (fine + 1) + k) * fields2]);
+        sample(solver, load_of(c), speed_of(c), top, zg + h * k, &samples[(p * (fine + 1) + k) * fields2]);
     });
     // third derivative of the Hermite cubic on each fine interval, per probe and field over its scale
     std::vector<double> density(static_cast<std::size_t>(fine), 0.0);
