@@ -20,6 +20,7 @@
 /// Evaluation is allocation-free and const (any number of threads may share one table); it never extrapolates:
 /// a slip past i_end(W, V) returns the end's Status, anything outside the box Status::InvalidInput.
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -201,7 +202,7 @@ class TabulatedWheel {
     }
     const Place pl = place(load, speed);
     double top[3];  // i_top and its x, y derivatives
-    contract<1>(&top_coef_[static_cast<std::size_t>(pl.panel) * cells()], pl, top);
+    top_of(pl, top);
     if (end_ != Status::Converged && slip > top[0]) {
       out.status = end_;
       out.reason = "past the end of the equilibrium branch";
@@ -216,8 +217,8 @@ class TabulatedWheel {
     double g[2][3 * fields2];
     const std::size_t block = cells() * fields2;
     const double* panel = &coef_[static_cast<std::size_t>(pl.panel) * nz * block];
-    contract<fields2>(panel + m * block, pl, g[0]);
-    contract<fields2>(panel + (m + 1) * block, pl, g[1]);
+    const double* const nodes[2] = {panel + m * block, panel + (m + 1) * block};
+    contract<fields2, 2>(nodes, pl, g);
     double f[3][3], fs[3];  // f[field][value, d/dx, d/dy] at fixed z; fs = d/dslip
     if (m == 0) {
       first_interval(u, top[0], g, f, fs);
@@ -260,7 +261,7 @@ class TabulatedWheel {
       return NAN;
     const Place pl = place(load, speed);
     double top[3];
-    contract<1>(&top_coef_[static_cast<std::size_t>(pl.panel) * cells()], pl, top);
+    top_of(pl, top);
     return std::min(top[0], box_.slip_max);
   }
   /// Distinct (load, speed) points solved, and slip nodes per point.
@@ -461,6 +462,14 @@ class TabulatedWheel {
     return pl;
   }
 
+  /// i_top at a place, with its x and y derivatives.
+  void top_of(const Place& pl, double (&top)[3]) const noexcept {
+    const double* const c[1] = {&top_coef_[static_cast<std::size_t>(pl.panel) * cells()]};
+    double out[1][3];
+    contract<1>(c, pl, out);
+    std::copy(out[0], out[0] + 3, top);
+  }
+
   /// z(u): u, or 1 - sqrt(1 - u) before a fold; and its inverse and du/dz.
   double z_of_u(double u) const noexcept { return fold_ ? 1.0 - std::sqrt(1.0 - u) : u; }
   double u_of_z(double z) const noexcept { return fold_ ? 1.0 - (1.0 - z) * (1.0 - z) : z; }
@@ -597,26 +606,40 @@ class TabulatedWheel {
     }
   }
 
-  /// out[3 q + (0, 1, 2)] = sum c_ab T_a(x) T_b(y) and its x and y derivatives, for each of Width fields.
-  template <int Width>
-  void contract(const double* c, const Place& pl, double* out) const noexcept {
-    double acc[3 * Width] = {};
+  /// out[k][3 q + (0, 1, 2)] = sum c_ab T_a(x) T_b(y) and its x and y derivatives, for each of Width fields of
+  /// Blocks coefficient blocks c[k] (the two nodes of a slip interval share one pass over the weights). Eigen's
+  /// fixed-size arrays keep the Width fields in SIMD registers.
+  template <int Width, int Blocks = 1>
+  void contract(const double* const (&c)[Blocks], const Place& pl, double (&out)[Blocks][3 * Width]) const noexcept {
+    using Fields = Eigen::Array<double, Width, 1>;
+    Fields acc[Blocks], acc_x[Blocks], acc_y[Blocks];
+    for (int k = 0; k < Blocks; ++k) acc[k].setZero(), acc_x[k].setZero(), acc_y[k].setZero();
     const int nw = w_.nodes, nv = v_.nodes;
     for (int a = 0; a < nw; ++a) {
-      double row[Width] = {}, row_y[Width] = {};
-      const double* ca = c + static_cast<std::size_t>(a) * nv * Width;
-      for (int b = 0; b < nv; ++b)
-        for (int q = 0; q < Width; ++q) {
-          row[q] += pl.ty[b] * ca[b * Width + q];
-          row_y[q] += pl.dty[b] * ca[b * Width + q];
+      Fields row[Blocks], row_y[Blocks];
+      for (int k = 0; k < Blocks; ++k) row[k].setZero(), row_y[k].setZero();
+      const std::size_t offset = static_cast<std::size_t>(a) * nv * Width;
+      for (int b = 0; b < nv; ++b) {
+        const double ty = pl.ty[b], dty = pl.dty[b];
+        for (int k = 0; k < Blocks; ++k) {
+          const Eigen::Map<const Fields> cb(c[k] + offset + b * Width);
+          row[k] += ty * cb;
+          row_y[k] += dty * cb;
         }
-      for (int q = 0; q < Width; ++q) {
-        acc[3 * q] += pl.tx[a] * row[q];
-        acc[3 * q + 1] += pl.dtx[a] * row[q];
-        acc[3 * q + 2] += pl.tx[a] * row_y[q];
+      }
+      const double tx = pl.tx[a], dtx = pl.dtx[a];
+      for (int k = 0; k < Blocks; ++k) {
+        acc[k] += tx * row[k];
+        acc_x[k] += dtx * row[k];
+        acc_y[k] += tx * row_y[k];
       }
     }
-    std::copy(acc, acc + 3 * Width, out);
+    for (int k = 0; k < Blocks; ++k)
+      for (int q = 0; q < Width; ++q) {
+        out[k][3 * q] = acc[k][q];
+        out[k][3 * q + 1] = acc_x[k][q];
+        out[k][3 * q + 2] = acc_y[k][q];
+      }
   }
 
   /// On [0, u_1]: f = A + B u + C u^c2 through f(0), f(u_1) and f'(u_1), which carries the slip sinkage's i_d^c2
