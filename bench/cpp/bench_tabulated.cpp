@@ -116,7 +116,7 @@ void BM_TableBuild(benchmark::State& st) {
     const tw::Result r = solver.try_solve(p.slip[k], p.load[k], p.speed[k]);
     if (!e.ok() || !r.converged()) continue;
     const double W = p.load[k];
-    worst = std::max({worst, std::abs(e.td - r.td) / W, std::abs(e.qd - r.qd) / (W * R), std::abs(e.s - r.sinkage) / R});
+    worst = std::max({worst, std::abs(e.td - r.td) / W, std::abs(e.qd - r.qd) / (W * R), std::abs(e.s - r.s) / R});
   }
   st.counters["max_error_over_scale"] = worst;
 }
