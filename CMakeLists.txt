@@ -55,7 +55,7 @@ install(FILES ${PROJECT_BINARY_DIR}/terrawheelConfig.cmake ${PROJECT_BINARY_DIR}
 
 if(TERRAWHEEL_BUILD_TESTS)
   enable_testing()
-  add_subdirectory(cpp/tests)
+  add_subdirectory(tests/cpp)
 endif()
 if(TERRAWHEEL_BUILD_PYTHON)
   add_subdirectory(python)

@@ -60,7 +60,7 @@ test-cpp: $(BUILD)/build.ninja  ## C++ tests, example smoke runs, and a consumer
 	bash tests/packaging/run.sh
 
 test-python: $(INSTALL_STAMP)
-	$(PY) -m pytest -q tests
+	$(PY) -m pytest -q tests/python
 
 test: test-cpp test-python  ## all tests, C++ and Python
 

@@ -20,9 +20,9 @@ target_link_libraries(alloc_check PRIVATE terrawheel::terrawheel)
 add_executable(accuracy cpp/accuracy.cpp)
 target_link_libraries(accuracy PRIVATE terrawheel::terrawheel)
 
-# Cold solves over the census of random plausible cases (the generator of cpp/tests/census.hpp).
+# Cold solves over the census of random plausible cases (the generator of tests/cpp/census.hpp).
 add_executable(census_cold cpp/census_cold.cpp)
-target_include_directories(census_cold PRIVATE ${PROJECT_SOURCE_DIR}/cpp/tests)
+target_include_directories(census_cold PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp)
 target_link_libraries(census_cold PRIVATE terrawheel::terrawheel)
 
 # JSON results of the baseline's cases, for the cross-check with the SciPy implementation.

@@ -11,7 +11,7 @@
 //   fold      20 try_solve at slips 0.60..0.79, past the end of the branch (no equilibrium): the failure path
 // Exit status 0 when every count is zero and every solve that should converge did.
 //
-// A plain executable with no test framework, so that it can also be dropped into cpp/tests as
+// A plain executable with no test framework, so that it can also be dropped into tests/cpp as
 // test_allocation.cpp (that directory's CMake globs test_*.cpp and runs each as a ctest test).
 
 #include <atomic>

@@ -20,7 +20,7 @@
 
 #include <terrawheel/terrawheel.hpp>
 
-#include "../../cpp/tests/census.hpp"
+#include "../../tests/cpp/census.hpp"
 
 namespace tw = terrawheel;
 

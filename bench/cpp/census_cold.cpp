@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Cold solves over a census of random plausible cases (cpp/tests/census.hpp, the generator of the branch census):
+// Cold solves over a census of random plausible cases (tests/cpp/census.hpp, the generator of the branch census):
 // for each case, a new Solver plus try_solve at a slip drawn uniformly in [0, branch end], the end located first
 // (untimed) by another Solver. A case without a branch (no rest state) is counted and skipped. Each case is timed
 // `repeats` times and its median kept; prints the median over the cases and writes JSON with --json.
@@ -14,7 +14,7 @@
 #include <cstring>
 #include <vector>
 
-#include "census.hpp"  // cpp/tests: the generator of the branch census
+#include "census.hpp"  // tests/cpp: the generator of the branch census
 
 namespace tw = terrawheel;
 

@@ -55,7 +55,7 @@ struct TableBox {
 /// How finely a TabulatedWheel samples its box. Load and speed are split into panels of equal width in log W and
 /// log(R omega), each with its own Chebyshev points (shared with its neighbours); evaluation costs grow with
 /// load_nodes * speed_nodes, not with the panels; building, with the number of distinct points. The defaults meet
-/// 1e-6 of each field's scale on the paper's wheel over 0.9-1.1 W and 5-10 cm/s (cpp/tests/test_tabulated.cpp);
+/// 1e-6 of each field's scale on the paper's wheel over 0.9-1.1 W and 5-10 cm/s (tests/cpp/test_tabulated.cpp);
 /// a wider box needs more panels (docs/model.md, "Tabulated wheel").
 struct TableResolution {
   int slip_intervals = 48;  ///< intervals in slip above the graded nodes, placed by the branch's curvature; [8, 1000]

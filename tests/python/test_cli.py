@@ -283,7 +283,7 @@ def test_fields_lists_every_output_with_symbol_unit_and_meaning(capsys):
 def test_glossary_in_the_docs_is_generated_from_the_table(capsys):
     status, out, _ = run(capsys, "fields", "--markdown")
     assert status == 0 and out == glossary_markdown()
-    page = pathlib.Path(__file__).parents[1] / "docs" / "glossary.md"
+    page = pathlib.Path(__file__).parents[2] / "docs" / "glossary.md"
     assert page.read_text(encoding="utf-8") == out, "regenerate: terrawheel fields --markdown > docs/glossary.md"
     assert "`ed` is the **eccentricity**" in out and "`efficiency` here" in out
 

@@ -294,7 +294,7 @@ SAME_BRANCH = 1e-6
 def test_sweep_stays_on_the_branch_of_cold_solves(case):
     """A sweep and cold solves at the same slips return the same thing: the same status, the same end of the
     branch past it, and where they converge the same state (no jump to another root). The census of
-    cpp/tests/test_branch.cpp checks every other way of asking on more cases."""
+    tests/cpp/test_branch.cpp checks every other way of asking on more cases."""
     wheel, terrain, _ = case
     note(f"wheel = {wheel!r}\nterrain = {terrain!r}")
     slips = np.linspace(0.0, 0.95, 20)

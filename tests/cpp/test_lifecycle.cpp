@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Solver lifecycle: many Solvers created, used (with failing solves and thrown errors) and destroyed, alone, side
-// by side and in sweeps. Under cpp/tests/run_sanitizers.sh, LeakSanitizer reports any KINSOL object or buffer a
+// by side and in sweeps. Under tools/run_sanitizers.sh, LeakSanitizer reports any KINSOL object or buffer a
 // Solver fails to release; everywhere, the results must be identical (bit for bit) in every cycle.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>

@@ -39,7 +39,7 @@ def test_enum_bindings_and_stubs_follow_the_table(cls):
     for m in cls:
         assert m.__doc__ and m.__doc__ != doc  # each value has its own meaning
         assert f"{m.name}\n    {m.__doc__}" in doc  # and the class docstring lists it
-    # the option's field is documented by the table's summary (validate() is tested in cpp/tests/test_options.cpp)
+    # the option's field is documented by the table's summary (validate() is tested in tests/cpp/test_options.cpp)
     field = next(name for name in tw.ModelOptions.fields if type(getattr(tw.ModelOptions(), name)) is cls)
     assert getattr(tw.ModelOptions, field).__doc__ == doc.split("\n")[0]
 

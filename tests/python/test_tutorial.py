@@ -6,7 +6,7 @@ import pathlib
 import nbformat
 from nbclient import NotebookClient
 
-TUTORIAL = pathlib.Path(__file__).parents[1] / "docs" / "tutorial.ipynb"
+TUTORIAL = pathlib.Path(__file__).parents[2] / "docs" / "tutorial.ipynb"
 
 
 def test_tutorial_runs(tmp_path):

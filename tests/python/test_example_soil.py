@@ -11,7 +11,7 @@ import pytest
 
 import terrawheel as tw
 
-EXAMPLES = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "examples", "python")
+EXAMPLES = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, os.pardir, "examples", "python")
 DATA = os.path.join(EXAMPLES, "data")
 FILES = ("plate_loading.csv", "plate_dynamic.csv", "plate_traction.csv", "slip_sinkage.csv")
 

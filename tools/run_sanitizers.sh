@@ -3,14 +3,14 @@
 # Builds the C++ tests with AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer, Debug, and runs
 # them with ctest. Any sanitizer report fails the run (-fno-sanitize-recover=all, halt_on_error=1, leaks exit 23).
 #
-# Usage: cpp/tests/run_sanitizers.sh [build directory]     (default: build-asan at the top of the repository)
+# Usage: tools/run_sanitizers.sh [build directory]     (default: build-asan at the top of the repository)
 #   CXX   the compiler (default: the system c++; clang++ works too)
 #   JOBS  parallel build and test jobs (default 2)
 # SUNDIALS is a prebuilt, uninstrumented shared library: its memory is still tracked (malloc/free are
 # intercepted, so leaks of KINSOL objects are reported), but accesses inside it are not checked.
 set -euo pipefail
 
-root=$(cd "$(dirname "$0")/../.." && pwd)
+root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build-asan}
 jobs=${JOBS:-2}
 # -O1: the usual optimisation for sanitizer runs (several times faster than -O0, reports keep their lines)
