@@ -55,6 +55,7 @@ struct BranchPoint {
   double slip = NAN;
   Vec3 x{}, dx{};
   double depth = NAN, ddepth = NAN;
+  Eigen::Matrix3d fx = Eigen::Matrix3d::Zero();  ///< dF/dx there: the first Jacobian of a corrector from it
 };
 
 /// The equilibrium branch at one (load, peripheral speed), as far as it has been followed: fixed storage, no
@@ -80,6 +81,7 @@ struct WarmStart {
   OperatingPoint op{};
   Vec3 x{};
   std::array<Vec3, 3> dxdp{};  ///< dxdp[j][k] = d x_k / d p_j
+  Eigen::Matrix3d fx = Eigen::Matrix3d::Zero();  ///< dF/dx at x
   double sign = 0.0;
 };
 
@@ -210,6 +212,7 @@ class Solver {
   static constexpr double max_newton_step = 0.25, max_step = 0.05, min_step = 1e-9;
   static constexpr double warm_slip_reach = 0.05, warm_relative_reach = 0.25;
   static constexpr int corrector_iterations = 8;
+  static constexpr double jacobian_reuse = 0.1;
   static constexpr double max_correction = 0.05;
   /// The ends are located where Td/W = -1 + margin, depth = R (1 - margin), theta_f = min_entry_angle.
   static constexpr double end_margin = 1e-12;
@@ -231,21 +234,26 @@ class Solver {
 
   bool out_of_work() const noexcept { return work_.evaluations >= pb_.numerics.max_evaluations; }
 
-  /// Residuals at x = (theta_f, theta_r, Td/W) and their Jacobian in one Dual<3> pass (kept for jacobian3, which
-  /// KINSOL calls at the point it has just evaluated). False outside the physical domain.
+  /// Residuals at x = (theta_f, theta_r, Td/W), in doubles. False outside the physical domain.
   bool evaluate3(const double* x, double* f) noexcept {
+    ++work_.evaluations;
+    const ContactForces r = detail::evaluate_forces<double, double>(pb_.wheel, ws_.op, pb_.terrain, pb_.options,
+                                                                    *rule_, x[0], x[1], x[2] * ws_.op.load);
+    ws_.domain = r.domain;
+    if (r.domain != Domain::Inside) return false;
+    for (int i = 0; i < 3; ++i) f[i] = r.residual[i];
+    return true;
+  }
+
+  /// dF/dx at x in one Dual<3> pass (the same residual values as evaluate3). False outside the domain.
+  bool jacobian_at(const double* x) noexcept {
     ++work_.evaluations;
     const BasicContactForces<Dual3> r = detail::evaluate_forces<Dual3, double>(
         pb_.wheel, ws_.op, pb_.terrain, pb_.options, *rule_, Dual3::variable(x[0], 0), Dual3::variable(x[1], 1),
         Dual3::variable(x[2], 2) * ws_.op.load);
-    ws_.domain = r.domain;
     if (r.domain != Domain::Inside) return false;
-    for (int i = 0; i < 3; ++i) {
-      if (f) f[i] = r.residual[i].v;
+    for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) ws_.jacobian(i, j) = r.residual[i].g[j];
-      ws_.jacobian_at[i] = x[i];
-    }
-    ws_.ed = r.ed.v;
     ws_.has_jacobian = true;
     return true;
   }
@@ -256,14 +264,39 @@ class Solver {
     return self->evaluate3(N_VGetArrayPointer(u), N_VGetArrayPointer(fu)) ? 0 : 1;  // 1: KINSOL shortens the step
   }
 
-  static int jacobian3(N_Vector u, N_Vector, SUNMatrix jac, void* self_ptr, N_Vector, N_Vector) {
+  /// KINSOL asks at every iteration (KINSetMaxSetupCalls 1). The corrector's Jacobian, seeded with dF/dx at the
+  /// state it predicts from, is kept with Broyden's update by the last step while each iteration divides the
+  /// residual by 1 / jacobian_reuse or more, and evaluated afresh at the iterate otherwise: Newton's convergence
+  /// at the cost of residuals in doubles.
+  static int jacobian3(N_Vector u_vec, N_Vector fu, SUNMatrix jac, void* self_ptr, N_Vector, N_Vector) {
     auto* self = static_cast<Solver*>(self_ptr);
-    const double* x = N_VGetArrayPointer(u);
-    const bool cached = self->ws_.has_jacobian && std::equal(x, x + 3, self->ws_.jacobian_at.begin());
-    if (!cached && !self->evaluate3(x, nullptr)) return 1;
+    Workspace& ws = self->ws_;
+    const Eigen::Map<const Eigen::Vector3d> u(N_VGetArrayPointer(u_vec)), f(N_VGetArrayPointer(fu));
+    const double norm = f.cwiseAbs().maxCoeff();
+    if (ws.has_jacobian && norm <= jacobian_reuse * ws.last_norm) {
+      const Eigen::Vector3d s = u - ws.last_u;
+      const double ss = s.squaredNorm();
+      if (ss > 0.0 && ws.last_norm < INFINITY) ws.jacobian += (f - ws.last_f - ws.jacobian * s) * (s.transpose() / ss);
+    } else if (!self->jacobian_at(u.data())) {
+      return 1;
+    }
+    ws.last_norm = norm;
+    ws.last_u = u;
+    ws.last_f = f;
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) SM_ELEMENT_D(jac, i, j) = self->ws_.jacobian(i, j);
+      for (int j = 0; j < 3; ++j) SM_ELEMENT_D(jac, i, j) = ws.jacobian(i, j);
     return 0;
+  }
+
+  /// linearise<6> at (op, x), kept for the rest of the call: correct() checks the solution with it, and the
+  /// branch point or the Result at that solution is made from it.
+  const detail::Linearisation<6>& linearised(const OperatingPoint& op, const Vec3& x) noexcept {
+    if (!(lin_valid_ && lin_x_ == x && lin_op_.slip == op.slip && lin_op_.load == op.load &&
+          lin_op_.speed == op.speed)) {
+      lin_ = linearise<6>(op, x);
+      lin_op_ = op, lin_x_ = x, lin_valid_ = true;
+    }
+    return lin_;
   }
 
   /// The forces in Dual<N> at x and the operating point, gradients with respect to (x, slip, load, speed[, the 15
@@ -312,16 +345,20 @@ class Solver {
   /// sinkage grows as slip^c2, faster than any tangent when c2 < 1), and with
   /// det(dF/dx) of the branch's sign (it changes sign at a fold: beyond it lies the other half of the fold).
   bool correct(const OperatingPoint& op, const Vec3& xp, const Vec3& from, double sign, double reach, Vec3& x,
-               int iterations = corrector_iterations) noexcept {
+               const Eigen::Matrix3d* seed, int iterations = corrector_iterations) noexcept {
     ws_.op = op;
-    ws_.has_jacobian = false;
     double* u = newton_.u();
-    std::copy(xp.begin(), xp.end(), u);
-    work_.flag = newton_.solve(iterations, work_.iterations);
+    for (int attempt = 0; attempt < 2; ++attempt) {  // a seeded corrector that fails is tried once from scratch
+      ws_.has_jacobian = attempt == 0 && seed;
+      if (ws_.has_jacobian) ws_.jacobian = *seed;
+      ws_.last_norm = INFINITY;
+      std::copy(xp.begin(), xp.end(), u);
+      work_.flag = newton_.solve(iterations, work_.iterations);
+      if (work_.flag >= 0 || !seed || out_of_work()) break;
+    }
     if (work_.flag < 0) return false;
     std::copy(u, u + 3, x.begin());
-    if (!(ws_.has_jacobian && x == ws_.jacobian_at) && !evaluate3(x.data(), nullptr)) return false;
-    if (!(x[0] >= min_entry_angle) || !(std::abs(ws_.ed) < pb_.wheel.radius)) return false;
+    if (!(x[0] >= min_entry_angle)) return false;
     double step = 0.0, change = 0.0;
     for (int k = 0; k < 3; ++k) {
       step = std::max(step, std::abs(xp[k] - from[k]));
@@ -330,7 +367,9 @@ class Solver {
     // the bound on the correction scales with the step as the branch near slip 0 does (slip^c2)
     const double floor = max_correction * std::pow(std::min(reach, 1.0), std::min(pb_.terrain.c2, 1.0));
     if (!(change <= std::max({floor, 0.5 * step, 1e-9}))) return false;
-    return sign == 0.0 || ws_.jacobian.determinant() * sign > 0.0;
+    const detail::Linearisation<6>& lin = linearised(op, x);
+    if (lin.forces.domain != Domain::Inside || !(std::abs(lin.forces.ed.v) < pb_.wheel.radius)) return false;
+    return sign == 0.0 || lin.fx.determinant() * sign > 0.0;
   }
 
   // ---- the branch ----------------------------------------------------------------------------------------------
@@ -415,7 +454,7 @@ class Solver {
     Vec3 rest{}, x{};
     if (!rest_state(rest)) return;
     // the distance check of correct() does not apply to this first solve
-    if (!correct({0.0, load, speed}, rest, rest, 0.0, 1.0, x, pb_.numerics.max_iterations) &&
+    if (!correct({0.0, load, speed}, rest, rest, 0.0, 1.0, x, nullptr, pb_.numerics.max_iterations) &&
         !(work_.flag >= 0 && x[0] >= min_entry_angle) && !rest_homotopy(rest, x))
       return;
     detail::BranchPoint p;
@@ -424,7 +463,7 @@ class Solver {
       branch_.start_reason = "the Jacobian is singular at slip 0";
       return;
     }
-    branch_.sign = ws_.jacobian.determinant() > 0.0 ? 1.0 : -1.0;
+    branch_.sign = p.fx.determinant() > 0.0 ? 1.0 : -1.0;
     branch_.start = Status::Converged;
     push(p);
   }
@@ -486,15 +525,16 @@ class Solver {
         return false;
       }
     }
-    return evaluate3(x.data(), nullptr);  // the Jacobian at the start, for the branch's sign
+    return true;
   }
 
   /// A branch point at a converged state: its tangent in slip and the depth.
   bool make_point(double slip, const Vec3& x, detail::BranchPoint& p) noexcept {
-    const detail::Linearisation<6> lin = linearise<6>({slip, branch_.load, branch_.speed}, x);
+    const detail::Linearisation<6>& lin = linearised({slip, branch_.load, branch_.speed}, x);
     if (!lin.ok) return false;
     p.slip = slip;
     p.x = x;
+    p.fx = lin.fx;
     for (int k = 0; k < 3; ++k) p.dx[k] = lin.dxdp(k, 0);
     depth_along(lin, p);
     return true;
@@ -560,7 +600,8 @@ class Solver {
       const double s = std::min(base.slip + step, 1.0 - 1e-12);
       Vec3 xp, x;
       for (int k = 0; k < 3; ++k) xp[k] = base.x[k] + base.dx[k] * (s - base.slip);
-      if (!correct({s, branch_.load, branch_.speed}, xp, base.x, branch_.sign, (s - base.slip) / max_step, x) ||
+      if (!correct({s, branch_.load, branch_.speed}, xp, base.x, branch_.sign, (s - base.slip) / max_step, x,
+                   &base.fx) ||
           !make_point(s, x, trial)) {
         step *= 0.5;  // beyond the condition, or too far for the corrector
         continue;
@@ -607,6 +648,7 @@ class Solver {
           return false;
         at.slip = slip;
         at.x = x;
+        at.fx = lin.fx;
         for (int k = 0; k < 3; ++k) at.dx[k] = lin.dxdp(k, 0);
         depth_along(lin, at);
         return true;
@@ -653,7 +695,7 @@ class Solver {
       const int before = work_.iterations;
       detail::BranchPoint np;
       const double reach = singular_start ? 1.0 : (next - cur.slip) / max_step;
-      if (correct({next, branch_.load, branch_.speed}, xp, cur.x, branch_.sign, reach, xc) &&
+      if (correct({next, branch_.load, branch_.speed}, xp, cur.x, branch_.sign, reach, xc, &cur.fx) &&
           make_point(next, xc, np)) {
         const int used = work_.iterations - before;
         if (used <= 3) h = std::min(2.0 * h, max_step);
@@ -742,6 +784,7 @@ class Solver {
     for (int k = 0; k < 4; ++k) t[k] = z[k] / n;
     p.slip = y[3];
     p.x = {y[0], y[1], y[2]};
+    p.fx = lin.fx;
     for (int k = 0; k < 3; ++k) p.dx[k] = lin.dxdp(k, 0);
     const auto depth = lin.forces.s0 + lin.forces.slip_sinkage;
     p.depth = depth.v;
@@ -792,7 +835,7 @@ class Solver {
           Vec3 xp;
           for (int k = 0; k < 3; ++k) xp[k] = y[k] + t[k] / t[3] * (target - y[3]);
           if (target >= y[3] && correct({target, branch_.load, branch_.speed}, xp, {y[0], y[1], y[2]},
-                                        branch_.sign, (target - y[3]) / max_step, x))
+                                        branch_.sign, (target - y[3]) / max_step, x, &p.fx))
             return Status::Converged;
           work_.reason = "the corrector in slip failed just before a located end of the branch";
           return Status::SolverFailure;
@@ -814,7 +857,7 @@ class Solver {
         Vec3 xp;
         for (int k = 0; k < 3; ++k) xp[k] = y[k] + t[k] / t[3] * (target - y[3]);
         if (correct({target, branch_.load, branch_.speed}, xp, {y[0], y[1], y[2]}, branch_.sign,
-                    (target - y[3]) / max_step, x))
+                    (target - y[3]) / max_step, x, &p.fx))
           return Status::Converged;
         ds *= 0.5;
         continue;
@@ -896,7 +939,7 @@ class Solver {
     if (k + 1 < branch_.count || slip <= p.slip) {  // within the followed range: one corrector from the point below
       Vec3 xp;
       for (int i = 0; i < 3; ++i) xp[i] = p.x[i] + p.dx[i] * (slip - p.slip);
-      if (correct({slip, branch_.load, branch_.speed}, xp, p.x, branch_.sign, (slip - p.slip) / max_step, x))
+      if (correct({slip, branch_.load, branch_.speed}, xp, p.x, branch_.sign, (slip - p.slip) / max_step, x, &p.fx))
         return Status::Converged;
       // rare (near a fold): small steps from the point below, not recorded
       detail::Branch saved = branch_;
@@ -922,6 +965,7 @@ class Solver {
       return out;
     }
     work_ = Work{};
+    lin_valid_ = false;
     Vec3 x{};
     Status status = Status::SolverFailure;
     bool done = false;
@@ -938,7 +982,7 @@ class Solver {
       const double reach = std::max({std::abs(dp[0]) / warm_slip_reach,
                                      std::abs(dp[1]) / (warm_relative_reach * warm_.op.load),
                                      std::abs(dp[2]) / (warm_relative_reach * warm_.op.speed)});
-      if (correct(op, xp, warm_.x, warm_.sign, reach, x)) status = Status::Converged, done = true;
+      if (correct(op, xp, warm_.x, warm_.sign, reach, x, &warm_.fx)) status = Status::Converged, done = true;
     }
     if (!done) {
       if (!same) start_branch(op.load, op.speed);
@@ -996,7 +1040,7 @@ class Solver {
       const detail::Linearisation<21> lin = linearise<21>(op, x);
       return lin.ok && fill_from(out, op, x, lin, true);
     }
-    const detail::Linearisation<6> lin = linearise<6>(op, x);
+    const detail::Linearisation<6>& lin = linearised(op, x);
     return lin.ok && fill_from(out, op, x, lin, want == Sensitivities::OperatingPoint);
   }
 
@@ -1011,6 +1055,7 @@ class Solver {
     warm_.x = x;
     for (int j = 0; j < 3; ++j)
       for (int k = 0; k < 3; ++k) warm_.dxdp[j][k] = lin.dxdp(k, j);
+    warm_.fx = lin.fx;
     warm_.sign = lin.fx.determinant() > 0.0 ? 1.0 : -1.0;
 
     const double td = x[2] * op.load;
@@ -1086,10 +1131,10 @@ class Solver {
   struct Workspace {
     OperatingPoint op{};                  ///< the operating point of the 3-unknown corrector
     Domain domain = Domain::Inside;       ///< of the last evaluation
-    bool has_jacobian = false;            ///< jacobian belongs to jacobian_at
-    Vec3 jacobian_at{};
+    bool has_jacobian = false;            ///< jacobian is the corrector's (seeded or evaluated)
     Eigen::Matrix3d jacobian = Eigen::Matrix3d::Zero();
-    double ed = NAN;                      ///< eccentricity at jacobian_at
+    double last_norm = INFINITY;          ///< max-norm of the residual at the previous iteration (inf: none)
+    Eigen::Vector3d last_u = Eigen::Vector3d::Zero(), last_f = Eigen::Vector3d::Zero();  ///< that iterate
     Vec4 y0{}, tangent{};                 ///< the arclength constraint
     double ds = 0.0;
     bool has_jacobian4 = false;
@@ -1115,6 +1160,10 @@ class Solver {
   detail::Kinsol arclength_;  // 4 unknowns: the corrector in arclength near a fold
   Workspace ws_;
   Work work_;
+  detail::Linearisation<6> lin_;  // linearised(): valid within one call
+  OperatingPoint lin_op_{};
+  Vec3 lin_x_{};
+  bool lin_valid_ = false;
   detail::WarmStart warm_;
   detail::Branch branch_;
 };
