@@ -133,7 +133,7 @@ BasicContactForces<T> evaluate_forces(const Wheel& geometry, const BasicOperatin
     shear += wt * s.tau;                               // eq. 22
     moment += wt * pv * s.sin_t * (cos_moment ? s.cos_t : T(1.0));  // eq. 32, A6
     if (o.slip_sinkage == SlipSinkage::Integral)  // eq. 29, A4: c0 p^c1 d(j^c2), j = j_s t
-      sink += wt * cpow(pv, t.c1) * cpow((theta_f - s.theta) / span, t.c2 - 1.0);
+      sink += wt * cpow_product(pv, t.c1, (theta_f - s.theta) / span, t.c2 - 1.0);
   });
   f.load = B * R * vertical;
   f.torque = B * R * R * shear;

@@ -23,6 +23,15 @@ auto cpow(const T& x, const E& e) noexcept {
   return x > 0.0 ? R(pow(x, e)) : R(0.0);
 }
 
+/// cpow(x, a) * cpow(y, b) with one exp and two logs in place of two pows (half the cost).
+template <class X, class A, class Y, class B>
+auto cpow_product(const X& x, const A& a, const Y& y, const B& b) noexcept {
+  using std::exp;
+  using std::log;
+  using R = std::decay_t<decltype(exp(a * log(x) + b * log(y)))>;
+  return x > 0.0 && y > 0.0 ? R(exp(a * log(x) + b * log(y))) : R(0.0);
+}
+
 }  // namespace detail
 
 namespace laws {

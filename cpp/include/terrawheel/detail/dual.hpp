@@ -80,10 +80,12 @@ template <int N> Dual<N> pow(const Dual<N>& a, double e) {
   const double p = std::pow(a.v, e);
   return a.chain(p, e * p / a.v);
 }
-/// a^e with a variable exponent (a > 0): d(a^e) = a^e (e da / a + log(a) de).
+/// a^e with a variable exponent (a > 0): d(a^e) = a^e (e da / a + log(a) de); no log for a constant exponent.
 template <int N> Dual<N> pow(const Dual<N>& a, const Dual<N>& e) {
   Dual<N> r(std::pow(a.v, e.v));
-  const double da = e.v * r.v / a.v, de = r.v * std::log(a.v);
+  bool constant = true;
+  for (double x : e.g) constant = constant && x == 0.0;
+  const double da = e.v * r.v / a.v, de = constant ? 0.0 : r.v * std::log(a.v);
   for (int i = 0; i < N; ++i) r.g[i] = da * a.g[i] + de * e.g[i];
   return r;
 }
