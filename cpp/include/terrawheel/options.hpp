@@ -185,7 +185,7 @@ struct NumericalOptions {
   int quadrature_nodes = 24;   ///< Gauss-Legendre nodes per smooth piece of every integral
   double tolerance = 1e-11;    ///< max-norm of the scaled residuals (each relative to W or R)
   int max_iterations = 30;     ///< Newton iterations per KINSOL call (continuation in slip takes over beyond)
-  int max_evaluations = 5000;  ///< residual evaluations per solve: the bound on the work of one call
+  int max_evaluations = 5000;  ///< dual-number residual passes per solve (one in doubles: a third): the work bound
 };
 
 namespace detail {

@@ -232,11 +232,16 @@ class Solver {
 
   // ---- evaluations ---------------------------------------------------------------------------------------------
 
-  bool out_of_work() const noexcept { return work_.evaluations >= pb_.numerics.max_evaluations; }
+  bool out_of_work() const noexcept { return work_.cost >= pb_.numerics.max_evaluations; }
+  /// One evaluation of the residuals: a dual-number pass costs 1 of the work bound, one in doubles a third.
+  void count(bool dual) noexcept {
+    ++work_.evaluations;
+    work_.cost += dual ? 1.0 : 1.0 / 3.0;
+  }
 
   /// Residuals at x = (theta_f, theta_r, Td/W), in doubles. False outside the physical domain.
   bool evaluate3(const double* x, double* f) noexcept {
-    ++work_.evaluations;
+    count(false);
     const ContactForces r = detail::evaluate_forces<double, double>(pb_.wheel, ws_.op, pb_.terrain, pb_.options,
                                                                     *rule_, x[0], x[1], x[2] * ws_.op.load);
     ws_.domain = r.domain;
@@ -247,7 +252,7 @@ class Solver {
 
   /// dF/dx at x in one Dual<3> pass (the same residual values as evaluate3). False outside the domain.
   bool jacobian_at(const double* x) noexcept {
-    ++work_.evaluations;
+    count(true);
     const BasicContactForces<Dual3> r = detail::evaluate_forces<Dual3, double>(
         pb_.wheel, ws_.op, pb_.terrain, pb_.options, *rule_, Dual3::variable(x[0], 0), Dual3::variable(x[1], 1),
         Dual3::variable(x[2], 2) * ws_.op.load);
@@ -273,7 +278,7 @@ class Solver {
     Workspace& ws = self->ws_;
     const Eigen::Map<const Eigen::Vector3d> u(N_VGetArrayPointer(u_vec)), f(N_VGetArrayPointer(fu));
     const double norm = f.cwiseAbs().maxCoeff();
-    if (ws.has_jacobian && norm <= jacobian_reuse * ws.last_norm) {
+    if (!ws.exact && ws.has_jacobian && norm <= jacobian_reuse * ws.last_norm) {
       const Eigen::Vector3d s = u - ws.last_u;
       const double ss = s.squaredNorm();
       if (ss > 0.0 && ws.last_norm < INFINITY) ws.jacobian += (f - ws.last_f - ws.jacobian * s) * (s.transpose() / ss);
@@ -304,7 +309,7 @@ class Solver {
   template <int N>
   detail::Linearisation<N> linearise(const OperatingPoint& op, const Vec3& x) noexcept {
     using D = detail::Dual<N>;
-    ++work_.evaluations;
+    count(true);
     detail::Linearisation<N> lin;
     const BasicOperatingPoint<D> dop{D::variable(op.slip, 3), D::variable(op.load, 4), D::variable(op.speed, 5)};
     BasicTerrain<D> t;
@@ -346,16 +351,32 @@ class Solver {
   /// det(dF/dx) of the branch's sign (it changes sign at a fold: beyond it lies the other half of the fold).
   bool correct(const OperatingPoint& op, const Vec3& xp, const Vec3& from, double sign, double reach, Vec3& x,
                const Eigen::Matrix3d* seed, int iterations = corrector_iterations) noexcept {
-    ws_.op = op;
-    double* u = newton_.u();
-    for (int attempt = 0; attempt < 2; ++attempt) {  // a seeded corrector that fails is tried once from scratch
-      ws_.has_jacobian = attempt == 0 && seed;
-      if (ws_.has_jacobian) ws_.jacobian = *seed;
-      ws_.last_norm = INFINITY;
-      std::copy(xp.begin(), xp.end(), u);
-      work_.flag = newton_.solve(iterations, work_.iterations);
-      if (work_.flag >= 0 || !seed || out_of_work()) break;
+    // the kept Jacobian first; where that fails (near a fold it may converge too slowly, or elsewhere), exact
+    // Newton from the same predictor
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      if (attempt > 0 && out_of_work()) return false;
+      if (correct_once(op, xp, from, sign, reach, x, attempt == 0 ? seed : nullptr, attempt > 0, iterations))
+        return true;
     }
+    return false;
+  }
+
+  bool correct_once(const OperatingPoint& op, const Vec3& xp, const Vec3& from, double sign, double reach, Vec3& x,
+                    const Eigen::Matrix3d* seed, bool exact, int iterations) noexcept {
+    ws_.op = op;
+    ws_.exact = exact;
+    ws_.has_jacobian = seed;
+    if (seed) ws_.jacobian = *seed;
+    ws_.last_norm = INFINITY;
+    double* u = newton_.u();
+    std::copy(xp.begin(), xp.end(), u);
+    work_.flag = newton_.solve(iterations, work_.iterations);
+    // the line search finds no decrease where the residual is already within tolerance but not 100 times below
+    // it (KINSOL's test of a first guess): converged, as at a state solved before
+    double f[3];
+    if (work_.flag == KIN_LINESEARCH_NONCONV && !out_of_work() && evaluate3(u, f) &&
+        std::max({std::abs(f[0]), std::abs(f[1]), std::abs(f[2])}) <= pb_.numerics.tolerance)
+      work_.flag = KIN_SUCCESS;
     if (work_.flag < 0) return false;
     std::copy(u, u + 3, x.begin());
     if (!(x[0] >= min_entry_angle)) return false;
@@ -393,7 +414,7 @@ class Solver {
     auto vertical = [&](double theta_f) -> double {
       const double theta_r = theta_r_for(theta_f);
       no_exit = std::isnan(theta_r);
-      ++work_.evaluations;
+      count(false);
       const ContactForces f = evaluate(op, theta_f, theta_r, 0.0);
       return f.domain == Domain::Inside ? f.residual[0] : NAN;
     };
@@ -487,7 +508,7 @@ class Solver {
       Vec3 y = x;
       bool ok = false;
       for (int it = 0; it < corrector_iterations && !ok; ++it) {
-        ++work_.evaluations;
+        count(true);
         const Dual3 td = Dual3::variable(y[2], 2) * ws_.op.load;
         const BasicContactForces<Dual3> f = detail::evaluate_forces<Dual3, double>(
             pb_.wheel, ws_.op, pb_.terrain, pb_.options, *rule_, Dual3::variable(y[0], 0), Dual3::variable(y[1], 1),
@@ -1131,6 +1152,7 @@ class Solver {
   struct Workspace {
     OperatingPoint op{};                  ///< the operating point of the 3-unknown corrector
     Domain domain = Domain::Inside;       ///< of the last evaluation
+    bool exact = false;                   ///< a fresh Jacobian at every iteration
     bool has_jacobian = false;            ///< jacobian is the corrector's (seeded or evaluated)
     Eigen::Matrix3d jacobian = Eigen::Matrix3d::Zero();
     double last_norm = INFINITY;          ///< max-norm of the residual at the previous iteration (inf: none)
@@ -1144,6 +1166,7 @@ class Solver {
   /// The work of one call.
   struct Work {
     int evaluations = 0, iterations = 0, flag = 0;
+    double cost = 0.0;  ///< against numerics.max_evaluations (see count())
     const char* reason = "";
   };
 
