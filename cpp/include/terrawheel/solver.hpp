@@ -719,7 +719,7 @@ class Solver {
       if (correct({next, branch_.load, branch_.speed}, xp, cur.x, branch_.sign, reach, xc, &cur.fx) &&
           make_point(next, xc, np)) {
         const int used = work_.iterations - before;
-        if (used <= 3) h = std::min(2.0 * h, max_step);
+        if (used <= 5) h = std::min(2.0 * h, max_step);
         cur = np;
         if (record) push(np), branch_.step = h;
         if (next >= target) {
