@@ -55,6 +55,7 @@ struct BranchPoint {
   double slip = NAN;
   Vec3 x{}, dx{};
   double depth = NAN, ddepth = NAN;
+  Eigen::Matrix3d fx = Eigen::Matrix3d::Zero();  ///< dF/dx there: the first Jacobian of a corrector from it
 };
 
 /// The equilibrium branch at one (load, peripheral speed), as far as it has been followed: fixed storage, no
@@ -80,6 +81,7 @@ struct WarmStart {
   OperatingPoint op{};
   Vec3 x{};
   std::array<Vec3, 3> dxdp{};  ///< dxdp[j][k] = d x_k / d p_j
+  Eigen::Matrix3d fx = Eigen::Matrix3d::Zero();  ///< dF/dx at x
   double sign = 0.0;
 };
 
@@ -210,6 +212,7 @@ class Solver {
   static constexpr double max_newton_step = 0.25, max_step = 0.05, min_step = 1e-9;
   static constexpr double warm_slip_reach = 0.05, warm_relative_reach = 0.25;
   static constexpr int corrector_iterations = 8;
+  static constexpr double jacobian_reuse = 0.1;
   static constexpr double max_correction = 0.05;
   /// The ends are located where Td/W = -1 + margin, depth = R (1 - margin), theta_f = min_entry_angle.
   static constexpr double end_margin = 1e-12;
@@ -229,23 +232,33 @@ class Solver {
 
   // ---- evaluations ---------------------------------------------------------------------------------------------
 
-  bool out_of_work() const noexcept { return work_.evaluations >= pb_.numerics.max_evaluations; }
-
-  /// Residuals at x = (theta_f, theta_r, Td/W) and their Jacobian in one Dual<3> pass (kept for jacobian3, which
-  /// KINSOL calls at the point it has just evaluated). False outside the physical domain.
-  bool evaluate3(const double* x, double* f) noexcept {
+  bool out_of_work() const noexcept { return work_.cost >= pb_.numerics.max_evaluations; }
+  /// One evaluation of the residuals: a dual-number pass costs 1 of the work bound, one in doubles a third.
+  void count(bool dual) noexcept {
     ++work_.evaluations;
+    work_.cost += dual ? 1.0 : 1.0 / 3.0;
+  }
+
+  /// Residuals at x = (theta_f, theta_r, Td/W), in doubles. False outside the physical domain.
+  bool evaluate3(const double* x, double* f) noexcept {
+    count(false);
+    const ContactForces r = detail::evaluate_forces<double, double>(pb_.wheel, ws_.op, pb_.terrain, pb_.options,
+                                                                    *rule_, x[0], x[1], x[2] * ws_.op.load);
+    ws_.domain = r.domain;
+    if (r.domain != Domain::Inside) return false;
+    for (int i = 0; i < 3; ++i) f[i] = r.residual[i];
+    return true;
+  }
+
+  /// dF/dx at x in one Dual<3> pass (the same residual values as evaluate3). False outside the domain.
+  bool jacobian_at(const double* x) noexcept {
+    count(true);
     const BasicContactForces<Dual3> r = detail::evaluate_forces<Dual3, double>(
         pb_.wheel, ws_.op, pb_.terrain, pb_.options, *rule_, Dual3::variable(x[0], 0), Dual3::variable(x[1], 1),
         Dual3::variable(x[2], 2) * ws_.op.load);
-    ws_.domain = r.domain;
     if (r.domain != Domain::Inside) return false;
-    for (int i = 0; i < 3; ++i) {
-      if (f) f[i] = r.residual[i].v;
+    for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) ws_.jacobian(i, j) = r.residual[i].g[j];
-      ws_.jacobian_at[i] = x[i];
-    }
-    ws_.ed = r.ed.v;
     ws_.has_jacobian = true;
     return true;
   }
@@ -256,14 +269,39 @@ class Solver {
     return self->evaluate3(N_VGetArrayPointer(u), N_VGetArrayPointer(fu)) ? 0 : 1;  // 1: KINSOL shortens the step
   }
 
-  static int jacobian3(N_Vector u, N_Vector, SUNMatrix jac, void* self_ptr, N_Vector, N_Vector) {
+  /// KINSOL asks at every iteration (KINSetMaxSetupCalls 1). The corrector's Jacobian, seeded with dF/dx at the
+  /// state it predicts from, is kept with Broyden's update by the last step while each iteration divides the
+  /// residual by 1 / jacobian_reuse or more, and evaluated afresh at the iterate otherwise: Newton's convergence
+  /// at the cost of residuals in doubles.
+  static int jacobian3(N_Vector u_vec, N_Vector fu, SUNMatrix jac, void* self_ptr, N_Vector, N_Vector) {
     auto* self = static_cast<Solver*>(self_ptr);
-    const double* x = N_VGetArrayPointer(u);
-    const bool cached = self->ws_.has_jacobian && std::equal(x, x + 3, self->ws_.jacobian_at.begin());
-    if (!cached && !self->evaluate3(x, nullptr)) return 1;
+    Workspace& ws = self->ws_;
+    const Eigen::Map<const Eigen::Vector3d> u(N_VGetArrayPointer(u_vec)), f(N_VGetArrayPointer(fu));
+    const double norm = f.cwiseAbs().maxCoeff();
+    if (!ws.exact && ws.has_jacobian && norm <= jacobian_reuse * ws.last_norm) {
+      const Eigen::Vector3d s = u - ws.last_u;
+      const double ss = s.squaredNorm();
+      if (ss > 0.0 && ws.last_norm < INFINITY) ws.jacobian += (f - ws.last_f - ws.jacobian * s) * (s.transpose() / ss);
+    } else if (!self->jacobian_at(u.data())) {
+      return 1;
+    }
+    ws.last_norm = norm;
+    ws.last_u = u;
+    ws.last_f = f;
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) SM_ELEMENT_D(jac, i, j) = self->ws_.jacobian(i, j);
+      for (int j = 0; j < 3; ++j) SM_ELEMENT_D(jac, i, j) = ws.jacobian(i, j);
     return 0;
+  }
+
+  /// linearise<6> at (op, x), kept for the rest of the call: correct() checks the solution with it, and the
+  /// branch point or the Result at that solution is made from it.
+  const detail::Linearisation<6>& linearised(const OperatingPoint& op, const Vec3& x) noexcept {
+    if (!(lin_valid_ && lin_x_ == x && lin_op_.slip == op.slip && lin_op_.load == op.load &&
+          lin_op_.speed == op.speed)) {
+      lin_ = linearise<6>(op, x);
+      lin_op_ = op, lin_x_ = x, lin_valid_ = true;
+    }
+    return lin_;
   }
 
   /// The forces in Dual<N> at x and the operating point, gradients with respect to (x, slip, load, speed[, the 15
@@ -271,7 +309,7 @@ class Solver {
   template <int N>
   detail::Linearisation<N> linearise(const OperatingPoint& op, const Vec3& x) noexcept {
     using D = detail::Dual<N>;
-    ++work_.evaluations;
+    count(true);
     detail::Linearisation<N> lin;
     const BasicOperatingPoint<D> dop{D::variable(op.slip, 3), D::variable(op.load, 4), D::variable(op.speed, 5)};
     BasicTerrain<D> t;
@@ -312,16 +350,36 @@ class Solver {
   /// sinkage grows as slip^c2, faster than any tangent when c2 < 1), and with
   /// det(dF/dx) of the branch's sign (it changes sign at a fold: beyond it lies the other half of the fold).
   bool correct(const OperatingPoint& op, const Vec3& xp, const Vec3& from, double sign, double reach, Vec3& x,
-               int iterations = corrector_iterations) noexcept {
+               const Eigen::Matrix3d* seed, int iterations = corrector_iterations) noexcept {
+    // the kept Jacobian first; where that fails (near a fold it may converge too slowly, or elsewhere), exact
+    // Newton from the same predictor
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      if (attempt > 0 && out_of_work()) return false;
+      if (correct_once(op, xp, from, sign, reach, x, attempt == 0 ? seed : nullptr, attempt > 0, iterations))
+        return true;
+    }
+    return false;
+  }
+
+  bool correct_once(const OperatingPoint& op, const Vec3& xp, const Vec3& from, double sign, double reach, Vec3& x,
+                    const Eigen::Matrix3d* seed, bool exact, int iterations) noexcept {
     ws_.op = op;
-    ws_.has_jacobian = false;
+    ws_.exact = exact;
+    ws_.has_jacobian = seed;
+    if (seed) ws_.jacobian = *seed;
+    ws_.last_norm = INFINITY;
     double* u = newton_.u();
     std::copy(xp.begin(), xp.end(), u);
     work_.flag = newton_.solve(iterations, work_.iterations);
+    // the line search finds no decrease where the residual is already within tolerance but not 100 times below
+    // it (KINSOL's test of a first guess): converged, as at a state solved before
+    double f[3];
+    if (work_.flag == KIN_LINESEARCH_NONCONV && !out_of_work() && evaluate3(u, f) &&
+        std::max({std::abs(f[0]), std::abs(f[1]), std::abs(f[2])}) <= pb_.numerics.tolerance)
+      work_.flag = KIN_SUCCESS;
     if (work_.flag < 0) return false;
     std::copy(u, u + 3, x.begin());
-    if (!(ws_.has_jacobian && x == ws_.jacobian_at) && !evaluate3(x.data(), nullptr)) return false;
-    if (!(x[0] >= min_entry_angle) || !(std::abs(ws_.ed) < pb_.wheel.radius)) return false;
+    if (!(x[0] >= min_entry_angle)) return false;
     double step = 0.0, change = 0.0;
     for (int k = 0; k < 3; ++k) {
       step = std::max(step, std::abs(xp[k] - from[k]));
@@ -330,7 +388,9 @@ class Solver {
     // the bound on the correction scales with the step as the branch near slip 0 does (slip^c2)
     const double floor = max_correction * std::pow(std::min(reach, 1.0), std::min(pb_.terrain.c2, 1.0));
     if (!(change <= std::max({floor, 0.5 * step, 1e-9}))) return false;
-    return sign == 0.0 || ws_.jacobian.determinant() * sign > 0.0;
+    const detail::Linearisation<6>& lin = linearised(op, x);
+    if (lin.forces.domain != Domain::Inside || !(std::abs(lin.forces.ed.v) < pb_.wheel.radius)) return false;
+    return sign == 0.0 || lin.fx.determinant() * sign > 0.0;
   }
 
   // ---- the branch ----------------------------------------------------------------------------------------------
@@ -354,7 +414,7 @@ class Solver {
     auto vertical = [&](double theta_f) -> double {
       const double theta_r = theta_r_for(theta_f);
       no_exit = std::isnan(theta_r);
-      ++work_.evaluations;
+      count(false);
       const ContactForces f = evaluate(op, theta_f, theta_r, 0.0);
       return f.domain == Domain::Inside ? f.residual[0] : NAN;
     };
@@ -415,7 +475,7 @@ class Solver {
     Vec3 rest{}, x{};
     if (!rest_state(rest)) return;
     // the distance check of correct() does not apply to this first solve
-    if (!correct({0.0, load, speed}, rest, rest, 0.0, 1.0, x, pb_.numerics.max_iterations) &&
+    if (!correct({0.0, load, speed}, rest, rest, 0.0, 1.0, x, nullptr, pb_.numerics.max_iterations) &&
         !(work_.flag >= 0 && x[0] >= min_entry_angle) && !rest_homotopy(rest, x))
       return;
     detail::BranchPoint p;
@@ -424,7 +484,7 @@ class Solver {
       branch_.start_reason = "the Jacobian is singular at slip 0";
       return;
     }
-    branch_.sign = ws_.jacobian.determinant() > 0.0 ? 1.0 : -1.0;
+    branch_.sign = p.fx.determinant() > 0.0 ? 1.0 : -1.0;
     branch_.start = Status::Converged;
     push(p);
   }
@@ -448,7 +508,7 @@ class Solver {
       Vec3 y = x;
       bool ok = false;
       for (int it = 0; it < std::min(corrector_iterations, pb_.numerics.max_iterations) && !ok; ++it) {
-        ++work_.evaluations;
+        count(true);
         const Dual3 td = Dual3::variable(y[2], 2) * ws_.op.load;
         const BasicContactForces<Dual3> f = detail::evaluate_forces<Dual3, double>(
             pb_.wheel, ws_.op, pb_.terrain, pb_.options, *rule_, Dual3::variable(y[0], 0), Dual3::variable(y[1], 1),
@@ -486,15 +546,16 @@ class Solver {
         return false;
       }
     }
-    return evaluate3(x.data(), nullptr);  // the Jacobian at the start, for the branch's sign
+    return true;
   }
 
   /// A branch point at a converged state: its tangent in slip and the depth.
   bool make_point(double slip, const Vec3& x, detail::BranchPoint& p) noexcept {
-    const detail::Linearisation<6> lin = linearise<6>({slip, branch_.load, branch_.speed}, x);
+    const detail::Linearisation<6>& lin = linearised({slip, branch_.load, branch_.speed}, x);
     if (!lin.ok) return false;
     p.slip = slip;
     p.x = x;
+    p.fx = lin.fx;
     for (int k = 0; k < 3; ++k) p.dx[k] = lin.dxdp(k, 0);
     depth_along(lin, p);
     return true;
@@ -560,7 +621,8 @@ class Solver {
       const double s = std::min(base.slip + step, 1.0 - 1e-12);
       Vec3 xp, x;
       for (int k = 0; k < 3; ++k) xp[k] = base.x[k] + base.dx[k] * (s - base.slip);
-      if (!correct({s, branch_.load, branch_.speed}, xp, base.x, branch_.sign, (s - base.slip) / max_step, x) ||
+      if (!correct({s, branch_.load, branch_.speed}, xp, base.x, branch_.sign, (s - base.slip) / max_step, x,
+                   &base.fx) ||
           !make_point(s, x, trial)) {
         step *= 0.5;  // beyond the condition, or too far for the corrector
         continue;
@@ -622,6 +684,7 @@ class Solver {
           return false;
         at.slip = slip;
         at.x = x;
+        at.fx = lin.fx;
         for (int k = 0; k < 3; ++k) at.dx[k] = lin.dxdp(k, 0);
         depth_along(lin, at);
         return true;
@@ -672,10 +735,10 @@ class Solver {
       const int before = work_.iterations;
       detail::BranchPoint np;
       const double reach = singular_start ? 1.0 : (next - cur.slip) / max_step;
-      if (correct({next, branch_.load, branch_.speed}, xp, cur.x, branch_.sign, reach, xc) &&
+      if (correct({next, branch_.load, branch_.speed}, xp, cur.x, branch_.sign, reach, xc, &cur.fx) &&
           make_point(next, xc, np)) {
         const int used = work_.iterations - before;
-        if (used <= 3) h = std::min(2.0 * h, max_step);
+        if (used <= 5) h = std::min(2.0 * h, max_step);
         cur = np;
         if (record) push(np), branch_.step = h;
         if (next >= target) {
@@ -761,6 +824,7 @@ class Solver {
     for (int k = 0; k < 4; ++k) t[k] = z[k] / n;
     p.slip = y[3];
     p.x = {y[0], y[1], y[2]};
+    p.fx = lin.fx;
     for (int k = 0; k < 3; ++k) p.dx[k] = lin.dxdp(k, 0);
     const auto depth = lin.forces.s0 + lin.forces.slip_sinkage;
     p.depth = depth.v;
@@ -843,7 +907,7 @@ class Solver {
         Vec3 xp;
         for (int k = 0; k < 3; ++k) xp[k] = y[k] + t[k] / t[3] * (target - y[3]);
         if (correct({target, branch_.load, branch_.speed}, xp, {y[0], y[1], y[2]}, branch_.sign,
-                    (target - y[3]) / max_step, x))
+                    (target - y[3]) / max_step, x, &p.fx))
           return Status::Converged;
         ds *= 0.5;
         continue;
@@ -930,14 +994,15 @@ class Solver {
       detail::illinois([&](double sg) { const double v = gap(sg); return std::isfinite(v) ? v : 1.0; }, 0.0, hi, fa,
                        fb, 1e-15 * (1.0 + hi), 60);
     const Vec3 xp{best[0], best[1], best[2]};
-    return correct({target, branch_.load, branch_.speed}, xp, xp, branch_.sign, 1e-3, x);
+    return correct({target, branch_.load, branch_.speed}, xp, xp, branch_.sign, 1e-3, x, nullptr);
   }
 
   /// The state at `slip` by the corrector from the branch point p and its tangent (either side of p).
   bool from_point(const detail::BranchPoint& p, double slip, Vec3& x) noexcept {
     Vec3 xp;
     for (int k = 0; k < 3; ++k) xp[k] = p.x[k] + p.dx[k] * (slip - p.slip);
-    return correct({slip, branch_.load, branch_.speed}, xp, p.x, branch_.sign, std::abs(slip - p.slip) / max_step, x);
+    return correct({slip, branch_.load, branch_.speed}, xp, p.x, branch_.sign, std::abs(slip - p.slip) / max_step, x,
+                   &p.fx);
   }
 
   /// The state of the branch at `slip` (the branch of (load, speed) is current).
@@ -953,7 +1018,7 @@ class Solver {
     if (k + 1 < branch_.count || slip <= p.slip) {  // within the followed range: one corrector from the point below
       Vec3 xp;
       for (int i = 0; i < 3; ++i) xp[i] = p.x[i] + p.dx[i] * (slip - p.slip);
-      if (correct({slip, branch_.load, branch_.speed}, xp, p.x, branch_.sign, (slip - p.slip) / max_step, x))
+      if (correct({slip, branch_.load, branch_.speed}, xp, p.x, branch_.sign, (slip - p.slip) / max_step, x, &p.fx))
         return Status::Converged;
       // rare (near a fold): small steps from the point below, not recorded
       detail::Branch saved = branch_;
@@ -979,6 +1044,7 @@ class Solver {
       return out;
     }
     work_ = Work{};
+    lin_valid_ = false;
     Vec3 x{};
     Status status = Status::SolverFailure;
     bool done = false;
@@ -995,7 +1061,7 @@ class Solver {
       const double reach = std::max({std::abs(dp[0]) / warm_slip_reach,
                                      std::abs(dp[1]) / (warm_relative_reach * warm_.op.load),
                                      std::abs(dp[2]) / (warm_relative_reach * warm_.op.speed)});
-      if (correct(op, xp, warm_.x, warm_.sign, reach, x)) status = Status::Converged, done = true;
+      if (correct(op, xp, warm_.x, warm_.sign, reach, x, &warm_.fx)) status = Status::Converged, done = true;
     }
     if (!done) {
       if (!same) start_branch(op.load, op.speed);
@@ -1053,7 +1119,7 @@ class Solver {
       const detail::Linearisation<21> lin = linearise<21>(op, x);
       return lin.ok && fill_from(out, op, x, lin, true);
     }
-    const detail::Linearisation<6> lin = linearise<6>(op, x);
+    const detail::Linearisation<6>& lin = linearised(op, x);
     return lin.ok && fill_from(out, op, x, lin, want == Sensitivities::OperatingPoint);
   }
 
@@ -1068,6 +1134,7 @@ class Solver {
     warm_.x = x;
     for (int j = 0; j < 3; ++j)
       for (int k = 0; k < 3; ++k) warm_.dxdp[j][k] = lin.dxdp(k, j);
+    warm_.fx = lin.fx;
     warm_.sign = lin.fx.determinant() > 0.0 ? 1.0 : -1.0;
 
     const double td = x[2] * op.load;
@@ -1143,10 +1210,11 @@ class Solver {
   struct Workspace {
     OperatingPoint op{};                  ///< the operating point of the 3-unknown corrector
     Domain domain = Domain::Inside;       ///< of the last evaluation
-    bool has_jacobian = false;            ///< jacobian belongs to jacobian_at
-    Vec3 jacobian_at{};
+    bool exact = false;                   ///< a fresh Jacobian at every iteration
+    bool has_jacobian = false;            ///< jacobian is the corrector's (seeded or evaluated)
     Eigen::Matrix3d jacobian = Eigen::Matrix3d::Zero();
-    double ed = NAN;                      ///< eccentricity at jacobian_at
+    double last_norm = INFINITY;          ///< max-norm of the residual at the previous iteration (inf: none)
+    Eigen::Vector3d last_u = Eigen::Vector3d::Zero(), last_f = Eigen::Vector3d::Zero();  ///< that iterate
     Vec4 y0{}, tangent{};                 ///< the arclength constraint
     double ds = 0.0;
     bool has_jacobian4 = false;
@@ -1156,6 +1224,7 @@ class Solver {
   /// The work of one call.
   struct Work {
     int evaluations = 0, iterations = 0, flag = 0;
+    double cost = 0.0;  ///< against numerics.max_evaluations (see count())
     const char* reason = "";
   };
 
@@ -1172,6 +1241,10 @@ class Solver {
   detail::Kinsol arclength_;  // 4 unknowns: the corrector in arclength near a fold
   Workspace ws_;
   Work work_;
+  detail::Linearisation<6> lin_;  // linearised(): valid within one call
+  OperatingPoint lin_op_{};
+  Vec3 lin_x_{};
+  bool lin_valid_ = false;
   detail::WarmStart warm_;
   detail::Branch branch_;
 };
