@@ -35,6 +35,22 @@ class _ReadOnly:
         """A modifiable copy of the value."""
         return type(self._value).from_dict(self._value.to_dict())
 
+    # copy.copy, copy.deepcopy and pickle give the plain value, modifiable: the view belongs to its Solver
+    def __copy__(self):
+        return self.copy()
+
+    def __deepcopy__(self, memo):
+        return self.copy()
+
+    def __reduce__(self):
+        value = object.__getattribute__(self, "_value")
+        return _from_dict, (type(value), value.to_dict())
+
+
+def _from_dict(cls, fields):
+    """Unpickles a read-only view as its plain value."""
+    return cls.from_dict(fields)
+
 
 class Solver:
     """Solves the driven-wheel equilibrium of one wheel on one terrain.

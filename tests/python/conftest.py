@@ -37,18 +37,3 @@ def pytest_runtest_makereport(item, call):
         reason = report.longrepr[2] if isinstance(report.longrepr, tuple) else report.longrepr
         report.outcome = "failed"
         report.longrepr = f"skipped ({reason}), and no test may be skipped"
-
-
-#: Tests that show open defects of the branch-following solver (docs/robustness.md, "Census of the equilibrium
-#: branch"): they are expected to fail until fixed, and a pass makes the run fail so the mark is removed.
-KNOWN_OPEN = {
-    "tests/python/test_adversarial.py::test_the_branch_reaches_its_located_end[traction_limit]":
-        "near Td = +W the residuals of this case jump by 1e-5 between states 1e-11 apart, so no solve within 1e-6 "
-        "in slip of the end converges to the tolerance",
-}
-
-
-def pytest_collection_modifyitems(items):
-    for item in items:
-        if item.nodeid in KNOWN_OPEN:
-            item.add_marker(pytest.mark.xfail(reason=KNOWN_OPEN[item.nodeid], strict=True))

@@ -312,6 +312,17 @@ def test_solver_properties_are_read_only(paper):
     assert repr(solver).startswith("Solver(wheel=Wheel(load=1520.0")
 
 
+def test_solver_properties_copy_and_pickle_as_plain_values(paper):
+    solver = tw.Solver(*paper)
+    for name in ("wheel", "terrain", "options", "numerics"):
+        view = getattr(solver, name)
+        for plain in (copy.copy(view), copy.deepcopy(view), pickle.loads(pickle.dumps(view))):
+            assert type(plain) is type(view.copy()) and plain == view
+    plain = copy.copy(solver.wheel)
+    plain.load = 1.0  # modifiable, detached
+    assert solver.wheel.load == 1520.0
+
+
 def test_load_defaults_to_the_wheel(solver):
     heavy = solver.solve(0.1, load=2000.0)
     assert heavy.load == 2000.0
