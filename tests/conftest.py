@@ -42,8 +42,6 @@ def pytest_runtest_makereport(item, call):
 #: Tests that show open defects of the branch-following solver (docs/robustness.md, "Census of the equilibrium
 #: branch"): they are expected to fail until fixed, and a pass makes the run fail so the mark is removed.
 KNOWN_OPEN = {
-    "tests/test_adversarial.py::test_the_branch_reaches_its_located_end[traction_limit]":
-        "an end located short of its condition (the branch leaves the domain by another constraint)",
     "tests/test_adversarial.py::test_the_branch_reaches_its_located_end[fold]":
         "a fold located short of the turning point",
     "tests/test_properties.py::test_random_case_is_an_equilibrium_or_a_documented_error":
