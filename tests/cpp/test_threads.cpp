@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <random>
@@ -136,6 +137,31 @@ TEST_CASE("the same sequence on 8 threads at once gives 8 identical results") {
       run_threaded(presets::muro1993_wheel(), presets::muro1993_terrain(), NumericalOptions{},
                    std::vector<std::vector<Pair>>(8, seq));
   for (int t = 1; t < 8; ++t) check_identical(parallel[t], parallel[0], ("thread " + std::to_string(t)).c_str());
+}
+
+TEST_CASE("one Solver shared by threads, one of them resetting it, answers every call as a new Solver would") {
+  const Problem pb{presets::muro1993_wheel(), presets::muro1993_terrain()};
+  std::vector<double> slips;
+  for (int k = 0; k <= 60; ++k) slips.push_back(0.01 * k);
+  std::vector<Result> cold;
+  for (double i : slips) cold.push_back(Solver(pb).try_solve(i));
+  Solver shared(pb);
+  std::atomic<int> wrong{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 3; ++t)
+    threads.emplace_back([&, t] {
+      std::mt19937 rng(50 + t);
+      for (int n = 0; n < 300; ++n) {
+        if (t == 0 && rng() % 4 == 0) shared.reset();  // reset() is serialised with the other threads' calls
+        const std::size_t k = rng() % slips.size();
+        const Result r = shared.try_solve(slips[k]);
+        const bool same = r.status == cold[k].status &&
+                          (!r.converged() || std::abs(r.td - cold[k].td) <= 1e-9 * pb.wheel.load);
+        wrong += !same;
+      }
+    });
+  for (auto& th : threads) th.join();
+  CHECK(wrong == 0);
 }
 
 TEST_CASE("solve_batch gives identical results on 1 and 2 threads") {

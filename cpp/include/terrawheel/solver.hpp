@@ -123,6 +123,7 @@ class Solver {
 
   /// Forgets the previous solution and the branch: the next call does exactly what it would do on a new Solver.
   void reset() noexcept {
+    const std::lock_guard<std::mutex> lock(mutex_);  // another thread may be inside a call on this Solver
     warm_.valid = false;
     branch_ = detail::Branch{};
   }
