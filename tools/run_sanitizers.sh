@@ -13,8 +13,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build-asan}
 jobs=${JOBS:-2}
-# -O1: the usual optimisation for sanitizer runs (several times faster than -O0, reports keep their lines)
-sanitize="-O1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all"
+sanitize="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all"
 
 args=(-S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS=$sanitize"
       -DTERRAWHEEL_BUILD_TESTS=ON -DTERRAWHEEL_BUILD_PYTHON=OFF)
