@@ -150,8 +150,20 @@ def _jacobian(fun, x, scale, step=1e-6):
     return np.column_stack(columns)
 
 
+class Estimates:
+    """What every fit's result offers over its `names`, `values`, weighted `residuals` and `dof`."""
+
+    def __getitem__(self, name):
+        return float(self.values[self.names.index(name)])
+
+    @property
+    def constants(self):
+        """dict of str to float: name -> estimate (SI)."""
+        return {n: float(v) for n, v in zip(self.names, self.values)}
+
+
 @dataclass
-class FitResult:
+class FitResult(Estimates):
     """The constants of one plate test, in SI, with their uncertainty.
 
     Attributes
@@ -189,13 +201,6 @@ class FitResult:
     at_bound: tuple = ()
     extras: Dict[str, object] = field(default_factory=dict)
 
-    def __getitem__(self, name):
-        return float(self.values[self.names.index(name)])
-
-    @property
-    def constants(self):
-        """dict of str to float: name -> estimate (SI)."""
-        return {n: float(v) for n, v in zip(self.names, self.values)}
 
     @property
     def standard_errors(self):

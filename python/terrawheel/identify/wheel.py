@@ -21,7 +21,7 @@ import numpy as np
 from .._core import ModelOptions, NumericalOptions, Sensitivities, Status, Terrain, sensitivity_parameters
 from ..solver import Solver
 from .errors import IdentificationError, NotIdentifiableWarning
-from .fit import _least_squares, t_quantile
+from .fit import Estimates, _least_squares, t_quantile
 from .table import load
 
 #: The measured outputs a wheel test may give (columns and outputs of the solver), with their sigma columns.
@@ -78,7 +78,7 @@ def load_wheel_data(data=None, **columns):
 
 
 @dataclass
-class WheelCalibration:
+class WheelCalibration(Estimates):
     """Terrain constants fitted to wheel data, with their uncertainty.
 
     Attributes
@@ -131,13 +131,6 @@ class WheelCalibration:
     evaluations: int
     table: object = field(repr=False, default=None)
 
-    def __getitem__(self, name):
-        return float(self.values[self.names.index(name)])
-
-    @property
-    def constants(self):
-        """dict of str to float: name -> estimate (SI)."""
-        return {n: float(v) for n, v in zip(self.names, self.values)}
 
     @property
     def covariance(self):
