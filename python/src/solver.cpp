@@ -38,26 +38,16 @@ int thread_count(std::optional<int> threads) {
   return *threads;
 }
 
-/// Solves every point in chunks of whole sweep blocks (so the result is that of one call), reporting
-/// progress(done, total) between chunks and letting Ctrl-C through. `ops` empty: a sweep over `slips`.
-std::vector<Result> solve_chunked(const Problem& pb, const std::vector<double>& slips,
-                                  const std::vector<OperatingPoint>* ops, int threads, Sensitivities want,
-                                  const py::object& progress) {
-  const std::size_t n = ops ? ops->size() : slips.size(), chunk = sweep_block * 4 * static_cast<std::size_t>(threads);
+/// Solves every operating point in chunks of whole sweep blocks (so the result is that of one call), reporting
+/// progress(done, total) between chunks and letting Ctrl-C through.
+std::vector<Result> solve_chunked(const Problem& pb, const std::vector<OperatingPoint>& ops, int threads,
+                                  Sensitivities want, const py::object& progress) {
+  const std::size_t n = ops.size(), chunk = sweep_block * 4 * static_cast<std::size_t>(threads);
   std::vector<Result> out;
   out.reserve(n);
-  if (!ops) {  // one call: the branch is followed once and every point solved from it
-    py::gil_scoped_release release;  // safe: the workers read only C++ copies and build their own Solvers
-    out = terrawheel::solve_points(pb, slips, threads, want);
-    if (!progress.is_none()) {
-      py::gil_scoped_acquire acquire;
-      progress(n, n);
-    }
-    return out;
-  }
   for (std::size_t begin = 0; begin < n; begin += chunk) {
     const std::size_t end = std::min(n, begin + chunk);
-    const std::vector<OperatingPoint> part_ops(ops->begin() + begin, ops->begin() + end);
+    const std::vector<OperatingPoint> part_ops(ops.begin() + begin, ops.begin() + end);
     std::vector<Result> part;
     {
       // Safe: the workers read only the C++ copies above and build their own Solvers; no Python object is touched.
@@ -156,17 +146,15 @@ py::dict sweep(const Solver& s, const py::object& slips, std::optional<int> thre
                const py::object& progress) {
   if (slips.is_none()) throw py::type_error("slips must be an array of numbers, not None");
   const std::vector<double> x = double_vector(slips, "slips");
-  const Problem& pb = s.problem();
-  const std::vector<Result> points = solve_chunked(pb, x, nullptr, thread_count(threads), want, progress);
-  Optimum optimum, td_max;
+  SweepResult r;
   {
-    py::gil_scoped_release release;  // safe: find_maximum reads C++ copies only and builds its own Solver
-    optimum = find_maximum(pb, points, [](const Result& r) { return r.e4; });
-    td_max = find_maximum(pb, points, [](const Result& r) { return r.td; });
+    py::gil_scoped_release release;  // safe: the workers read only C++ copies and build their own Solvers
+    r = terrawheel::sweep(s.problem(), x, thread_count(threads), want);
   }
-  py::dict out = result_arrays(points, want != Sensitivities::None);
-  out["optimum"] = optimum_tuple(optimum);
-  out["td_max"] = optimum_tuple(td_max);
+  if (!progress.is_none()) progress(x.size(), x.size());
+  py::dict out = result_arrays(r.points, want != Sensitivities::None);
+  out["optimum"] = optimum_tuple(r.optimum);
+  out["td_max"] = optimum_tuple(r.td_max);
   return out;
 }
 
@@ -180,7 +168,7 @@ py::dict solve_batch(const Solver& s, const py::object& slips, const py::object&
                           std::to_string(w.size()) + " and " + std::to_string(v.size()));
   std::vector<OperatingPoint> ops(x.size());
   for (std::size_t k = 0; k < ops.size(); ++k) ops[k] = {x[k], w[k], v[k]};
-  return result_arrays(solve_chunked(s.problem(), x, &ops, thread_count(threads), want, progress),
+  return result_arrays(solve_chunked(s.problem(), ops, thread_count(threads), want, progress),
                        want != Sensitivities::None);
 }
 

@@ -130,6 +130,11 @@ struct Result {
   double derivative(Output y, int parameter) const noexcept { return sensitivity[static_cast<int>(y)][parameter]; }
 };
 
+/// The Result member of each Output.
+inline constexpr double Result::*output_members[output_count] = {
+    &Result::td, &Result::qd, &Result::driving_force, &Result::lcd, &Result::theta_f,
+    &Result::theta_r, &Result::s, &Result::ss, &Result::e4, &Result::efficiency};
+
 /// One scalar output of Result, for generic tables (bindings, command line, sweeps, glossary): its name, member,
 /// SI unit, the paper's symbol and what it means.
 struct ResultField {

@@ -75,7 +75,17 @@ struct Branch {
   bool at(double l, double v) const noexcept { return load == l && speed == v; }
 };
 
-/// The previous solution of a Solver with its tangent dx/dp, p = (slip, load, speed): the warm start of the next.
+/// The state at `slip` of the cubic through two states of one (load, speed) with their tangents in slip (Hermite):
+/// its error falls as h^4 where the tangent's falls as h^2; and dF/dx there, linear in slip between theirs.
+inline void hermite(const BranchPoint& a, const BranchPoint& b, double slip, Vec3& x, Eigen::Matrix3d& fx) noexcept {
+  const double h = b.slip - a.slip, t = (slip - a.slip) / h, t2 = t * t, t3 = t2 * t;
+  const double h00 = 2.0 * t3 - 3.0 * t2 + 1.0, h10 = t3 - 2.0 * t2 + t, h01 = 3.0 * t2 - 2.0 * t3, h11 = t3 - t2;
+  for (int k = 0; k < 3; ++k) x[k] = h00 * a.x[k] + h10 * h * a.dx[k] + h01 * b.x[k] + h11 * h * b.dx[k];
+  fx = a.fx + (b.fx - a.fx) * t;
+}
+
+/// The previous solution of a Solver with its tangent dx/dp, p = (slip, load, speed): the warm start of the next;
+/// and the solution before it where that had the same load and speed (the cubic predictor in slip).
 struct WarmStart {
   bool valid = false;
   OperatingPoint op{};
@@ -83,6 +93,9 @@ struct WarmStart {
   std::array<Vec3, 3> dxdp{};  ///< dxdp[j][k] = d x_k / d p_j
   Eigen::Matrix3d fx = Eigen::Matrix3d::Zero();  ///< dF/dx at x
   double sign = 0.0;
+  bool has_before = false;
+  BranchPoint before;  ///< the solution before, at op.load and op.speed and another slip
+  BranchPoint last() const noexcept { return {op.slip, x, dxdp[0], NAN, NAN, fx}; }
 };
 
 /// The linear model of the equilibrium at a state: residuals F, dF/dx, dF/dp, and the forces in dual numbers with
@@ -264,10 +277,20 @@ class Solver {
     return true;
   }
 
+  /// Where the next iterate is predicted to converge, its residuals come from linearised(): that pass gives the
+  /// same values as evaluate3 and the linearisation the solution needs anyway, so a converged corrector ends with
+  /// no evaluation in doubles that the dual-number pass repeats.
   static int residual3(N_Vector u, N_Vector fu, void* self_ptr) {
     auto* self = static_cast<Solver*>(self_ptr);
     if (self->out_of_work()) return -1;  // unrecoverable: the work bound of this call is reached
-    return self->evaluate3(N_VGetArrayPointer(u), N_VGetArrayPointer(fu)) ? 0 : 1;  // 1: KINSOL shortens the step
+    const double* x = N_VGetArrayPointer(u);
+    double* f = N_VGetArrayPointer(fu);
+    if (!self->ws_.last_expected) return self->evaluate3(x, f) ? 0 : 1;  // 1: KINSOL shortens the step
+    const detail::Linearisation<6>& lin = self->linearised(self->ws_.op, {x[0], x[1], x[2]});
+    self->ws_.domain = lin.forces.domain;
+    if (lin.forces.domain != Domain::Inside) return 1;
+    for (int i = 0; i < 3; ++i) f[i] = lin.forces.residual[i].v;
+    return 0;
   }
 
   /// KINSOL asks at every iteration (KINSetMaxSetupCalls 1). The corrector's Jacobian, seeded with dF/dx at the
@@ -279,13 +302,19 @@ class Solver {
     Workspace& ws = self->ws_;
     const Eigen::Map<const Eigen::Vector3d> u(N_VGetArrayPointer(u_vec)), f(N_VGetArrayPointer(fu));
     const double norm = f.cwiseAbs().maxCoeff();
-    if (!ws.exact && ws.has_jacobian && norm <= jacobian_reuse * ws.last_norm) {
+    if (self->is_linearised(ws.op, {u[0], u[1], u[2]})) {
+      ws.jacobian = self->lin_.fx;  // this iterate was evaluated by linearised(): its exact dF/dx
+      ws.has_jacobian = true;
+    } else if (!ws.exact && ws.has_jacobian && norm <= jacobian_reuse * ws.last_norm) {
       const Eigen::Vector3d s = u - ws.last_u;
       const double ss = s.squaredNorm();
       if (ss > 0.0 && ws.last_norm < INFINITY) ws.jacobian += (f - ws.last_f - ws.jacobian * s) * (s.transpose() / ss);
     } else if (!self->jacobian_at(u.data())) {
       return 1;
     }
+    // the next iterate is expected to converge if the residual falling by the same factor again (linear
+    // convergence, the least the kept Jacobian gives) brings it near the tolerance: Broyden's update does better
+    ws.last_expected = ws.last_norm < INFINITY && norm * (norm / ws.last_norm) <= 4.0 * self->pb_.numerics.tolerance;
     ws.last_norm = norm;
     ws.last_u = u;
     ws.last_f = f;
@@ -294,11 +323,14 @@ class Solver {
     return 0;
   }
 
+  bool is_linearised(const OperatingPoint& op, const Vec3& x) const noexcept {
+    return lin_valid_ && lin_x_ == x && lin_op_.slip == op.slip && lin_op_.load == op.load &&
+           lin_op_.speed == op.speed;
+  }
   /// linearise<6> at (op, x), kept for the rest of the call: correct() checks the solution with it, and the
   /// branch point or the Result at that solution is made from it.
   const detail::Linearisation<6>& linearised(const OperatingPoint& op, const Vec3& x) noexcept {
-    if (!(lin_valid_ && lin_x_ == x && lin_op_.slip == op.slip && lin_op_.load == op.load &&
-          lin_op_.speed == op.speed)) {
+    if (!is_linearised(op, x)) {
       lin_ = linearise<6>(op, x);
       lin_op_ = op, lin_x_ = x, lin_valid_ = true;
     }
@@ -350,6 +382,7 @@ class Solver {
   /// max_correction (reach / 1)^min(c2, 1), reach being the step as a fraction of the largest (near slip 0 the slip
   /// sinkage grows as slip^c2, faster than any tangent when c2 < 1), and with
   /// det(dF/dx) of the branch's sign (it changes sign at a fold: beyond it lies the other half of the fold).
+  /// reach = INFINITY (the first solve, from the rest state) leaves the correction unbounded.
   bool correct(const OperatingPoint& op, const Vec3& xp, const Vec3& from, double sign, double reach, Vec3& x,
                const Eigen::Matrix3d* seed, int iterations = corrector_iterations) noexcept {
     // the kept Jacobian first; where that fails (near a fold it may converge too slowly, or elsewhere), exact
@@ -369,6 +402,7 @@ class Solver {
     ws_.has_jacobian = seed;
     if (seed) ws_.jacobian = *seed;
     ws_.last_norm = INFINITY;
+    ws_.last_expected = false;
     double* u = newton_.u();
     std::copy(xp.begin(), xp.end(), u);
     work_.flag = newton_.solve(iterations, work_.iterations);
@@ -388,7 +422,7 @@ class Solver {
     }
     // the bound on the correction scales with the step as the branch near slip 0 does (slip^c2)
     const double floor = max_correction * std::pow(std::min(reach, 1.0), std::min(pb_.terrain.c2, 1.0));
-    if (!(change <= std::max({floor, 0.5 * step, 1e-9}))) return false;
+    if (std::isfinite(reach) && !(change <= std::max({floor, 0.5 * step, 1e-9}))) return false;
     const detail::Linearisation<6>& lin = linearised(op, x);
     if (lin.forces.domain != Domain::Inside || !(std::abs(lin.forces.ed.v) < pb_.wheel.radius)) return false;
     return sign == 0.0 || lin.fx.determinant() * sign > 0.0;
@@ -397,7 +431,8 @@ class Solver {
   // ---- the branch ----------------------------------------------------------------------------------------------
 
   /// The rest state of the flow chart (i_d = 0, alpha = 0) at the branch's load and speed: theta_r from the exit
-  /// condition for each theta_f, theta_f from the vertical balance, both by bracketed root finding.
+  /// condition for each theta_f, theta_f from the vertical balance, both by bracketed root finding (theta_f to
+  /// 1e-6 rad: the rest state is only where Newton at slip 0 starts).
   bool rest_state(Vec3& rest) noexcept {
     const OperatingPoint op{0.0, branch_.load, branch_.speed};
     constexpr double half_pi = 0.5 * M_PI, tiny = 1e-9;
@@ -458,7 +493,7 @@ class Solver {
       }
       return false;
     }
-    const double tf = detail::illinois(vertical, lo, hi, flo, fhi, 1e-10);
+    const double tf = detail::illinois(vertical, lo, hi, flo, fhi, 1e-6);
     rest = {tf, theta_r_for(tf), 0.0};
     if (std::isfinite(rest[1])) return true;
     branch_.start = Status::NoRestState;
@@ -475,8 +510,7 @@ class Solver {
     branch_.start_reason = "";
     Vec3 rest{}, x{};
     if (!rest_state(rest)) return;
-    // the distance check of correct() does not apply to this first solve
-    if (!correct({0.0, load, speed}, rest, rest, 0.0, 1.0, x, nullptr, pb_.numerics.max_iterations) &&
+    if (!correct({0.0, load, speed}, rest, rest, 0.0, INFINITY, x, nullptr, pb_.numerics.max_iterations) &&
         !(work_.flag >= 0 && x[0] >= min_entry_angle) && !rest_homotopy(rest, x))
       return;
     detail::BranchPoint p;
@@ -702,6 +736,8 @@ class Solver {
   /// way. Returns Converged with x at target, or the end's status.
   Status follow(double target, Vec3& x) noexcept {
     detail::BranchPoint cur = branch_.points[branch_.count - 1];
+    bool has_prev = branch_.count > 1;  // prev: the point before cur
+    detail::BranchPoint prev = has_prev ? branch_.points[branch_.count - 2] : cur;
     double h = branch_.step;
     bool record = true;  // false after a restart from the first point: its points would not be in slip order
     while (true) {
@@ -732,14 +768,20 @@ class Solver {
       // no tangent at 0 predicts the first step
       const bool singular_start = cur.slip == 0.0 && pb_.terrain.c2 < 2.0;
       Vec3 xp, xc;
-      for (int k = 0; k < 3; ++k) xp[k] = cur.x[k] + (singular_start ? 0.0 : cur.dx[k] * (next - cur.slip));
+      Eigen::Matrix3d seed = cur.fx;
+      if (has_prev && !(prev.slip == 0.0 && pb_.terrain.c2 < 2.0) && !steep(prev) &&
+          next - cur.slip <= 2.0 * (cur.slip - prev.slip))
+        detail::hermite(prev, cur, next, xp, seed);  // the cubic through the last two points
+      else
+        for (int k = 0; k < 3; ++k) xp[k] = cur.x[k] + (singular_start ? 0.0 : cur.dx[k] * (next - cur.slip));
       const int before = work_.iterations;
       detail::BranchPoint np;
       const double reach = singular_start ? 1.0 : (next - cur.slip) / max_step;
-      if (correct({next, branch_.load, branch_.speed}, xp, cur.x, branch_.sign, reach, xc, &cur.fx) &&
+      if (correct({next, branch_.load, branch_.speed}, xp, cur.x, branch_.sign, reach, xc, &seed) &&
           make_point(next, xc, np)) {
         const int used = work_.iterations - before;
         if (used <= 5) h = std::min(2.0 * h, max_step);
+        prev = cur, has_prev = true;
         cur = np;
         if (record) push(np), branch_.step = h;
         if (next >= target) {
@@ -755,6 +797,7 @@ class Solver {
         if (record && branch_.count > 1) {  // the steps from this point stall: follow again from the start
           record = false;
           cur = branch_.points[0];
+          has_prev = false;
           h = 0.02;
           continue;
         }
@@ -1018,8 +1061,14 @@ class Solver {
     }
     if (k + 1 < branch_.count || slip <= p.slip) {  // within the followed range: one corrector from the point below
       Vec3 xp;
-      for (int i = 0; i < 3; ++i) xp[i] = p.x[i] + p.dx[i] * (slip - p.slip);
-      if (correct({slip, branch_.load, branch_.speed}, xp, p.x, branch_.sign, (slip - p.slip) / max_step, x, &p.fx))
+      Eigen::Matrix3d seed = p.fx;
+      const detail::BranchPoint* q = k + 1 < branch_.count ? &branch_.points[k + 1] : nullptr;
+      if (q && q->slip > slip && !steep(p) && !steep(*q)) {
+        detail::hermite(p, *q, slip, xp, seed);  // between the points below and above
+      } else {
+        for (int i = 0; i < 3; ++i) xp[i] = p.x[i] + p.dx[i] * (slip - p.slip);
+      }
+      if (correct({slip, branch_.load, branch_.speed}, xp, p.x, branch_.sign, (slip - p.slip) / max_step, x, &seed))
         return Status::Converged;
       // rare (near a fold): small steps from the point below, not recorded
       detail::Branch saved = branch_;
@@ -1056,13 +1105,19 @@ class Solver {
     }
     if (!done && use_warm && warm_.valid && near(warm_.op, op)) {
       Vec3 xp = warm_.x;
+      Eigen::Matrix3d seed = warm_.fx;
       const double dp[3] = {op.slip - warm_.op.slip, op.load - warm_.op.load, op.speed - warm_.op.speed};
-      for (int j = 0; j < 3; ++j)
-        for (int k = 0; k < 3; ++k) xp[k] += warm_.dxdp[j][k] * dp[j];
+      if (warm_.has_before && dp[1] == 0.0 && dp[2] == 0.0 &&
+          std::abs(dp[0]) <= 2.0 * std::abs(warm_.op.slip - warm_.before.slip)) {
+        detail::hermite(warm_.before, warm_.last(), op.slip, xp, seed);  // along a sweep in slip
+      } else {
+        for (int j = 0; j < 3; ++j)
+          for (int k = 0; k < 3; ++k) xp[k] += warm_.dxdp[j][k] * dp[j];
+      }
       const double reach = std::max({std::abs(dp[0]) / warm_slip_reach,
                                      std::abs(dp[1]) / (warm_relative_reach * warm_.op.load),
                                      std::abs(dp[2]) / (warm_relative_reach * warm_.op.speed)});
-      if (correct(op, xp, warm_.x, warm_.sign, reach, x, &warm_.fx)) status = Status::Converged, done = true;
+      if (correct(op, xp, warm_.x, warm_.sign, reach, x, &seed)) status = Status::Converged, done = true;
     }
     if (!done) {
       if (!same) start_branch(op.load, op.speed);
@@ -1130,6 +1185,9 @@ class Solver {
     using D = detail::Dual<N>;
     const double R = pb_.wheel.radius;
     const BasicContactForces<D>& f = lin.forces;
+    warm_.has_before = warm_.valid && warm_.op.load == op.load && warm_.op.speed == op.speed &&
+                       warm_.op.slip != op.slip;
+    if (warm_.has_before) warm_.before = warm_.last();
     warm_.valid = true;
     warm_.op = op;
     warm_.x = x;
@@ -1172,7 +1230,7 @@ class Solver {
     if (!input) out.warnings |= Warning::NoInputPower;
     if (!(out.lcd > 0.0)) out.warnings |= Warning::NoCompaction;
     if (out.max_loading_speed > pb_.terrain.rate_speed_max) out.warnings |= Warning::RateLawExtrapolated;
-    // largest normal stress: the best of a uniform scan, refined by golden section between its neighbours
+    // largest normal stress: the best of a uniform scan, refined by Brent's method between its neighbours
     constexpr int scan = 32;
     const double lo = -x[1], h = (x[0] + x[1]) / scan;
     int best = 0;
@@ -1182,7 +1240,7 @@ class Solver {
       if (sigma > best_sigma) best_sigma = sigma, best = k;
     }
     const double a = lo + h * std::max(best - 1, 0), b = lo + h * std::min(best + 1, scan);
-    out.theta_n = detail::golden_max([&](double th) { return c.stresses(th).sigma; }, a, b, 80, 1e-9);
+    out.theta_n = detail::brent_max([&](double th) { return c.stresses(th).sigma; }, a, b, 1e-9);
     out.sigma_max = c.stresses(out.theta_n).sigma;
 
     bool finite = true;
@@ -1213,6 +1271,7 @@ class Solver {
     Domain domain = Domain::Inside;       ///< of the last evaluation
     bool exact = false;                   ///< a fresh Jacobian at every iteration
     bool has_jacobian = false;            ///< jacobian is the corrector's (seeded or evaluated)
+    bool last_expected = false;           ///< the next iterate is expected to converge (see residual3)
     Eigen::Matrix3d jacobian = Eigen::Matrix3d::Zero();
     double last_norm = INFINITY;          ///< max-norm of the residual at the previous iteration (inf: none)
     Eigen::Vector3d last_u = Eigen::Vector3d::Zero(), last_f = Eigen::Vector3d::Zero();  ///< that iterate

@@ -84,11 +84,13 @@ void for_blocks(const Problem& pb, std::size_t n, int threads, Work&& work) {
 
 }  // namespace detail
 
-/// Solves every slip at the wheel's load and peripheral speed on `threads` workers (1 = serial). The branch is
-/// followed once up to the largest slip; then every point is solved from it. Failed points keep their status.
-inline std::vector<Result> solve_points(const Problem& pb, const std::vector<double>& slips, int threads = 1,
-                                        Sensitivities want = Sensitivities::None) {
-  validate(pb);  // fail here, not inside a worker
+namespace detail {
+
+/// solve_points on `lead`, a Solver of pb: it follows the branch once up to the largest slip (or to its end), then
+/// every point is solved from that branch.
+inline std::vector<Result> solve_points_with(Solver& lead, const std::vector<double>& slips, int threads,
+                                             Sensitivities want) {
+  const Problem& pb = lead.problem();
   std::vector<OperatingPoint> ops(slips.size());
   double top = -1.0;
   for (std::size_t k = 0; k < slips.size(); ++k) {
@@ -97,19 +99,27 @@ inline std::vector<Result> solve_points(const Problem& pb, const std::vector<dou
   }
   std::vector<Result> out(slips.size());
   if (top < 0.0) {  // no valid slip: every point is invalid input
-    Solver solver(pb);
-    for (std::size_t k = 0; k < ops.size(); ++k) out[k] = solver.try_solve(ops[k]);
+    for (std::size_t k = 0; k < ops.size(); ++k) out[k] = lead.try_solve(ops[k]);
     return out;
   }
-  Solver lead(pb);
   lead.try_solve(top);  // follows the branch to the largest slip, or to its end
-  const detail::Branch branch = lead.branch();
-  detail::for_blocks(pb, ops.size(), threads, [&](Solver& solver, std::size_t begin, std::size_t end) {
+  const Branch branch = lead.branch();
+  for_blocks(pb, ops.size(), threads, [&](Solver& solver, std::size_t begin, std::size_t end) {
     solver.seed(branch);
     const std::vector<Result> r = detail_solve_on_branch(solver, ops, begin, end, want);
     std::copy(r.begin(), r.end(), out.begin() + static_cast<std::ptrdiff_t>(begin));
   });
   return out;
+}
+
+}  // namespace detail
+
+/// Solves every slip at the wheel's load and peripheral speed on `threads` workers (1 = serial). The branch is
+/// followed once up to the largest slip; then every point is solved from it. Failed points keep their status.
+inline std::vector<Result> solve_points(const Problem& pb, const std::vector<double>& slips, int threads = 1,
+                                        Sensitivities want = Sensitivities::None) {
+  Solver lead(pb);  // validates pb: fails here, not inside a worker
+  return detail::solve_points_with(lead, slips, threads, want);
 }
 
 /// Solves independent operating points, e.g. all wheels of a fleet at their slips, loads and peripheral speeds;
@@ -198,15 +208,18 @@ inline std::vector<Result> solve_batch(const Problem& pb, const std::vector<doub
   return solve_batch(pb, ops, threads);
 }
 
-/// Maximum of value(Result) over the converged points of a sweep (in any order): the best point, refined by
-/// Brent's method over slip between its neighbours in slip when both converged.
-template <class Value>
-Optimum find_maximum(const Problem& pb, const std::vector<Result>& points, Value value) {
+/// Maximum of the output y over the converged points of a sweep (in any order): the best point, refined between
+/// its neighbours in slip (when both converged) to the root of dy/d(slip), exact from the sensitivities, by the
+/// Illinois method. `solver` is a Solver of the sweep's problem; one that has followed the branch over the sweep
+/// starts every solve from it. The root of the slope is met to 1e-10 in slip: a search on the values alone ends
+/// where their rounding (the solver tolerance) hides the maximum, near the square root of it.
+inline Optimum find_maximum(Solver& solver, const std::vector<Result>& points, Output y) {
+  const auto member = output_members[static_cast<int>(y)];
   Optimum best;
   const std::size_t none = points.size();
   std::size_t k = none;
   for (std::size_t i = 0; i < points.size(); ++i)
-    if (points[i].converged() && (k == none || value(points[i]) > value(points[k]))) k = i;
+    if (points[i].converged() && (k == none || points[i].*member > points[k].*member)) k = i;
   if (k == none) return best;
   best = {true, points[k].slip, points[k].td, points[k].e4};
   std::size_t left = none, right = none;  // nearest slips below and above, whatever their status
@@ -217,23 +230,29 @@ Optimum find_maximum(const Problem& pb, const std::vector<Result>& points, Value
   }
   if (left == none || right == none || !points[left].converged() || !points[right].converged())
     return best;  // a maximum at the end of the solved range stays a grid value
-  Solver solver(pb);
-  auto f = [&](double s) {
-    const Result r = solver.try_solve(s);
-    return r.converged() ? value(r) : -INFINITY;
+  Result at;
+  bool solved = true;
+  auto slope = [&](double s) {
+    at = solver.try_solve(s, Sensitivities::OperatingPoint);
+    solved = solved && at.converged();
+    return at.converged() ? at.derivative(y, 0) : 0.0;
   };
-  const double s = detail::brent_max(f, points[left].slip, points[right].slip, 1e-9);
-  const Result r = solver.try_solve(s);
-  if (r.converged() && value(r) >= value(points[k])) best = {true, s, r.td, r.e4};
+  const double a = points[left].slip, b = points[right].slip, ga = slope(a), gb = slope(b);
+  if (!solved || !(ga > 0.0) || !(gb < 0.0)) return best;  // no stationary point between: the grid value
+  const double s = detail::illinois(slope, a, b, ga, gb, 1e-10);
+  if (at.slip != s) slope(s);
+  if (solved && at.*member >= points[k].*member) best = {true, s, at.td, at.e4};
   return best;
 }
 
 /// Solves every slip and finds the optimum slip (argmax E4) and Td_max.
-inline SweepResult sweep(const Problem& pb, const std::vector<double>& slips, int threads = 1) {
+inline SweepResult sweep(const Problem& pb, const std::vector<double>& slips, int threads = 1,
+                         Sensitivities want = Sensitivities::None) {
   SweepResult out;
-  out.points = solve_points(pb, slips, threads);
-  out.optimum = find_maximum(pb, out.points, [](const Result& r) { return r.e4; });
-  out.td_max = find_maximum(pb, out.points, [](const Result& r) { return r.td; });
+  Solver lead(pb);
+  out.points = detail::solve_points_with(lead, slips, threads, want);
+  out.optimum = find_maximum(lead, out.points, Output::E4);
+  out.td_max = find_maximum(lead, out.points, Output::Td);
   return out;
 }
 

@@ -32,32 +32,61 @@ struct Dual {
   }
   Dual& operator+=(const Dual& b) { v += b.v; for (int i = 0; i < N; ++i) g[i] += b.g[i]; return *this; }
   Dual& operator-=(const Dual& b) { v -= b.v; for (int i = 0; i < N; ++i) g[i] -= b.g[i]; return *this; }
-  Dual& operator*=(const Dual& b) {
-    for (int i = 0; i < N; ++i) g[i] = g[i] * b.v + v * b.g[i];
-    v *= b.v;
-    return *this;
-  }
-  Dual& operator/=(const Dual& b) {
-    const double inv = 1.0 / b.v;
-    v /= b.v;  // divide as the double evaluation does: both evaluations give the same numbers
-    for (int i = 0; i < N; ++i) g[i] = (g[i] - v * b.g[i]) * inv;
-    return *this;
-  }
 };
 
-template <int N> Dual<N> operator+(Dual<N> a, const Dual<N>& b) { return a += b; }
-template <int N> Dual<N> operator-(Dual<N> a, const Dual<N>& b) { return a -= b; }
-template <int N> Dual<N> operator*(Dual<N> a, const Dual<N>& b) { return a *= b; }
-template <int N> Dual<N> operator/(Dual<N> a, const Dual<N>& b) { return a /= b; }
+// Each operator writes its result once, element by element: building it from a copy of an operand and a compound
+// assignment costs twice as much (partial stores and reloads of the gradient).
+template <int N> Dual<N> operator+(const Dual<N>& a, const Dual<N>& b) {
+  Dual<N> r(a.v + b.v);
+  for (int i = 0; i < N; ++i) r.g[i] = a.g[i] + b.g[i];
+  return r;
+}
+template <int N> Dual<N> operator-(const Dual<N>& a, const Dual<N>& b) {
+  Dual<N> r(a.v - b.v);
+  for (int i = 0; i < N; ++i) r.g[i] = a.g[i] - b.g[i];
+  return r;
+}
+template <int N> Dual<N> operator*(const Dual<N>& a, const Dual<N>& b) {
+  Dual<N> r(a.v * b.v);
+  for (int i = 0; i < N; ++i) r.g[i] = a.g[i] * b.v + a.v * b.g[i];
+  return r;
+}
+template <int N> Dual<N> operator/(const Dual<N>& a, const Dual<N>& b) {
+  Dual<N> r(a.v / b.v);
+  const double inv = 1.0 / b.v;
+  for (int i = 0; i < N; ++i) r.g[i] = (a.g[i] - r.v * b.g[i]) * inv;
+  return r;
+}
 template <int N> Dual<N> operator+(Dual<N> a, double b) { a.v += b; return a; }
 template <int N> Dual<N> operator+(double a, Dual<N> b) { b.v += a; return b; }
 template <int N> Dual<N> operator-(Dual<N> a, double b) { a.v -= b; return a; }
-template <int N> Dual<N> operator-(double a, const Dual<N>& b) { return Dual<N>(a) -= b; }
-template <int N> Dual<N> operator*(Dual<N> a, double b) { a.v *= b; for (double& x : a.g) x *= b; return a; }
-template <int N> Dual<N> operator*(double a, Dual<N> b) { return b * a; }
-template <int N> Dual<N> operator/(Dual<N> a, double b) { a.v /= b; for (double& x : a.g) x /= b; return a; }
-template <int N> Dual<N> operator/(double a, const Dual<N>& b) { return Dual<N>(a) /= b; }
-template <int N> Dual<N> operator-(Dual<N> a) { a.v = -a.v; for (double& x : a.g) x = -x; return a; }
+template <int N> Dual<N> operator-(double a, const Dual<N>& b) {
+  Dual<N> r(a - b.v);
+  for (int i = 0; i < N; ++i) r.g[i] = -b.g[i];
+  return r;
+}
+template <int N> Dual<N> operator*(const Dual<N>& a, double b) {
+  Dual<N> r(a.v * b);
+  for (int i = 0; i < N; ++i) r.g[i] = a.g[i] * b;
+  return r;
+}
+template <int N> Dual<N> operator*(double a, const Dual<N>& b) { return b * a; }
+template <int N> Dual<N> operator/(const Dual<N>& a, double b) {
+  Dual<N> r(a.v / b);
+  for (int i = 0; i < N; ++i) r.g[i] = a.g[i] / b;
+  return r;
+}
+template <int N> Dual<N> operator/(double a, const Dual<N>& b) {
+  Dual<N> r(a / b.v);
+  const double k = -r.v / b.v;
+  for (int i = 0; i < N; ++i) r.g[i] = k * b.g[i];
+  return r;
+}
+template <int N> Dual<N> operator-(const Dual<N>& a) {
+  Dual<N> r(-a.v);
+  for (int i = 0; i < N; ++i) r.g[i] = -a.g[i];
+  return r;
+}
 
 // Comparisons look at values only: branches of the model are taken on values.
 template <int N> bool operator<(const Dual<N>& a, const Dual<N>& b) { return a.v < b.v; }

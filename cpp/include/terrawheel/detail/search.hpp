@@ -2,7 +2,7 @@
 #pragma once
 /// \file detail/search.hpp
 /// Scalar root and extremum searches on doubles: the one place for them (the rest state, the switch of A1, the
-/// breakpoints of the quadrature, the optima of a sweep).
+/// breakpoints of the quadrature, the largest normal stress, the optima of a sweep).
 
 #include <cmath>
 
@@ -29,22 +29,6 @@ double illinois(F&& f, double a, double b, double fa, double fb, double xtol, in
     }
   }
   return c;
-}
-
-/// Maximum of a unimodal f on [lo, hi] by golden-section search; returns its abscissa.
-template <class F>
-double golden_max(F&& f, double lo, double hi, int iterations = 80, double rel_tol = 1e-14) {
-  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
-  double f1 = f(x1), f2 = f(x2);
-  for (int k = 0; k < iterations && hi - lo > rel_tol * (1.0 + std::abs(lo)); ++k) {
-    if (f1 < f2) {
-      lo = x1; x1 = x2; f1 = f2; x2 = lo + g * (hi - lo); f2 = f(x2);
-    } else {
-      hi = x2; x2 = x1; f2 = f1; x1 = hi - g * (hi - lo); f1 = f(x1);
-    }
-  }
-  return f1 < f2 ? x2 : x1;
 }
 
 /// Maximum of f on [a, b] by Brent's method (parabolic steps, golden section where they do not help); returns its
