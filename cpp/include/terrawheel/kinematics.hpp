@@ -7,6 +7,8 @@
 
 #include <cmath>
 
+#include "terrawheel/detail/inline.hpp"
+
 namespace terrawheel {
 
 /// Kinematic state of the rim point at one angle.
@@ -38,7 +40,7 @@ class BasicKinematics {
   /// j_d = R[(tf - t) - (1 - i)(sin tf - sin t)] (eq. 4);
   /// d = R[cos a (cos t - cos tf) + sin a ((sin tf - sin t) - (1 - i)(tf - t))], the closed form of eq. 15;
   /// Vp = R omega [sin(t + a) - (1 - i) sin a] = -omega dd/dtheta (eq. 16).
-  BasicRimPoint<T> point(const T& theta) const noexcept {
+  TERRAWHEEL_HOT BasicRimPoint<T> point(const T& theta) const noexcept {
     using std::cos;
     using std::sin;
     BasicRimPoint<T> p;

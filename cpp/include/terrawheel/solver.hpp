@@ -386,17 +386,23 @@ class Solver {
   bool correct(const OperatingPoint& op, const Vec3& xp, const Vec3& from, double sign, double reach, Vec3& x,
                const Eigen::Matrix3d* seed, int iterations = corrector_iterations) noexcept {
     // the kept Jacobian first; where that fails (near a fold it may converge too slowly, or elsewhere), exact
-    // Newton from the same predictor
+    // Newton from the same predictor; not where the kept Jacobian met a root far beyond the distance bound (a step
+    // too long for its predictor, e.g. the first from slip 0: Newton meets the same root; a shorter step is next)
     for (int attempt = 0; attempt < 2; ++attempt) {
       if (attempt > 0 && out_of_work()) return false;
-      if (correct_once(op, xp, from, sign, reach, x, attempt == 0 ? seed : nullptr, attempt > 0, iterations))
-        return true;
+      switch (correct_once(op, xp, from, sign, reach, x, attempt == 0 ? seed : nullptr, attempt > 0, iterations)) {
+        case Correction::Accepted: return true;
+        case Correction::FarBeyond: return false;
+        case Correction::Rejected: break;
+      }
     }
     return false;
   }
 
-  bool correct_once(const OperatingPoint& op, const Vec3& xp, const Vec3& from, double sign, double reach, Vec3& x,
-                    const Eigen::Matrix3d* seed, bool exact, int iterations) noexcept {
+  /// Rejected: no root, or one off the branch; FarBeyond: a root at more than twice the distance bound.
+  enum class Correction { Accepted, Rejected, FarBeyond };
+  Correction correct_once(const OperatingPoint& op, const Vec3& xp, const Vec3& from, double sign, double reach, Vec3& x,
+                          const Eigen::Matrix3d* seed, bool exact, int iterations) noexcept {
     ws_.op = op;
     ws_.exact = exact;
     ws_.has_jacobian = seed;
@@ -412,9 +418,9 @@ class Solver {
     if (work_.flag == KIN_LINESEARCH_NONCONV && !out_of_work() && evaluate3(u, f) &&
         std::max({std::abs(f[0]), std::abs(f[1]), std::abs(f[2])}) <= pb_.numerics.tolerance)
       work_.flag = KIN_SUCCESS;
-    if (work_.flag < 0) return false;
+    if (work_.flag < 0) return Correction::Rejected;
     std::copy(u, u + 3, x.begin());
-    if (!(x[0] >= min_entry_angle)) return false;
+    if (!(x[0] >= min_entry_angle)) return Correction::Rejected;
     double step = 0.0, change = 0.0;
     for (int k = 0; k < 3; ++k) {
       step = std::max(step, std::abs(xp[k] - from[k]));
@@ -422,10 +428,12 @@ class Solver {
     }
     // the bound on the correction scales with the step as the branch near slip 0 does (slip^c2)
     const double floor = max_correction * std::pow(std::min(reach, 1.0), std::min(pb_.terrain.c2, 1.0));
-    if (std::isfinite(reach) && !(change <= std::max({floor, 0.5 * step, 1e-9}))) return false;
+    const double bound = std::max({floor, 0.5 * step, 1e-9});
+    if (std::isfinite(reach) && !(change <= bound))
+      return change > 2.0 * bound ? Correction::FarBeyond : Correction::Rejected;
     const detail::Linearisation<6>& lin = linearised(op, x);
-    if (lin.forces.domain != Domain::Inside || !(std::abs(lin.forces.ed.v) < pb_.wheel.radius)) return false;
-    return sign == 0.0 || lin.fx.determinant() * sign > 0.0;
+    if (lin.forces.domain != Domain::Inside || !(std::abs(lin.forces.ed.v) < pb_.wheel.radius)) return Correction::Rejected;
+    return sign == 0.0 || lin.fx.determinant() * sign > 0.0 ? Correction::Accepted : Correction::Rejected;
   }
 
   // ---- the branch ----------------------------------------------------------------------------------------------

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "terrawheel/detail/dual.hpp"
+#include "terrawheel/detail/inline.hpp"
 #include "terrawheel/detail/search.hpp"
 #include "terrawheel/kinematics.hpp"
 #include "terrawheel/laws.hpp"
@@ -168,7 +169,7 @@ class BasicContactStress {
   }
 
   /// As at(), without p and delta (which the integrals do not need).
-  BasicStressPoint<T> stresses(const T& theta) const noexcept {
+  TERRAWHEEL_HOT BasicStressPoint<T> stresses(const T& theta) const noexcept {
     using std::exp;
     BasicStressPoint<T> s;
     const BasicRimPoint<T> k = kin_.point(theta);
