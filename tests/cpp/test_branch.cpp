@@ -124,7 +124,15 @@ std::vector<int> census_cases() {
   const char* env = std::getenv("TERRAWHEEL_CENSUS_CASES");
   out.resize(env ? std::max(1, std::atoi(env)) : 1000);
   std::iota(out.begin(), out.end(), 0);
+  // and by default cases of larger censuses that once failed: a cubic predictor near a fold let a corrector meet a
+  // root of another branch past it (cold solves and warm sweeps ended by TractionLimit beyond the Fold)
+  if (!env) out.insert(out.end(), {1053, 1642, 2153});
   return out;
+}
+
+/// The census of the default run (no TERRAWHEEL_CENSUS_* variable set).
+bool default_census() {
+  return !std::getenv("TERRAWHEEL_CENSUS_ONLY") && !std::getenv("TERRAWHEEL_CENSUS_CASES");
 }
 
 /// Relative singularity of dF/dx at a state: smallest over largest singular value.
@@ -291,5 +299,5 @@ TEST_CASE("census: every way of asking returns the branch of a fixed-step contin
   CHECK(open_cases.empty());
   CHECK(failed_cases.empty());
   // the converged share of the census before every end was named and located (docs/robustness.md), on the same cases
-  if (cases == 1000 && !std::getenv("TERRAWHEEL_CENSUS_ONLY")) CHECK(100.0 * converged / points >= 69.2);
+  if (default_census()) CHECK(100.0 * converged / points >= 69.2);
 }

@@ -75,13 +75,27 @@ struct Branch {
   bool at(double l, double v) const noexcept { return load == l && speed == v; }
 };
 
-/// The state at `slip` of the cubic through two states of one (load, speed) with their tangents in slip (Hermite):
-/// its error falls as h^4 where the tangent's falls as h^2; and dF/dx there, linear in slip between theirs.
-inline void hermite(const BranchPoint& a, const BranchPoint& b, double slip, Vec3& x, Eigen::Matrix3d& fx) noexcept {
+/// The predictor at `slip` from two states a, b of one (load, speed) with their tangents in slip, `from` being one
+/// of them: the cubic through both (Hermite; its error falls as h^4 where the tangent's falls as h^2), with dF/dx
+/// linear in slip between theirs, where the cubic stays within half the tangent's step of the tangent's prediction
+/// xt from `from`; else xt itself with dF/dx at `from` (near a fold the cubic extrapolates the steepening too far).
+inline void predict(const BranchPoint& a, const BranchPoint& b, const BranchPoint& from, double slip, Vec3& xp,
+                    Vec3& xt, Eigen::Matrix3d& fx) noexcept {
   const double h = b.slip - a.slip, t = (slip - a.slip) / h, t2 = t * t, t3 = t2 * t;
   const double h00 = 2.0 * t3 - 3.0 * t2 + 1.0, h10 = t3 - 2.0 * t2 + t, h01 = 3.0 * t2 - 2.0 * t3, h11 = t3 - t2;
-  for (int k = 0; k < 3; ++k) x[k] = h00 * a.x[k] + h10 * h * a.dx[k] + h01 * b.x[k] + h11 * h * b.dx[k];
-  fx = a.fx + (b.fx - a.fx) * t;
+  double step = 0.0, apart = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    xt[k] = from.x[k] + from.dx[k] * (slip - from.slip);
+    xp[k] = h00 * a.x[k] + h10 * h * a.dx[k] + h01 * b.x[k] + h11 * h * b.dx[k];
+    step = std::max(step, std::abs(xt[k] - from.x[k]));
+    apart = std::max(apart, std::abs(xp[k] - xt[k]));
+  }
+  if (apart <= 0.5 * step) {
+    fx = a.fx + (b.fx - a.fx) * t;
+  } else {
+    xp = xt;
+    fx = from.fx;
+  }
 }
 
 /// The previous solution of a Solver with its tangent dx/dp, p = (slip, load, speed): the warm start of the next;
@@ -383,14 +397,18 @@ class Solver {
   /// sinkage grows as slip^c2, faster than any tangent when c2 < 1), and with
   /// det(dF/dx) of the branch's sign (it changes sign at a fold: beyond it lies the other half of the fold).
   /// reach = INFINITY (the first solve, from the rest state) leaves the correction unbounded.
+  /// xt: the tangent's prediction where xp is a cubic's (predict()); the step that bounds the correction is then
+  /// xt's, so that a cubic's curvature does not widen the bound.
   bool correct(const OperatingPoint& op, const Vec3& xp, const Vec3& from, double sign, double reach, Vec3& x,
-               const Eigen::Matrix3d* seed, int iterations = corrector_iterations) noexcept {
+               const Eigen::Matrix3d* seed, int iterations = corrector_iterations,
+               const Vec3* xt = nullptr) noexcept {
     // the kept Jacobian first; where that fails (near a fold it may converge too slowly, or elsewhere), exact
     // Newton from the same predictor; not where the kept Jacobian met a root far beyond the distance bound (a step
     // too long for its predictor, e.g. the first from slip 0: Newton meets the same root; a shorter step is next)
     for (int attempt = 0; attempt < 2; ++attempt) {
       if (attempt > 0 && out_of_work()) return false;
-      switch (correct_once(op, xp, from, sign, reach, x, attempt == 0 ? seed : nullptr, attempt > 0, iterations)) {
+      switch (correct_once(op, xp, from, sign, reach, x, attempt == 0 ? seed : nullptr, attempt > 0, iterations,
+                           xt ? *xt : xp)) {
         case Correction::Accepted: return true;
         case Correction::FarBeyond: return false;
         case Correction::Rejected: break;
@@ -402,7 +420,7 @@ class Solver {
   /// Rejected: no root, or one off the branch; FarBeyond: a root at more than twice the distance bound.
   enum class Correction { Accepted, Rejected, FarBeyond };
   Correction correct_once(const OperatingPoint& op, const Vec3& xp, const Vec3& from, double sign, double reach, Vec3& x,
-                          const Eigen::Matrix3d* seed, bool exact, int iterations) noexcept {
+                          const Eigen::Matrix3d* seed, bool exact, int iterations, const Vec3& xt) noexcept {
     ws_.op = op;
     ws_.exact = exact;
     ws_.has_jacobian = seed;
@@ -423,7 +441,7 @@ class Solver {
     if (!(x[0] >= min_entry_angle)) return Correction::Rejected;
     double step = 0.0, change = 0.0;
     for (int k = 0; k < 3; ++k) {
-      step = std::max(step, std::abs(xp[k] - from[k]));
+      step = std::max(step, std::abs(xt[k] - from[k]));
       change = std::max(change, std::abs(x[k] - xp[k]));
     }
     // the bound on the correction scales with the step as the branch near slip 0 does (slip^c2)
@@ -775,17 +793,18 @@ class Solver {
       // 1 <= c2 < 2 its slope jumps from the tangent's at 0 to ~ slip^(c2-1) within any practical step; either way
       // no tangent at 0 predicts the first step
       const bool singular_start = cur.slip == 0.0 && pb_.terrain.c2 < 2.0;
-      Vec3 xp, xc;
+      Vec3 xp, xt, xc;
       Eigen::Matrix3d seed = cur.fx;
       if (has_prev && !(prev.slip == 0.0 && pb_.terrain.c2 < 2.0) && !steep(prev) &&
           next - cur.slip <= 2.0 * (cur.slip - prev.slip))
-        detail::hermite(prev, cur, next, xp, seed);  // the cubic through the last two points
+        detail::predict(prev, cur, cur, next, xp, xt, seed);  // the cubic through the last two points
       else
-        for (int k = 0; k < 3; ++k) xp[k] = cur.x[k] + (singular_start ? 0.0 : cur.dx[k] * (next - cur.slip));
+        for (int k = 0; k < 3; ++k) xp[k] = xt[k] = cur.x[k] + (singular_start ? 0.0 : cur.dx[k] * (next - cur.slip));
       const int before = work_.iterations;
       detail::BranchPoint np;
       const double reach = singular_start ? 1.0 : (next - cur.slip) / max_step;
-      if (correct({next, branch_.load, branch_.speed}, xp, cur.x, branch_.sign, reach, xc, &seed) &&
+      if (correct({next, branch_.load, branch_.speed}, xp, cur.x, branch_.sign, reach, xc, &seed,
+                  corrector_iterations, &xt) &&
           make_point(next, xc, np)) {
         const int used = work_.iterations - before;
         if (used <= 5) h = std::min(2.0 * h, max_step);
@@ -1068,15 +1087,15 @@ class Solver {
       return Status::Converged;
     }
     if (k + 1 < branch_.count || slip <= p.slip) {  // within the followed range: one corrector from the point below
-      Vec3 xp;
+      Vec3 xp, xt;
       Eigen::Matrix3d seed = p.fx;
       const detail::BranchPoint* q = k + 1 < branch_.count ? &branch_.points[k + 1] : nullptr;
-      if (q && q->slip > slip && !steep(p) && !steep(*q)) {
-        detail::hermite(p, *q, slip, xp, seed);  // between the points below and above
-      } else {
-        for (int i = 0; i < 3; ++i) xp[i] = p.x[i] + p.dx[i] * (slip - p.slip);
-      }
-      if (correct({slip, branch_.load, branch_.speed}, xp, p.x, branch_.sign, (slip - p.slip) / max_step, x, &seed))
+      if (q && q->slip > slip && !steep(p) && !steep(*q))
+        detail::predict(p, *q, p, slip, xp, xt, seed);  // between the points below and above
+      else
+        for (int i = 0; i < 3; ++i) xp[i] = xt[i] = p.x[i] + p.dx[i] * (slip - p.slip);
+      if (correct({slip, branch_.load, branch_.speed}, xp, p.x, branch_.sign, (slip - p.slip) / max_step, x, &seed,
+                  corrector_iterations, &xt))
         return Status::Converged;
       // rare (near a fold): small steps from the point below, not recorded
       detail::Branch saved = branch_;
@@ -1112,20 +1131,23 @@ class Solver {
       status = branch_.start != Status::Converged ? branch_.start : branch_.end;
     }
     if (!done && use_warm && warm_.valid && near(warm_.op, op)) {
-      Vec3 xp = warm_.x;
+      Vec3 xp = warm_.x, xt = warm_.x;
       Eigen::Matrix3d seed = warm_.fx;
       const double dp[3] = {op.slip - warm_.op.slip, op.load - warm_.op.load, op.speed - warm_.op.speed};
       if (warm_.has_before && dp[1] == 0.0 && dp[2] == 0.0 &&
           std::abs(dp[0]) <= 2.0 * std::abs(warm_.op.slip - warm_.before.slip)) {
-        detail::hermite(warm_.before, warm_.last(), op.slip, xp, seed);  // along a sweep in slip
+        const detail::BranchPoint last = warm_.last();
+        detail::predict(warm_.before, last, last, op.slip, xp, xt, seed);  // along a sweep in slip
       } else {
         for (int j = 0; j < 3; ++j)
           for (int k = 0; k < 3; ++k) xp[k] += warm_.dxdp[j][k] * dp[j];
+        xt = xp;
       }
       const double reach = std::max({std::abs(dp[0]) / warm_slip_reach,
                                      std::abs(dp[1]) / (warm_relative_reach * warm_.op.load),
                                      std::abs(dp[2]) / (warm_relative_reach * warm_.op.speed)});
-      if (correct(op, xp, warm_.x, warm_.sign, reach, x, &seed)) status = Status::Converged, done = true;
+      if (correct(op, xp, warm_.x, warm_.sign, reach, x, &seed, corrector_iterations, &xt))
+        status = Status::Converged, done = true;
     }
     if (!done) {
       if (!same) start_branch(op.load, op.speed);
