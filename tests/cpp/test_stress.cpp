@@ -8,6 +8,8 @@
 #include <terrawheel/presets.hpp>
 #include <terrawheel/stress.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -295,4 +297,34 @@ TEST_CASE("no stress state: a non-positive denominator of sigma puts the state o
   CHECK(std::isnan(c.at(1.45).sigma));
   const ContactForces f = evaluate_forces(w, t, o, smoothed_gauss_legendre(24), 0.3, 1.5, 0.4, td);
   CHECK(f.domain != Domain::Inside);
+}
+
+TEST_CASE("the stress at the switch takes Vp = 0 there: the residuals are smooth where Vp^kappa is steep at 0") {
+  // a soil drawn by the property tests (kappa = 0.1, tan phi = 3.4) on which the rounding residue of Vp at theta_dmax
+  // moved q_s by up to 0.4 % between states 1e-9 apart: the residuals jumped by up to 1.5e-3 along this segment
+  Wheel w;
+  w.load = 1093.4717471175932, w.radius = 0.056895086116414695, w.width = 0.4465829058209868;
+  w.peripheral_speed = 0.6237600649397433;
+  Terrain t;
+  t.kc1 = 10698695.093171338, t.kphi1 = 109277454.11367476, t.n1 = 1.7567619862836994;
+  t.kc2 = 1990858.7872731965, t.kphi2 = 5426385.860052619, t.n2 = 0.9051220071274413;
+  t.lam = 0.2132971293341283, t.kappa = 0.1, t.v0 = 0.00012735513105524159, t.ca = 0.0;
+  t.tan_phi = 3.447218952145749, t.a = 82.15162676332952, t.c0 = 59093.13836835479, t.c1 = 0.1, t.c2 = 4.576533523421121;
+  const QuadratureRule& rule = smoothed_gauss_legendre(24);
+  const double a[3] = {0.69622733, 0.21339323, 0.66778343}, b[3] = {0.69634296, 0.21290885, 0.66732824};
+  std::vector<std::array<double, 3>> f;
+  for (int k = 0; k <= 20; ++k) {
+    double x[3];
+    for (int i = 0; i < 3; ++i) x[i] = a[i] + k / 20.0 * (b[i] - a[i]);
+    const ContactForces r = evaluate_forces(w, t, ModelOptions{}, rule, 0.02, x[0], x[1], x[2] * w.load);
+    REQUIRE(r.domain == Domain::Inside);
+    f.push_back(r.residual);
+  }
+  // the residuals vary by ~1.5e-3 along the segment, nearly linearly: second differences far below the old jumps
+  // (what is left, ~2e-7, is the slip-sinkage integral of p_v^0.1, whose zero near the exit is not a breakpoint)
+  double worst = 0.0;
+  for (int k = 1; k < 20; ++k)
+    for (int i = 0; i < 3; ++i) worst = std::max(worst, std::abs(f[k + 1][i] - 2.0 * f[k][i] + f[k - 1][i]));
+  CHECK(std::abs(f[0][0] - f[20][0]) > 1e-3);
+  CHECK(worst < 1e-6);
 }

@@ -457,8 +457,7 @@ class Solver {
   // ---- the branch ----------------------------------------------------------------------------------------------
 
   /// The rest state of the flow chart (i_d = 0, alpha = 0) at the branch's load and speed: theta_r from the exit
-  /// condition for each theta_f, theta_f from the vertical balance, both by bracketed root finding (theta_f to
-  /// 1e-6 rad: the rest state is only where Newton at slip 0 starts).
+  /// condition for each theta_f, theta_f from the vertical balance, both by bracketed root finding.
   bool rest_state(Vec3& rest) noexcept {
     const OperatingPoint op{0.0, branch_.load, branch_.speed};
     constexpr double half_pi = 0.5 * M_PI, tiny = 1e-9;
@@ -519,7 +518,7 @@ class Solver {
       }
       return false;
     }
-    const double tf = detail::illinois(vertical, lo, hi, flo, fhi, 1e-6);
+    const double tf = detail::illinois(vertical, lo, hi, flo, fhi, 1e-10);
     rest = {tf, theta_r_for(tf), 0.0};
     if (std::isfinite(rest[1])) return true;
     branch_.start = Status::NoRestState;

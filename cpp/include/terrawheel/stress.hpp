@@ -81,7 +81,11 @@ class BasicContactStress {
       return;
     }
     d_s_ = std::max(kin_.locus(theta_s_), T(0.0));
-    q_s_ = loading_stress(theta_s_);
+    // at theta_dmax Vp = 0 by definition (eq. 16): its rounding residue (~1e-17 R omega) must not enter F(Vp), whose
+    // Vp^kappa has an infinite slope at 0 (with kappa = 0.1 a residue of 1e-17 gives 0.02, of -1e-17 gives 0)
+    q_s_ = detail::value(theta_s_) == detail::value(theta_dmax_)
+               ? velocity_factor(T(0.0)) * k1_ * detail::cpow(d_s_, t_.n1)
+               : loading_stress(theta_s_);
     theta_back_ = theta_s_;
     if (theta_s_ > theta_dmax_) {  // MaxStress: d >= d_s until the angle behind theta_dmax where d returns to d_s
       double lo = -tr, hi = detail::value(theta_dmax_);
