@@ -195,10 +195,15 @@ def longest_pause(call):
 
 
 def test_solve_releases_the_gil(paper):
+    # calls of tens of ms: a call of a few ms is within the GIL's switch interval (5 ms) of its own overheads.
+    # At a quarter of the paper's load the branch runs to a fold near 86 % slip.
     slow = tw.NumericalOptions(quadrature_nodes=256)
+    wheel, terrain = paper
+    light = tw.Wheel(load=wheel.load / 4, radius=wheel.radius, width=wheel.width,
+                     peripheral_speed=wheel.peripheral_speed)
     for call in (
-        lambda: tw.Solver(*paper, numerics=slow).try_solve(0.56),  # a cold solve past the end, along the branch
-        lambda: tw.Solver(*paper, numerics=slow).solve(0.52),
+        lambda: tw.Solver(light, terrain, numerics=slow).try_solve(0.95),  # a cold solve past the end of the branch
+        lambda: tw.Solver(light, terrain, numerics=slow).solve(0.85),
     ):
         pause, duration = longest_pause(call)
         assert pause < 0.5 * duration, f"the GIL was kept: longest pause {pause:.3f} s of {duration:.3f} s"

@@ -300,6 +300,7 @@ class Solver {
     const double* x = N_VGetArrayPointer(u);
     double* f = N_VGetArrayPointer(fu);
     if (!self->ws_.last_expected) return self->evaluate3(x, f) ? 0 : 1;  // 1: KINSOL shortens the step
+    self->ws_.dual_tried = true;
     const detail::Linearisation<6>& lin = self->linearised(self->ws_.op, {x[0], x[1], x[2]});
     self->ws_.domain = lin.forces.domain;
     if (lin.forces.domain != Domain::Inside) return 1;
@@ -328,7 +329,9 @@ class Solver {
     }
     // the next iterate is expected to converge if the residual falling by the same factor again (linear
     // convergence, the least the kept Jacobian gives) brings it near the tolerance: Broyden's update does better
-    ws.last_expected = ws.last_norm < INFINITY && norm * (norm / ws.last_norm) <= 4.0 * self->pb_.numerics.tolerance;
+    // (once per corrector: where the residuals stall at their rounding floor every iteration would be predicted so)
+    ws.last_expected = !ws.dual_tried && ws.last_norm < INFINITY &&
+                       norm * (norm / ws.last_norm) <= 4.0 * self->pb_.numerics.tolerance;
     ws.last_norm = norm;
     ws.last_u = u;
     ws.last_f = f;
@@ -427,6 +430,7 @@ class Solver {
     if (seed) ws_.jacobian = *seed;
     ws_.last_norm = INFINITY;
     ws_.last_expected = false;
+    ws_.dual_tried = false;
     double* u = newton_.u();
     std::copy(xp.begin(), xp.end(), u);
     work_.flag = newton_.solve(iterations, work_.iterations);
@@ -761,8 +765,6 @@ class Solver {
   /// way. Returns Converged with x at target, or the end's status.
   Status follow(double target, Vec3& x) noexcept {
     detail::BranchPoint cur = branch_.points[branch_.count - 1];
-    bool has_prev = branch_.count > 1;  // prev: the point before cur
-    detail::BranchPoint prev = has_prev ? branch_.points[branch_.count - 2] : cur;
     double h = branch_.step;
     bool record = true;  // false after a restart from the first point: its points would not be in slip order
     while (true) {
@@ -792,22 +794,15 @@ class Solver {
       // 1 <= c2 < 2 its slope jumps from the tangent's at 0 to ~ slip^(c2-1) within any practical step; either way
       // no tangent at 0 predicts the first step
       const bool singular_start = cur.slip == 0.0 && pb_.terrain.c2 < 2.0;
-      Vec3 xp, xt, xc;
-      Eigen::Matrix3d seed = cur.fx;
-      if (has_prev && !(prev.slip == 0.0 && pb_.terrain.c2 < 2.0) && !steep(prev) &&
-          next - cur.slip <= 2.0 * (cur.slip - prev.slip))
-        detail::predict(prev, cur, cur, next, xp, xt, seed);  // the cubic through the last two points
-      else
-        for (int k = 0; k < 3; ++k) xp[k] = xt[k] = cur.x[k] + (singular_start ? 0.0 : cur.dx[k] * (next - cur.slip));
+      Vec3 xp, xc;
+      for (int k = 0; k < 3; ++k) xp[k] = cur.x[k] + (singular_start ? 0.0 : cur.dx[k] * (next - cur.slip));
       const int before = work_.iterations;
       detail::BranchPoint np;
       const double reach = singular_start ? 1.0 : (next - cur.slip) / max_step;
-      if (correct({next, branch_.load, branch_.speed}, xp, cur.x, branch_.sign, reach, xc, &seed,
-                  corrector_iterations, &xt) &&
+      if (correct({next, branch_.load, branch_.speed}, xp, cur.x, branch_.sign, reach, xc, &cur.fx) &&
           make_point(next, xc, np)) {
         const int used = work_.iterations - before;
         if (used <= 5) h = std::min(2.0 * h, max_step);
-        prev = cur, has_prev = true;
         cur = np;
         if (record) push(np), branch_.step = h;
         if (next >= target) {
@@ -823,7 +818,6 @@ class Solver {
         if (record && branch_.count > 1) {  // the steps from this point stall: follow again from the start
           record = false;
           cur = branch_.points[0];
-          has_prev = false;
           h = 0.02;
           continue;
         }
@@ -1301,6 +1295,7 @@ class Solver {
     bool exact = false;                   ///< a fresh Jacobian at every iteration
     bool has_jacobian = false;            ///< jacobian is the corrector's (seeded or evaluated)
     bool last_expected = false;           ///< the next iterate is expected to converge (see residual3)
+    bool dual_tried = false;              ///< an iterate of this corrector was evaluated by linearised()
     Eigen::Matrix3d jacobian = Eigen::Matrix3d::Zero();
     double last_norm = INFINITY;          ///< max-norm of the residual at the previous iteration (inf: none)
     Eigen::Vector3d last_u = Eigen::Vector3d::Zero(), last_f = Eigen::Vector3d::Zero();  ///< that iterate

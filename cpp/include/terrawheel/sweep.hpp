@@ -87,7 +87,9 @@ void for_blocks(const Problem& pb, std::size_t n, int threads, Work&& work) {
 namespace detail {
 
 /// solve_points on `lead`, a Solver of pb: it follows the branch once up to the largest slip (or to its end), then
-/// every point is solved from that branch.
+/// every point is solved from that branch. Where that continuation fails (SolverFailure, WorkLimit) every point is
+/// solved as a new Solver solves it: where a stalled continuation stops depends on the slip it was asked for, so
+/// the followed part of the branch answers only for itself.
 inline std::vector<Result> solve_points_with(Solver& lead, const std::vector<double>& slips, int threads,
                                              Sensitivities want) {
   const Problem& pb = lead.problem();
@@ -102,9 +104,17 @@ inline std::vector<Result> solve_points_with(Solver& lead, const std::vector<dou
     for (std::size_t k = 0; k < ops.size(); ++k) out[k] = lead.try_solve(ops[k]);
     return out;
   }
-  lead.try_solve(top);  // follows the branch to the largest slip, or to its end
+  const Status reached = lead.try_solve(top).status;  // follows the branch to the largest slip, or to its end
+  const bool followed = reached != Status::SolverFailure && reached != Status::WorkLimit;
   const Branch branch = lead.branch();
   for_blocks(pb, ops.size(), threads, [&](Solver& solver, std::size_t begin, std::size_t end) {
+    if (!followed) {
+      for (std::size_t k = begin; k < end; ++k) {
+        solver.reset();
+        out[k] = solver.try_solve(ops[k], want);
+      }
+      return;
+    }
     solver.seed(branch);
     const std::vector<Result> r = detail_solve_on_branch(solver, ops, begin, end, want);
     std::copy(r.begin(), r.end(), out.begin() + static_cast<std::ptrdiff_t>(begin));
