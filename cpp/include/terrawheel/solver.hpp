@@ -422,8 +422,9 @@ class Solver {
 
   /// Rejected: no root, or one off the branch; FarBeyond: a root at more than twice the distance bound.
   enum class Correction { Accepted, Rejected, FarBeyond };
-  Correction correct_once(const OperatingPoint& op, const Vec3& xp, const Vec3& from, double sign, double reach, Vec3& x,
-                          const Eigen::Matrix3d* seed, bool exact, int iterations, const Vec3& xt) noexcept {
+  Correction correct_once(const OperatingPoint& op, const Vec3& xp, const Vec3& from, double sign, double reach,
+                          Vec3& x, const Eigen::Matrix3d* seed, bool exact, int iterations,
+                          const Vec3& xt) noexcept {
     ws_.op = op;
     ws_.exact = exact;
     ws_.has_jacobian = seed;
@@ -454,7 +455,8 @@ class Solver {
     if (std::isfinite(reach) && !(change <= bound))
       return change > 2.0 * bound ? Correction::FarBeyond : Correction::Rejected;
     const detail::Linearisation<6>& lin = linearised(op, x);
-    if (lin.forces.domain != Domain::Inside || !(std::abs(lin.forces.ed.v) < pb_.wheel.radius)) return Correction::Rejected;
+    if (lin.forces.domain != Domain::Inside || !(std::abs(lin.forces.ed.v) < pb_.wheel.radius))
+      return Correction::Rejected;
     return sign == 0.0 || lin.fx.determinant() * sign > 0.0 ? Correction::Accepted : Correction::Rejected;
   }
 

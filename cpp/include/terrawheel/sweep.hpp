@@ -82,10 +82,6 @@ void for_blocks(const Problem& pb, std::size_t n, int threads, Work&& work) {
       [&](std::unique_ptr<Solver>& solver, std::size_t begin, std::size_t end) { work(*solver, begin, end); });
 }
 
-}  // namespace detail
-
-namespace detail {
-
 /// solve_points on `lead`, a Solver of pb: it follows the branch once up to the largest slip (or to its end), then
 /// every point is solved from that branch. Where that continuation fails (SolverFailure, WorkLimit) every point is
 /// solved as a new Solver solves it: where a stalled continuation stops depends on the slip it was asked for, so
