@@ -277,6 +277,7 @@ class Result:
     u0: float
     ss: float
     s: float
+    wheel_sinkage: float
     ed0: float
     ed: float
     ld: float

@@ -9,6 +9,7 @@ Exit status: 0 when the command wrote its outputs, 2 for bad arguments, files or
 """
 
 import csv
+import enum
 import json
 import math
 import sys
@@ -26,8 +27,8 @@ def _positive_int(text):
 def add_calibrate_arguments(parser):
     """The arguments of ``terrawheel calibrate`` (besides the wheel, terrain and model options)."""
     parser.add_argument("data", nargs="+", metavar="CSV",
-                        help="wheel tests: slip, load, and td / qd / s / theta_f with units in the header, "
-                             "optionally their sigmas (docs/identification.md)")
+                        help="wheel tests: slip, load, and td / qd / s / wheel sinkage / theta_f with units in the "
+                             "header, optionally their sigmas (docs/identification.md)")
     parser.add_argument("--fit", required=True, metavar="NAMES",
                         help="comma-separated terrain constants to fit, e.g. tan_phi,a,c0")
     parser.add_argument("-o", "--output", required=True, metavar="FILE",
@@ -37,6 +38,12 @@ def add_calibrate_arguments(parser):
                              "uncertainty), correlations, condition number")
     parser.add_argument("--start", action="append", default=[], metavar="NAME=VALUE",
                         help="starting value (SI) of a fitted constant instead of the terrain's; may repeat")
+    parser.add_argument("--bound", action="append", default=[], metavar="NAME=LOW:HIGH",
+                        help="bounds (SI) of a fitted constant instead of its plausible range "
+                             "(docs/identification.md, 'Bounds'); may repeat")
+    parser.add_argument("--starts", type=_positive_int, default=1, metavar="N",
+                        help="starts of the fit: the given one and N-1 drawn about it (default 1)")
+    parser.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the extra starts (default 0)")
     parser.add_argument("--level", type=float, default=0.95, metavar="P",
                         help="confidence level of the intervals (default 0.95)")
     parser.add_argument("--threads", type=_positive_int, metavar="N", help="worker threads (default: all cores)")
@@ -46,7 +53,7 @@ def add_uncertainty_arguments(parser):
     """The arguments of ``terrawheel uncertainty`` (besides the wheel and model options)."""
     parser.add_argument("--fit", required=True, metavar="FILE",
                         help="JSON with the terrain and its covariance: fit.json of 'terrawheel fit --report' or "
-                             "the --report of 'terrawheel calibrate'")
+                             "the --report of 'terrawheel calibrate' (whose wheel and model options are used)")
     grid = parser.add_argument_group("slip range (fractions)")
     grid.add_argument("--slip-min", type=float, default=0.0, metavar="I", help="first slip (default 0)")
     grid.add_argument("--slip-max", type=float, default=0.3, metavar="I", help="last slip (default 0.3)")
@@ -89,6 +96,31 @@ def _start(items):
     return out
 
 
+def _bounds(items):
+    out = {}
+    for item in items:
+        name, sep, rest = item.partition("=")
+        low, colon, high = rest.partition(":")
+        try:
+            out[name.strip()] = (float(low), float(high))
+        except ValueError:
+            colon = ""
+        if not (sep and colon):
+            raise ValueError(f"--bound {item!r}: expected NAME=LOW:HIGH with numbers in SI")
+    return out
+
+
+def _wheel_notice(args, wheel):
+    """Which wheel a command uses, and where it comes from: a file, or the paper's wheel completed by options."""
+    from .cli import _tables
+
+    given = [f"--{o}" for o in ("radius", "width") if getattr(args, o, None) is not None]
+    source = ("the paper's wheel" + (f" completed by {' and '.join(given)}" if given else "")
+              if _tables(args)[0] is None else "the wheel of the parameter file")
+    return (f"the wheel: radius {wheel.radius:g} m, width {wheel.width:g} m ({source}; the load and peripheral "
+            f"speed of each data row are the data's)")
+
+
 def _calibrate(args, problem_of):
     from .identify import NotIdentifiableWarning, calibrate
     from .params import save_parameters
@@ -96,20 +128,24 @@ def _calibrate(args, problem_of):
     if not 0.0 < args.level < 1.0:
         raise ValueError(f"--level = {args.level:g} is invalid: must be in (0, 1)")
     wheel, terrain, options = problem_of(args)
+    print(f"terrawheel calibrate: {_wheel_notice(args, wheel)}", file=sys.stderr)
     names = _names(args.fit, "--fit")
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", NotIdentifiableWarning)
         result = calibrate(wheel, terrain, list(args.data), names, options, start=_start(args.start),
-                           threads=args.threads)
+                           threads=args.threads, bounds=_bounds(args.bound), starts=args.starts, seed=args.seed)
     for warning in caught:
         print(f"terrawheel calibrate: warning: {warning.message}", file=sys.stderr)
     intervals = result.intervals(args.level)
     notes = [f"calibrated by terrawheel.identify.calibrate on wheel tests {', '.join(result.table.sources)}: "
              f"{result.residuals.size} values of {', '.join(result.outputs)}, {result.dof} dof, weighted residual "
-             f"std {result.residual_std:.4g}, condition number {result.condition_number:.3g}"]
+             f"std {result.residual_std:.4g}, condition number {result.condition_number:.3g}"
+             + ("" if result.identifiable else " (NOT identifiable: see the flags)")]
     notes += [f"  {n} = {result[n]:.6g} +- {result.standard_errors[n]:.3g}, {args.level:.0%} interval "
-              f"[{intervals[n][0]:.6g}, {intervals[n][1]:.6g}]" for n in result.names]
-    save_parameters(args.output, terrain=result.terrain, units="si", notes=notes)
+              f"[{intervals[n][0]:.6g}, {intervals[n][1]:.6g}]"
+              + (f" ({result.flags[n]})" if n in result.flags else "") for n in result.names]
+    notes += [f"  {end}" for end in result.branch_ends]
+    save_parameters(args.output, wheel=wheel, terrain=result.terrain, units="si", notes=notes)
     if args.report:
         with open(args.report, "w", encoding="utf-8") as stream:
             json.dump(result.to_dict(), stream, indent=1, allow_nan=False)
@@ -125,9 +161,23 @@ def read_fit(path):
     Raises
     ------
     ValueError
-        Naming the file and what is missing or wrong.
+        Naming the file and what is missing or wrong, and a calibration whose covariance is undetermined (a
+        pinned branch end, a constant without a finite interval).
     """
-    from ._core import Terrain
+    terrain, covariance, names, _ = read_fit_report(path)
+    return terrain, covariance, names
+
+
+def read_fit_report(path):
+    """(Terrain, covariance, names, recorded) of a fit's JSON; `recorded` is (Wheel, ModelOptions) of a
+    calibration's report, None for a fit of plate tests (no wheel).
+
+    Raises
+    ------
+    ValueError
+        As `read_fit`.
+    """
+    from ._core import ModelOptions, Terrain, Wheel
 
     try:
         with open(path, encoding="utf-8") as stream:
@@ -145,7 +195,26 @@ def read_fit(path):
         terrain = Terrain(**values)
     except (TypeError, ValueError) as error:
         raise ValueError(f"{path}: the terrain is invalid: {error}") from None
-    return terrain, np.asarray(document["covariance"], dtype=float), tuple(document["names"])
+    calibration = document.get("calibration") or {}
+    covariance = np.array([[math.nan if c is None else c for c in row] for row in document["covariance"]],
+                          dtype=float)
+    if not np.all(np.isfinite(covariance)):
+        flags = calibration.get("flags") or {}
+        why = "; ".join(f"{n}: {f}" for n, f in flags.items()) or "non-finite entries"
+        raise ValueError(f"{path}: the fit did not determine the covariance of its constants ({why}): there is "
+                         f"nothing to propagate; recalibrate on data that determine them")
+    recorded = None
+    if "wheel" in calibration:
+        try:
+            wheel = Wheel.from_dict(calibration["wheel"])
+            defaults = ModelOptions()
+            options = ModelOptions.from_dict({
+                n: type(getattr(defaults, n))[v] if isinstance(getattr(defaults, n), enum.Enum) else v
+                for n, v in calibration.get("options", {}).items()})
+        except (TypeError, ValueError, KeyError) as error:
+            raise ValueError(f"{path}: the wheel or options of the calibration are invalid: {error}") from None
+        recorded = (wheel, options)
+    return terrain, covariance, tuple(document["names"]), recorded
 
 
 def _write_bands_csv(target, results):
@@ -174,7 +243,9 @@ def _uncertainty(args, problem_of):
     if args.csv == "-" and args.json == "-":
         raise UsageError("--csv - and --json - would both write to stdout: give a file to one of them")
     wheel, _, options = problem_of(args)
-    terrain, covariance, names = read_fit(args.fit)
+    terrain, covariance, names, recorded = read_fit_report(args.fit)
+    if recorded is not None:
+        wheel, options = _recorded_problem(args, wheel, options, recorded)
     slips = _slips(args)
     levels = [float(q) for q in _names(args.quantiles, "--quantiles")]
     outputs = _names(args.outputs, "--outputs")
@@ -213,6 +284,30 @@ def _uncertainty(args, problem_of):
     if "-" not in (args.csv, args.json):
         _print_bands(results, outputs)
     return 0
+
+
+def _recorded_problem(args, wheel, options, recorded):
+    """The wheel and options of a calibration's report, with --load and --speed as the operating point; a notice
+    of what is used, and a warning for every other wheel or model option given that the report overrides."""
+    fit_wheel, fit_options = recorded
+    ignored = [f"--{o}" for o in ("radius", "width") if getattr(args, o, None) is not None]
+    ignored += ["--params"] * bool(args.params) + ["--wheel"] * bool(getattr(args, "wheel", None))
+    from ._core import ModelOptions
+
+    given = any(getattr(args, name, None) is not None for name in ModelOptions.fields)
+    if given and options.to_dict() != fit_options.to_dict():
+        ignored.append("the model options given")
+    if ignored:
+        print(f"terrawheel uncertainty: warning: {', '.join(ignored)} ignored: the wheel and model options are "
+              f"those the fit was calibrated with", file=sys.stderr)
+    if args.load is not None:
+        fit_wheel.load = wheel.load
+    if args.speed is not None:
+        fit_wheel.peripheral_speed = wheel.peripheral_speed
+    print(f"terrawheel uncertainty: the wheel of {args.fit}: radius {fit_wheel.radius:g} m, width "
+          f"{fit_wheel.width:g} m, load {fit_wheel.load:g} N, peripheral speed {fit_wheel.peripheral_speed:g} m/s",
+          file=sys.stderr)
+    return fit_wheel, fit_options
 
 
 def _print_bands(results, outputs):
@@ -254,4 +349,4 @@ def main(args):
         return 2
 
 
-__all__ = ["add_calibrate_arguments", "add_uncertainty_arguments", "main", "read_fit"]
+__all__ = ["add_calibrate_arguments", "add_uncertainty_arguments", "main", "read_fit", "read_fit_report"]

@@ -100,6 +100,7 @@ struct Result {
   double u0 = NAN;               ///< rebound (eq. 13) [m]
   double ss = NAN;               ///< slip sinkage (eq. 29) [m]
   double s = NAN;                ///< total sinkage (eq. 30) [m]
+  double wheel_sinkage = NAN;    ///< depth s0 + s_s of the rim's lowest point below the original surface [m]
   double ed0 = NAN;              ///< eccentricity without slip sinkage (eq. 32) [m]
   double ed = NAN;               ///< eccentricity of the vertical reaction (eq. 33) [m]
   double ld = NAN;               ///< vertical distance of G below the axle (eq. 37) [m]
@@ -146,7 +147,7 @@ struct ResultField {
 };
 
 /// Every scalar output, in display order.
-inline constexpr std::array<ResultField, 30> result_fields{{
+inline constexpr std::array<ResultField, 31> result_fields{{
     {"slip", &Result::slip, "-", "i_d", "slip ratio 1 - V/(R omega) (eq. 2)"},
     {"load", &Result::load, "N", "W", "axle load"},
     {"peripheral_speed", &Result::peripheral_speed, "m/s", "R omega", "peripheral speed of the rim (eq. 2)"},
@@ -168,6 +169,8 @@ inline constexpr std::array<ResultField, 30> result_fields{{
     {"u0", &Result::u0, "m", "u0", "rebound R(1 - cos theta_r) (eq. 13)"},
     {"ss", &Result::ss, "m", "s_s", "slip sinkage (eq. 29)"},
     {"s", &Result::s, "m", "s", "total sinkage, the rut depth s0 - u0 + s_s (eq. 30)"},
+    {"wheel_sinkage", &Result::wheel_sinkage, "m", "s0 + s_s",
+     "the wheel's own depth: its lowest point below the original surface (what test rigs measure)"},
     {"ed0", &Result::ed0, "m", "ed0", "eccentricity without slip sinkage (eq. 32): a length, not an efficiency"},
     {"ed", &Result::ed, "m", "ed",
      "eccentricity: distance ahead of the axle of the vertical reaction W (eq. 33); a length, not the paper's "

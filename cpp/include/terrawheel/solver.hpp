@@ -1235,6 +1235,7 @@ class Solver {
     out.u0 = f.u0.v;
     out.ss = f.slip_sinkage.v;
     out.s = f.sinkage.v;
+    out.wheel_sinkage = f.s0.v + f.slip_sinkage.v;
     out.ed0 = f.ed0.v;
     out.ed = f.ed.v;
     out.ld = f.ld.v;

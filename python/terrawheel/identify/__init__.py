@@ -12,13 +12,18 @@ columns, or SI arrays by keyword), each returning the constants in SI with their
 `assemble_terrain` makes a `Terrain` of them (or merges them into a base terrain) with the joint covariance, and
 `TerrainFit.write` a TOML terrain file with a provenance note; `write_report` a Markdown report with figures.
 `synthetic` makes plate tests from known constants. `calibrate` fits chosen constants to measured wheel data (Td,
-Qd, s or theta_f against slip at given loads) with the solver's exact sensitivities, and `rank_readings` ranks the
-readings of the paper by the cost each reaches. Needs scipy (the ``identify`` extra); figures need matplotlib.
+Qd, the rut depth s, the wheel's own sinkage or theta_f against slip at given loads) with the solver's exact
+sensitivities, within plausible bounds, optionally from several starts, reporting what the data do not determine
+(a pinned end of the equilibrium branch, flagged constants); `rank_readings` ranks the readings of the paper by the
+cost each reaches; `cross_validate` predicts held-out slips with each calibrated model and with linear
+interpolation of the data, and `rank_models` ranks them. Needs scipy (the ``identify`` extra); figures need
+matplotlib.
 """
 
 from . import synthetic
 from .dynamic import DynamicFit, fit_dynamic
-from .errors import IdentificationError, NotIdentifiableWarning
+from .crossval import Candidate, CrossValidation, cross_validate, muro_readings, rank_models
+from .errors import BranchEndWarning, IdentificationError, NotIdentifiableWarning
 from .fit import FitResult
 from .plate import PlateFit, fit_plate
 from .report import write_report
@@ -26,9 +31,13 @@ from .slip_sinkage import SlipSinkageFit, fit_slip_sinkage
 from .table import parse_quantity
 from .terrain import TerrainFit, assemble_terrain
 from .traction import TractionFit, fit_traction
-from .wheel import RankedReading, WheelCalibration, calibrate, load_wheel_data, rank_readings
+from .wheel import BranchEnd, RankedReading, WheelCalibration, calibrate, load_wheel_data, rank_readings
 
 __all__ = [
+    "BranchEnd",
+    "BranchEndWarning",
+    "Candidate",
+    "CrossValidation",
     "DynamicFit",
     "FitResult",
     "IdentificationError",
@@ -41,12 +50,15 @@ __all__ = [
     "WheelCalibration",
     "assemble_terrain",
     "calibrate",
+    "cross_validate",
     "fit_dynamic",
     "fit_plate",
     "fit_slip_sinkage",
     "fit_traction",
     "load_wheel_data",
+    "muro_readings",
     "parse_quantity",
+    "rank_models",
     "rank_readings",
     "synthetic",
     "write_report",

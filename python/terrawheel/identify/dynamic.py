@@ -125,8 +125,8 @@ def fit_dynamic(data=None, *, quasi_static, covariance=None, v0=None, sinkage=No
     """
     q, q_cov, v0 = _quasi_static(quasi_static, covariance, v0)
     table = load(data, ("sinkage", "pressure", "plate_width", "loading_speed"),
-                 per_curve=("plate_width", "loading_speed"), optional=("curve",), sinkage=sinkage,
-                 pressure=pressure, plate_width=plate_width, loading_speed=loading_speed, curve=curve)
+                 per_curve=("plate_width", "loading_speed"), optional=("curve",), test="dynamic",
+                 sinkage=sinkage, pressure=pressure, plate_width=plate_width, loading_speed=loading_speed, curve=curve)
     z, p = table.columns["sinkage"], table.columns["pressure"]
     b, v = table.columns["plate_width"], table.columns["loading_speed"]
     for rows in table.curves:

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""The error of test data that cannot determine the constants of a test, and the warning of a wheel-level fit
-whose constants the data barely determine."""
+"""The error of test data that cannot determine the constants of a test, and the warnings of a wheel-level fit
+whose constants the data barely determine or that sits at an end of the equilibrium branch."""
 
 
 class IdentificationError(ValueError):
@@ -13,4 +13,9 @@ class NotIdentifiableWarning(UserWarning):
     of the fitted constants only poorly (the message names them); their covariance is then unreliable."""
 
 
-__all__ = ["IdentificationError", "NotIdentifiableWarning"]
+class BranchEndWarning(NotIdentifiableWarning):
+    """A wheel-level calibration whose estimate sits at an end of the equilibrium branch (a fold, the traction
+    limit, ...) pinned by a data point: the message names the point and the end; no interval is given."""
+
+
+__all__ = ["BranchEndWarning", "IdentificationError", "NotIdentifiableWarning"]

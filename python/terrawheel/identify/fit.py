@@ -63,8 +63,8 @@ class Solution:
     cross_covariance: Optional[np.ndarray] = None  # unknowns x fixed constants
 
 
-def solve(residual, parameters: Sequence[Parameter], test, fixed=None, fixed_covariance=None):
-    """Minimise ``sum(residual(x, f)**2)`` over the parameters x, with fixed constants f.
+def solve(residual, parameters: Sequence[Parameter], test, fixed=None, fixed_covariance=None, sigma=None):
+    """Minimise ``sum((residual(x, f) / sigma)**2)`` over the parameters x, with fixed constants f.
 
     Parameters
     ----------
@@ -77,6 +77,9 @@ def solve(residual, parameters: Sequence[Parameter], test, fixed=None, fixed_cov
         Values of constants the law needs but the fit does not estimate.
     fixed_covariance : numpy.ndarray, optional
         Their covariance: propagated into the covariance of the estimates.
+    sigma : numpy.ndarray, optional
+        The standard deviation of each residual's error, up to a common factor (the weights of the fit; the
+        factor is estimated from the weighted residuals); equal errors if omitted.
 
     Returns
     -------
@@ -89,6 +92,12 @@ def solve(residual, parameters: Sequence[Parameter], test, fixed=None, fixed_cov
         data do not determine a combination of the unknowns.
     """
     fixed = np.zeros(0) if fixed is None else np.asarray(fixed, dtype=float)
+    if sigma is not None:
+        measured = residual
+        weight = 1.0 / np.asarray(sigma, dtype=float)
+
+        def residual(x, f):
+            return measured(x, f) * weight
     names = [p.name for p in parameters]
     scale = np.array([p.scale for p in parameters])
     lower = np.array([p.lower for p in parameters]) / scale
@@ -111,7 +120,7 @@ def solve(residual, parameters: Sequence[Parameter], test, fixed=None, fixed_cov
             raise IdentificationError(f"{test}: {p.name} ran to its bound {bound:g}: the data do not follow the "
                                       f"law there (check the data and their units)")
         values[names.index(p.name)] = 0.0
-    residuals = residual(values, fixed)
+    residuals = residual(values, fixed)  # weighted
     dof = points - int(free.sum())
     s2 = float(residuals @ residuals) / dof
     # J_u = d residual / d(x / scale) = U S V^T: the covariance of x is s^2 D V S^-2 V^T D, D = diag(scale)
@@ -135,7 +144,41 @@ def solve(residual, parameters: Sequence[Parameter], test, fixed=None, fixed_cov
         covariance = covariance + sensitivity @ fixed_covariance @ sensitivity.T
         cross = sensitivity @ fixed_covariance
     covariance = 0.5 * (covariance + covariance.T)  # exactly symmetric despite round-off
+    if sigma is not None:
+        residuals = measured(values, fixed)
     return Solution(values, covariance, residuals, dof, tuple(p.name for p in held), cross)
+
+
+#: The error models of the plate tests: the measured quantity's errors of one standard deviation for every record
+#: ("constant"), or proportional to the measured value ("proportional", floored at `PROPORTIONAL_FLOOR` of the
+#: largest reading so that readings near zero keep a finite weight); a ``sigma <quantity>`` column gives each
+#: record its own.
+ERROR_MODELS = ("constant", "proportional")
+PROPORTIONAL_FLOOR = 0.02
+
+
+def record_sigma(table, key, error_model, test):
+    """The sigma of each record of the measured column `key` (up to a common factor), or None for equal errors:
+    the ``sigma_<key>`` column if given, else the error model.
+
+    Raises
+    ------
+    IdentificationError
+        For an unknown error model, or a sigma column together with the proportional model.
+    """
+    if error_model not in ERROR_MODELS:
+        raise IdentificationError(f"{test}: error_model = {error_model!r} is invalid: one of "
+                                  f"{', '.join(ERROR_MODELS)}")
+    given = table.columns.get(f"sigma_{key}")
+    if given is not None:
+        if error_model != "constant":
+            raise IdentificationError(f"{test}: a 'sigma {key.replace('_', ' ')}' column and "
+                                      f"error_model = {error_model!r}: give one of them")
+        return given
+    if error_model == "proportional":
+        y = np.abs(table.columns[key])
+        return np.maximum(y, PROPORTIONAL_FLOOR * y.max())
+    return None
 
 
 def _jacobian(fun, x, scale, step=1e-6):
@@ -295,4 +338,4 @@ class FitResult(Estimates):
         raise NotImplementedError
 
 
-__all__ = ["FitResult", "Parameter", "Solution", "solve", "t_quantile"]
+__all__ = ["ERROR_MODELS", "FitResult", "Parameter", "Solution", "record_sigma", "solve", "t_quantile"]

@@ -11,7 +11,7 @@ import numpy as np
 
 from .. import laws
 from .errors import IdentificationError
-from .fit import FitResult, Parameter, solve
+from .fit import FitResult, Parameter, record_sigma, solve
 from .table import distinct, load
 
 NAMES = ("kc1", "kphi1", "n1", "kc2", "kphi2", "n2")
@@ -93,7 +93,8 @@ def _size_effect_start(widths, moduli):
     return max(kc, 1e-3 * k_mean * b_mean), max(kphi, 1e-3 * k_mean), k_mean, b_mean
 
 
-def fit_plate(data=None, *, v0=None, sinkage=None, pressure=None, plate_width=None, curve=None):
+def fit_plate(data=None, *, v0=None, sinkage=None, pressure=None, plate_width=None, curve=None,
+              turning_sinkage=None, error_model="constant"):
     """Fit the quasi-static plate loading/unloading test: kc1, kphi1, n1, kc2, kphi2, n2.
 
     Parameters
@@ -101,13 +102,19 @@ def fit_plate(data=None, *, v0=None, sinkage=None, pressure=None, plate_width=No
     data : str, os.PathLike, pandas.DataFrame, Mapping, or a list of them, optional
         CSV files or tables with the columns ``sinkage [unit]``, ``pressure [unit]`` and ``plate width [unit]``
         (a column, or a constant of the file: ``# plate width [cm] = 10``), optionally ``curve`` and
-        ``loading speed [unit]`` (V0). Rows in the order measured; each curve is loaded to its largest sinkage
-        and then, optionally, unloaded.
+        ``loading speed [unit]`` (V0), ``sigma pressure [unit]`` (each record's standard deviation, up to a
+        common factor) and ``turning sinkage [unit]`` (per curve: the depth z_m where its unloading began,
+        for a curve whose turning point was not read; the curve is then its loading readings below z_m, if
+        any, followed by its unloading readings). Rows in the order measured; each curve is loaded to its
+        largest sinkage and then, optionally, unloaded.
     v0 : float, optional
         The quasi-static loading speed V0 of the test [m/s], if the data do not give ``loading speed``.
-    sinkage, pressure, plate_width, curve : array_like or float, optional
-        Without `data`: the columns in SI (m, Pa, m). With `data`: `plate_width` may give one SI value for
-        sources without that column.
+    sinkage, pressure, plate_width, curve, turning_sinkage : array_like or float, optional
+        Without `data`: the columns in SI (m, Pa, m). With `data`: `plate_width` (or `turning_sinkage`) may
+        give one SI value for sources without that column.
+    error_model : {"constant", "proportional"}, default "constant"
+        Pressure errors of one standard deviation, or proportional to the reading
+        (`terrawheel.identify.fit.record_sigma`).
 
     Returns
     -------
@@ -121,15 +128,23 @@ def fit_plate(data=None, *, v0=None, sinkage=None, pressure=None, plate_width=No
         loading branch, reloading after unloading, too few points, a missing V0, and bad data (missing or
         unknown units, NaN, negative sinkage).
     """
-    table = load(data, ("sinkage", "pressure", "plate_width"), per_curve=("plate_width",),
-                 optional=("curve", "loading_speed"), sinkage=sinkage, pressure=pressure, plate_width=plate_width,
-                 curve=curve)
+    table = load(data, ("sinkage", "pressure", "plate_width"), per_curve=("plate_width", "turning_sinkage"),
+                 optional=("curve", "loading_speed", "sigma_pressure", "turning_sinkage"), test="plate",
+                 sinkage=sinkage, pressure=pressure, plate_width=plate_width, curve=curve,
+                 turning_sinkage=turning_sinkage)
     z, p, b = table.columns["sinkage"], table.columns["pressure"], table.columns["plate_width"]
+    turning_given = table.columns.get("turning_sinkage")
     v0 = _loading_speed(table, v0)
+    weights = record_sigma(table, "pressure", error_model, "plate")
 
-    loading_rows, unloading = [], []  # unloading: (curve, rows, turning row)
+    loading_rows, unloading = [], []  # unloading: (curve, rows, turning row, turning sinkage)
     for c, rows in enumerate(table.curves):
-        top = int(np.argmax(z[rows]))
+        z_m = float(turning_given[rows[0]]) if turning_given is not None else None
+        if z_m is not None and z[rows].max() > z_m * (1.0 + 1e-9):
+            raise IdentificationError(f"plate: {table.where(rows[int(np.argmax(z[rows]))])}: sinkage "
+                                      f"{z[rows].max():g} m is deeper than the curve's turning sinkage {z_m:g} m")
+        # with a turning depth given, the loading branch is the rising run the curve starts with (maybe none)
+        top = int(np.argmax(z[rows])) if z_m is None else _rising_run(z[rows], p[rows])
         up, down = rows[: top + 1], rows[top + 1:]
         fall = np.flatnonzero(np.diff(z[up]) < 0)
         if fall.size:
@@ -143,18 +158,25 @@ def fit_plate(data=None, *, v0=None, sinkage=None, pressure=None, plate_width=No
                 f"plate: the sinkage rises again at {table.where(down[rise[0] + 1])} after unloading began at "
                 f"{table.where(up[-1])}: reloading is not part of the laws (give each loading-unloading cycle its "
                 f"own curve label)")
-        if np.count_nonzero(z[up] > 0) < 2:
-            raise IdentificationError(f"plate: too few points: the loading branch ending at {table.where(up[-1])} "
-                                      f"has fewer than 2 points below the surface")
-        loading_rows.append(up)
+        if z_m is None or up.size > 1:
+            if np.count_nonzero(z[up] > 0) < 2:
+                raise IdentificationError(f"plate: too few points: the loading branch ending at "
+                                          f"{table.where(up[-1])} has fewer than 2 points below the surface")
+            loading_rows.append(up)
+        elif up.size:
+            down = rows  # a single reading before the fall: part of the unloading branch
         if down.size == 1:
             raise IdentificationError(f"plate: too few points: the unloading branch at {table.where(down[0])} has 1 "
                                       f"point; an unloading branch needs at least 2")
         if down.size:
-            unloading.append((c, down, int(up[-1])))
+            unloading.append((c, down, int(up[-1]) if up.size and z_m is None else int(down[0]),
+                              float(z[up[-1]]) if z_m is None else z_m))
+        elif z_m is not None:
+            raise IdentificationError(f"plate: the curve of {table.where(rows[0])} has a turning sinkage but no "
+                                      f"unloading readings")
 
     for which, branches, names in (("loading", [r[-1] for r in loading_rows], "kc1 and kphi1"),
-                                   ("unloading", [turn for _, _, turn in unloading], "kc2 and kphi2")):
+                                   ("unloading", [turn for _, _, turn, _ in unloading], "kc2 and kphi2")):
         if not branches:
             raise IdentificationError("plate: no unloading branch: kc2, kphi2 and n2 need curves that are unloaded "
                                       "after loading (the sinkage falls after its maximum), on plates of at least "
@@ -167,8 +189,8 @@ def fit_plate(data=None, *, v0=None, sinkage=None, pressure=None, plate_width=No
 
     n1, k1 = _pooled_power_law([(z[r], p[r]) for r in loading_rows])
     kc1, kphi1, k1_mean, b1_mean = _size_effect_start([b[r[0]] for r in loading_rows], k1)
-    n2, k2 = _pooled_power_law([(z[turn] - z[r], p[turn] - p[r]) for _, r, turn in unloading])
-    kc2, kphi2, k2_mean, b2_mean = _size_effect_start([b[turn] for _, _, turn in unloading], k2)
+    n2, k2 = _pooled_power_law([(zm - z[r], p[r].max() - p[r]) for _, r, _, zm in unloading])
+    kc2, kphi2, k2_mean, b2_mean = _size_effect_start([b[turn] for _, _, turn, _ in unloading], k2)
     p_scale = float(np.max(np.abs(p)))
     parameters = [
         Parameter("kc1", kc1, k1_mean * b1_mean, 0.0, np.inf, may_vanish=True),
@@ -177,12 +199,13 @@ def fit_plate(data=None, *, v0=None, sinkage=None, pressure=None, plate_width=No
         Parameter("kc2", kc2, k2_mean * b2_mean, 0.0, np.inf, may_vanish=True),
         Parameter("kphi2", kphi2, k2_mean, 0.0, np.inf, may_vanish=True),
         Parameter("n2", n2, 1.0, 0.0, 2.0),
-    ] + [Parameter(f"p_m{k}", float(p[turn]), p_scale) for k, (_, _, turn) in enumerate(unloading)]
+    ] + [Parameter(f"p_m{k}", float(max(p[turn], p[r].max())), p_scale) for k, (_, r, turn, _) in
+         enumerate(unloading)]
 
-    load_rows = np.concatenate(loading_rows)
-    unload_rows = np.concatenate([r for _, r, _ in unloading])
-    z_max = np.concatenate([np.full(r.size, z[turn]) for _, r, turn in unloading])
-    branch = np.concatenate([np.full(r.size, k) for k, (_, r, _) in enumerate(unloading)])
+    load_rows = np.concatenate(loading_rows) if loading_rows else np.zeros(0, dtype=int)
+    unload_rows = np.concatenate([r for _, r, _, _ in unloading])
+    z_max = np.concatenate([np.full(r.size, zm) for _, r, _, zm in unloading])
+    branch = np.concatenate([np.full(r.size, k) for k, (_, r, _, _) in enumerate(unloading)])
     order = np.concatenate([load_rows, unload_rows])  # residuals back in row order
     inverse = np.empty_like(order)
     inverse[order] = np.arange(order.size)
@@ -196,17 +219,26 @@ def fit_plate(data=None, *, v0=None, sinkage=None, pressure=None, plate_width=No
         ])
         return (p[order] - law)[inverse]
 
-    s = solve(residual, parameters, "plate")
+    s = solve(residual, parameters, "plate", sigma=weights)
     return PlateFit(
         test="plate", names=NAMES, values=s.values[:6], covariance=s.covariance[:6, :6], residuals=s.residuals,
         dof=s.dof, quantity=("pressure", "Pa"), table=table, at_bound=s.at_bound,
         extras={
             "v0": v0,
             "plate_widths": distinct(b),
-            "unloading_curves": [c for c, _, _ in unloading],
-            "turning_sinkage": [float(z[turn]) for _, _, turn in unloading],
+            "unloading_curves": [c for c, _, _, _ in unloading],
+            "turning_sinkage": [zm for _, _, _, zm in unloading],
+            "error_model": error_model,
             "turning_pressure": [float(v) for v in s.values[6:]],
         })
+
+
+def _rising_run(z, p):
+    """Index of the last row of the loading run a curve starts with: until the sinkage or the pressure falls (0
+    if it falls from its first row). Without a reading at the turning point, the first unloading reading may lie
+    deeper than the last loading one; its pressure has fallen."""
+    fall = np.flatnonzero((np.diff(z) < 0) | (np.diff(p) < 0))
+    return int(fall[0]) if fall.size else len(z) - 1
 
 
 def _loading_speed(table, v0):

@@ -10,10 +10,13 @@ import numpy as np
 
 from .. import laws
 from .errors import IdentificationError
-from .fit import FitResult, Parameter, solve
+from .fit import FitResult, Parameter, record_sigma, solve
 from .table import distinct, load
 
 NAMES = ("c0", "c1", "c2")
+#: A negative slip-sinkage reading no deeper than this fraction of the largest reading is a measurement of a
+#: sinkage near zero (its error reaching below the surface), fitted like any other; a deeper one is refused.
+NEAR_ZERO = 0.05
 
 
 class SlipSinkageFit(FitResult):
@@ -45,16 +48,21 @@ class SlipSinkageFit(FitResult):
         residuals.set_ylabel("residual [mm]")
 
 
-def fit_slip_sinkage(data=None, *, displacement=None, sinkage=None, pressure=None, curve=None):
+def fit_slip_sinkage(data=None, *, displacement=None, sinkage=None, pressure=None, curve=None,
+                     error_model="constant"):
     """Fit the slip-sinkage test: c0, c1, c2.
 
     Parameters
     ----------
     data : str, os.PathLike, pandas.DataFrame, Mapping, or a list of them, optional
         CSV files or tables with ``displacement [unit]`` (the slip displacement), ``sinkage [unit]`` (the slip
-        sinkage) and ``pressure [unit]`` (a column or a file constant), optionally ``curve``.
+        sinkage) and ``pressure [unit]`` (a column or a file constant), optionally ``curve`` and
+        ``sigma sinkage [unit]`` (each record's standard deviation, up to a common factor). Readings near zero
+        may be slightly negative (down to `NEAR_ZERO` of the largest): they are measurements.
     displacement, sinkage, pressure, curve : array_like or float, optional
         Without `data`: the columns in SI (m, m, Pa). With `data`: one SI value for sources without that column.
+    error_model : {"constant", "proportional"}, default "constant"
+        Errors of one standard deviation, or proportional to the reading (`terrawheel.identify.fit.record_sigma`).
 
     Returns
     -------
@@ -67,9 +75,17 @@ def fit_slip_sinkage(data=None, *, displacement=None, sinkage=None, pressure=Non
         For a single pressure (c0 and c1 cannot be separated), a pressure that is not > 0, too few points, and
         bad data.
     """
-    table = load(data, ("displacement", "sinkage", "pressure"), per_curve=("pressure",), optional=("curve",),
+    table = load(data, ("displacement", "sinkage", "pressure"), per_curve=("pressure",),
+                 optional=("curve", "sigma_sinkage"), test="slip-sinkage", signed=("sinkage",),
                  displacement=displacement, sinkage=sinkage, pressure=pressure, curve=curve)
     j, s, p = table.columns["displacement"], table.columns["sinkage"], table.columns["pressure"]
+    bad = np.flatnonzero(s < -NEAR_ZERO * max(float(s.max()), 0.0))
+    if bad.size:
+        raise IdentificationError(f"slip-sinkage: {table.where(bad[0])}: negative sinkage: sinkage = "
+                                  f"{s[bad[0]]:g} m, deeper below zero than {NEAR_ZERO:.0%} of the largest reading "
+                                  f"({s.max():g} m): not a reading near zero (check the sign and the zero of the "
+                                  f"gauge)")
+    sigma = record_sigma(table, "sinkage", error_model, "slip-sinkage")
     bad = np.flatnonzero(p <= 0)
     if bad.size:
         raise IdentificationError(f"slip-sinkage: {table.where(bad[0])}: pressure = {p[bad[0]]:g} Pa (the plate "
@@ -91,10 +107,10 @@ def fit_slip_sinkage(data=None, *, displacement=None, sinkage=None, pressure=Non
     def residual(x, _):
         return s - laws.slip_sinkage(j=j, p=p, c0=x[0], c1=x[1], c2=x[2])
 
-    fit = solve(residual, parameters, "slip-sinkage")
+    fit = solve(residual, parameters, "slip-sinkage", sigma=sigma)
     return SlipSinkageFit(test="slip-sinkage", names=NAMES, values=fit.values, covariance=fit.covariance,
                           residuals=fit.residuals, dof=fit.dof, quantity=("sinkage", "m"), table=table,
-                          at_bound=fit.at_bound, extras={"pressures": pressures})
+                          at_bound=fit.at_bound, extras={"pressures": pressures, "error_model": error_model})
 
 
 __all__ = ["NAMES", "SlipSinkageFit", "fit_slip_sinkage"]

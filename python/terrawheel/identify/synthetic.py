@@ -170,7 +170,8 @@ def wheel_test(wheel, terrain, slips=(0.02, 0.05, 0.08, 0.12, 0.16, 0.2), loads=
     loads : sequence of float, optional
         Axle loads [N]; the wheel's if omitted.
     sigmas : mapping of str to float, optional
-        Output (td, qd, s, theta_f) -> standard deviation of its errors (SI); default ``{"td": 2.0, "s": 2e-4}``.
+        Output (td, qd, s, wheel_sinkage, theta_f) -> standard deviation of its errors (SI); default
+        ``{"td": 2.0, "s": 2e-4}``.
     options : ModelOptions, optional
     rng : numpy.random.Generator, optional
 
@@ -197,7 +198,7 @@ def wheel_test(wheel, terrain, slips=(0.02, 0.05, 0.08, 0.12, 0.16, 0.2), loads=
         k = int(np.flatnonzero(~sweep.converged)[0])
         raise ValueError(f"no equilibrium at slip {slip[k]:g}, load {load[k]:g} N ({sweep.status_text[k]}): choose "
                          f"operating points on the branch")
-    units = {"td": "N", "qd": "N m", "s": "m", "theta_f": "rad"}
+    units = {"td": "N", "qd": "N m", "s": "m", "wheel_sinkage": "m", "theta_f": "rad"}
     table = {"slip [-]": slip, "load [N]": load}
     for name, sigma in sigmas.items():
         label = name.replace("_", " ")

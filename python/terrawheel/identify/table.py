@@ -51,10 +51,16 @@ COLUMNS = {
     "td": ("force", "N", -math.inf, True),
     "qd": ("torque", "N m", -math.inf, True),
     "s": ("length", "m", -math.inf, True),
+    "wheel_sinkage": ("length", "m", -math.inf, True),
     "theta_f": ("angle", "rad", -math.inf, True),
+    "turning_sinkage": ("length", "m", 0.0, False),
+    "sigma_pressure": ("stress", "Pa", 0.0, False),
+    "sigma_shear_stress": ("stress", "Pa", 0.0, False),
+    "sigma_sinkage": ("length", "m", 0.0, False),
     "sigma_td": ("force", "N", 0.0, False),
     "sigma_qd": ("torque", "N m", 0.0, False),
     "sigma_s": ("length", "m", 0.0, False),
+    "sigma_wheel_sinkage": ("length", "m", 0.0, False),
     "sigma_theta_f": ("angle", "rad", 0.0, False),
 }
 #: The optional column of curve labels (no unit).
@@ -202,8 +208,8 @@ def _numbers(values, header, source):
     return np.asarray(out, dtype=float)
 
 
-def _from_mapping(name, mapping, notes, si):
-    """Column key -> SI values (or labels for the curve column) of one source."""
+def _from_mapping(name, mapping, notes, si, allowed=None):
+    """Column key -> SI values (or labels for the curve column) of one source; `allowed`: the test's columns."""
     out = {}
     for header, values in mapping.items():
         match = _HEADER.match(str(header))
@@ -213,9 +219,9 @@ def _from_mapping(name, mapping, notes, si):
         if key == CURVE:
             out[key] = [str(v) for v in values] if not isinstance(values, (str, int, float)) else str(values)
             continue
-        if key not in COLUMNS:
-            known = ", ".join(k.replace("_", " ") for k in (*COLUMNS, CURVE))
-            raise IdentificationError(f"{name}: unknown column {header!r} (known columns: {known})")
+        if key not in COLUMNS or (allowed is not None and key not in allowed):
+            known = ", ".join(k.replace("_", " ") for k in (allowed if allowed is not None else (*COLUMNS, CURVE)))
+            raise IdentificationError(f"{name}: unknown column {header!r} (the columns of this test: {known})")
         if key in out:
             raise IdentificationError(f"{name}: column {key.replace('_', ' ')!r} given twice")
         numbers = _numbers(values, header, name)
@@ -260,23 +266,26 @@ def _assemble(parsed, per_curve=()):
                  sources, notes, origin)
 
 
-def _source(item):
+def _source(item, allowed=None):
     """(name, column -> values, notes) of one source: a CSV path, a DataFrame or a mapping with units."""
     if isinstance(item, (str, os.PathLike)):
         name, columns, notes = _read_csv(item)
-        return name, _from_mapping(name, columns, notes, si=False), notes
+        return name, _from_mapping(name, columns, notes, si=False, allowed=allowed), notes
     if hasattr(item, "columns") and hasattr(item, "to_dict"):  # a pandas DataFrame
         mapping = {str(c): item[c].to_numpy() for c in item.columns}
         notes = [str(n) for n in getattr(item, "attrs", {}).get("notes", [])]
-        return "DataFrame", _from_mapping("DataFrame", mapping, notes, si=False), notes
+        return "DataFrame", _from_mapping("DataFrame", mapping, notes, si=False, allowed=allowed), notes
     if isinstance(item, Mapping):
-        return "table", _from_mapping("table", dict(item), [], si=False), []
+        return "table", _from_mapping("table", dict(item), [], si=False, allowed=allowed), []
     raise IdentificationError(f"cannot read test data from a {type(item).__name__}: expected a CSV file name, a "
                               f"pandas DataFrame or a mapping of 'name [unit]' columns")
 
 
-def load(data, required, per_curve=(), optional=(), **values):
+def load(data, required, per_curve=(), optional=(), test=None, signed=(), **values):
     """Read test data and check it: every column present, finite and in its range.
+
+    Every message starts with the name of the test (`test`), and an unknown column is named with the columns of
+    this test only.
 
     Parameters
     ----------
@@ -288,6 +297,11 @@ def load(data, required, per_curve=(), optional=(), **values):
         Keys that are constant along a curve (a change starts a new curve).
     optional : sequence of str
         Further keys the test reads if present.
+    test : str, optional
+        The name of the test, for messages (e.g. ``"plate"``).
+    signed : sequence of str
+        Keys whose lower limit the test checks itself (e.g. the slip sinkage, whose readings near zero may be
+        slightly negative).
     **values : float or array_like or None
         With `data`: SI constants for columns the sources do not have (e.g. ``plate_width=0.1``); without:
         the SI columns.
@@ -302,11 +316,21 @@ def load(data, required, per_curve=(), optional=(), **values):
         Naming the source, the column and the row: a missing column, a missing or unknown unit, a value that is
         not a finite number or out of range.
     """
+    try:
+        return _load(data, required, per_curve, optional, signed, values)
+    except IdentificationError as error:
+        if test is None:
+            raise
+        raise IdentificationError(f"{test}: {error}") from None
+
+
+def _load(data, required, per_curve, optional, signed, values):
     values = {k: v for k, v in values.items() if v is not None}
+    allowed = (*required, *optional, CURVE)
     if data is None:
-        parsed = [("arrays", _from_mapping("arrays", values, [], si=True), [])]
+        parsed = [("arrays", _from_mapping("arrays", values, [], si=True, allowed=allowed), [])]
     else:
-        parsed = [_source(item) for item in (data if isinstance(data, (list, tuple)) else [data])]
+        parsed = [_source(item, allowed) for item in (data if isinstance(data, (list, tuple)) else [data])]
         for key, value in values.items():
             if not np.isscalar(value):
                 raise IdentificationError(f"{key} = {value!r}: with a table, give a single SI value per "
@@ -334,7 +358,7 @@ def load(data, required, per_curve=(), optional=(), **values):
             raise IdentificationError(f"{table.where(bad[0])}: {key.replace('_', ' ')} = {float(column[bad[0]])!r} "
                                       f"(values must be finite numbers)")
         bad = np.flatnonzero(column < lower if closed else column <= lower)
-        if bad.size:
+        if bad.size and key not in signed:
             sign = ">=" if closed else ">"
             what = "negative sinkage" if key == "sinkage" else f"{key.replace('_', ' ')} out of range"
             raise IdentificationError(f"{table.where(bad[0])}: {what}: {key.replace('_', ' ')} = "

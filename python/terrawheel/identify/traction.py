@@ -9,7 +9,7 @@ import numpy as np
 
 from .. import laws
 from .errors import IdentificationError
-from .fit import FitResult, Parameter, solve
+from .fit import FitResult, Parameter, record_sigma, solve
 from .table import distinct, load
 
 NAMES = ("ca", "tan_phi", "a")
@@ -45,16 +45,20 @@ class TractionFit(FitResult):
         residuals.set_ylabel("residual [kPa]")
 
 
-def fit_traction(data=None, *, displacement=None, shear_stress=None, normal_stress=None, curve=None):
+def fit_traction(data=None, *, displacement=None, shear_stress=None, normal_stress=None, curve=None,
+                 error_model="constant"):
     """Fit the plate traction test: ca, tan_phi, a.
 
     Parameters
     ----------
     data : str, os.PathLike, pandas.DataFrame, Mapping, or a list of them, optional
         CSV files or tables with ``displacement [unit]``, ``shear stress [unit]`` and ``normal stress [unit]``
-        (a column or a file constant), optionally ``curve``.
+        (a column or a file constant), optionally ``curve`` and ``sigma shear stress [unit]`` (each record's
+        standard deviation, up to a common factor).
     displacement, shear_stress, normal_stress, curve : array_like or float, optional
         Without `data`: the columns in SI (m, Pa, Pa). With `data`: one SI value for sources without that column.
+    error_model : {"constant", "proportional"}, default "constant"
+        Errors of one standard deviation, or proportional to the reading (`terrawheel.identify.fit.record_sigma`).
 
     Returns
     -------
@@ -67,8 +71,9 @@ def fit_traction(data=None, *, displacement=None, shear_stress=None, normal_stre
         For a single normal stress (ca and tan_phi cannot be separated), too few points, and bad data.
     """
     table = load(data, ("displacement", "shear_stress", "normal_stress"), per_curve=("normal_stress",),
-                 optional=("curve",), displacement=displacement, shear_stress=shear_stress,
-                 normal_stress=normal_stress, curve=curve)
+                 optional=("curve", "sigma_shear_stress"), test="traction", displacement=displacement,
+                 shear_stress=shear_stress, normal_stress=normal_stress, curve=curve)
+    weights = record_sigma(table, "shear_stress", error_model, "traction")
     j, tau, sigma = table.columns["displacement"], table.columns["shear_stress"], table.columns["normal_stress"]
     stresses = distinct(sigma)
     if len(stresses) < 2:
@@ -97,10 +102,10 @@ def fit_traction(data=None, *, displacement=None, shear_stress=None, normal_stre
     def residual(x, _):
         return tau - laws.shear_stress(j=j, sigma=sigma, ca=x[0], tan_phi=x[1], a=x[2])
 
-    s = solve(residual, parameters, "traction")
+    s = solve(residual, parameters, "traction", sigma=weights)
     return TractionFit(test="traction", names=NAMES, values=s.values, covariance=s.covariance,
                        residuals=s.residuals, dof=s.dof, quantity=("shear stress", "Pa"), table=table,
-                       at_bound=s.at_bound, extras={"normal_stresses": stresses})
+                       at_bound=s.at_bound, extras={"normal_stresses": stresses, "error_model": error_model})
 
 
 __all__ = ["NAMES", "TractionFit", "fit_traction"]
