@@ -330,3 +330,24 @@ def test_messages_name_the_test_and_its_own_columns():
     assert "slip" not in message and "sigma td" not in message and "plate width" in message
     with pytest.raises(IdentificationError, match=r"^traction: .*no column 'normal stress'"):
         identify.fit_traction({"displacement [m]": [0.0, 0.01], "shear stress [Pa]": [0.0, 1.0]})
+
+
+# --- validation on published single-wheel tests (docs/validation-real.md) ----------------------------------------
+
+def test_real_data_table_regenerates_and_shows_which_output_muro_cannot_follow():
+    """The fast version of docs/validation-real.md: the CMU smooth wheel, calibrated on slips 0, 0.5 and 0.9,
+    predicts 0.23 and 0.75. Muro's model fitted to Td alone predicts the held-out Td better than interpolation;
+    the wheel's sinkage, which grows with slip in the data, it cannot follow."""
+    import pathlib
+
+    from terrawheel.identify import validation_real
+
+    directory = pathlib.Path(__file__).resolve().parents[2] / "docs" / "validation-real"
+    table = validation_real.run(str(directory), fast=True)
+    rows = {line.split("|")[1].strip(): [c.strip() for c in line.split("|")[2:-1]]
+            for line in table.splitlines() if line.startswith("| ") and not line.startswith("| model")}
+    td, sinkage, failures = 0, 1, 3  # columns: td, wheel_sinkage, total, failures
+    value = {name: [math.nan if c == "-" else float(c) for c in cells] for name, cells in rows.items()}
+    assert value["Muro, defaults, td only"][td] < value["interpolation"][td]
+    assert value["Muro, defaults"][sinkage] > 10 * value["interpolation"][sinkage]
+    assert all(v[failures] == 0 for v in value.values())
