@@ -351,3 +351,17 @@ def test_real_data_table_regenerates_and_shows_which_output_muro_cannot_follow()
     assert value["Muro, defaults, td only"][td] < value["interpolation"][td]
     assert value["Muro, defaults"][sinkage] > 10 * value["interpolation"][sinkage]
     assert all(v[failures] == 0 for v in value.values())
+
+
+def test_fit_command_takes_the_error_model(tmp_path):
+    rng = np.random.default_rng(16)
+    table = _proportional(synthetic.traction_test(LOAM, noise=0.0, rng=rng), "shear stress [Pa]", 0.02, rng)
+    path = tmp_path / "traction.csv"
+    synthetic.write_csv(path, table)
+    base, out = tmp_path / "base.toml", tmp_path / "soil.toml"
+    tw.save_parameters(base, terrain=LOAM)
+    assert cli.main(["fit", "traction", str(path), "--base", str(base), "-o", str(out),
+                     "--error-model", "proportional"]) == 0
+    expected = identify.fit_traction(str(path), error_model="proportional")
+    assert tw.load_terrain(out).tan_phi == pytest.approx(expected["tan_phi"], rel=1e-6)
+    assert expected["tan_phi"] != pytest.approx(identify.fit_traction(str(path))["tan_phi"], rel=1e-6)

@@ -33,6 +33,10 @@ def add_arguments(parser):
     parser.add_argument("--v0", metavar="SPEED",
                         help="quasi-static loading speed of the plate test with its unit, e.g. '0.035 cm/s' (if the "
                              "plate data do not give it)")
+    parser.add_argument("--error-model", choices=("constant", "proportional"), default="constant",
+                        help="errors of the measured quantity of the plate, traction and slip-sinkage tests: of "
+                             "one standard deviation (default), or proportional to the reading; a 'sigma "
+                             "<quantity>' column gives each record its own")
     parser.add_argument("--report", metavar="DIR", help="write report.md, a figure per test and fit.json into DIR")
     parser.add_argument("--level", type=float, default=0.95, metavar="P",
                         help="confidence level of the intervals (default 0.95)")
@@ -66,7 +70,7 @@ def run(args):
     fits = {}
     if "plate" in groups:
         v0 = parse_quantity(args.v0, "loading_speed") if args.v0 else None
-        fits["plate"] = fit_plate(groups["plate"], v0=v0)
+        fits["plate"] = fit_plate(groups["plate"], v0=v0, error_model=args.error_model)
     if "dynamic" in groups:
         if "plate" in fits:
             quasi_static = fits["plate"]
@@ -77,9 +81,9 @@ def run(args):
                                       "plate test too, or --base")
         fits["dynamic"] = fit_dynamic(groups["dynamic"], quasi_static=quasi_static)
     if "traction" in groups:
-        fits["traction"] = fit_traction(groups["traction"])
+        fits["traction"] = fit_traction(groups["traction"], error_model=args.error_model)
     if "slip-sinkage" in groups:
-        fits["slip-sinkage"] = fit_slip_sinkage(groups["slip-sinkage"])
+        fits["slip-sinkage"] = fit_slip_sinkage(groups["slip-sinkage"], error_model=args.error_model)
     terrain_fit = assemble_terrain(**{TESTS[test]: fit for test, fit in fits.items()}, base=args.base)
     terrain_fit.write(args.output, level=args.level)
     return terrain_fit
