@@ -5,6 +5,10 @@ bands over slip from the covariance of a fit.
     terrawheel calibrate wheel_tests.csv --terrain soil.toml --fit tan_phi,a,c0 -o fitted.toml --report fit.json
     terrawheel uncertainty --fit fit.json --draws 2000 --seed 1 --csv bands.csv --plot bands.png
 
+``calibrate`` names the wheel it uses and writes it into the calibrated TOML; a fit the data do not determine (a
+pinned branch end, a flagged constant) is written with its flags and warned, not refused. ``uncertainty`` uses the
+wheel and model options recorded in a calibration's report.
+
 Exit status: 0 when the command wrote its outputs, 2 for bad arguments, files or data.
 """
 

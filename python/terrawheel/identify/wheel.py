@@ -214,7 +214,10 @@ class WheelCalibration(Estimates):
 
     @property
     def standard_errors(self):
-        """dict of str to float: name -> standard error (SI, linearised; inf where undetermined)."""
+        """dict of str to float: name -> standard error (SI, linearised; inf where undetermined and for every
+        constant of a `pinned` fit)."""
+        if self.pinned:
+            return {n: math.inf for n in self.names}
         return {n: float(math.sqrt(v)) if v >= 0.0 else math.nan for n, v in zip(self.names, np.diag(self.covariance))}
 
     @property
