@@ -190,6 +190,9 @@ def read_fit_report(path):
         raise ValueError(f"{path}: cannot read the file: {error.strerror}") from None
     except json.JSONDecodeError as error:
         raise ValueError(f"{path}: not JSON: {error}") from None
+    if document.get("model", "muro") != "muro":
+        raise ValueError(f"{path}: a calibration of the {document['model']} model: terrawheel uncertainty propagates "
+                         f"the constants of Muro's model")
     missing = [key for key in ("names", "values", "covariance") if key not in document]
     if missing:
         raise ValueError(f"{path}: no {', '.join(missing)}: expected the fit.json of 'terrawheel fit --report' or "

@@ -15,6 +15,7 @@ import terrawheel as tw
 from terrawheel import cli, identify
 from terrawheel.identify import BranchEndWarning, IdentificationError, NotIdentifiableWarning, synthetic
 from terrawheel.identify import wheel as wheel_fit
+from terrawheel.identify.models import Muro
 
 SLIPS = (0.05, 0.1, 0.15, 0.2, 0.25)
 
@@ -47,7 +48,7 @@ def test_wheel_sinkage_derivative_is_exact(paper):
     slips = np.array([0.05, 0.2, 0.4])
     sweep = tw.Solver(wheel, terrain).sweep(slips, sensitivities=tw.Sensitivities.ALL)
     for name in ("tan_phi", "c0", "kphi1"):
-        exact = wheel_fit._derivative(sweep, "wheel_sinkage", name, wheel.radius)
+        exact = Muro(wheel, terrain).derivative(sweep, "wheel_sinkage", name)
         h = 1e-6 * getattr(terrain, name)
         up = tw.Solver(wheel, shifted(terrain, 1 + 1e-6, (name,))).sweep(slips).wheel_sinkage
         down = tw.Solver(wheel, shifted(terrain, 1 - 1e-6, (name,))).sweep(slips).wheel_sinkage

@@ -19,8 +19,7 @@ from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
-from .._core import ModelOptions, NumericalOptions
-from ..solver import Solver
+from .._core import ModelOptions
 from .errors import IdentificationError, NotIdentifiableWarning
 from .table import Table
 from .wheel import OUTPUTS, calibrate, load_wheel_data, subset
@@ -38,12 +37,13 @@ class Candidate:
     Attributes
     ----------
     name : str
-    base : Terrain
-        The starting terrain (its constants not in `fit` are held).
+    base : Terrain or WongReece
+        The starting model: a terrain (Muro's model) or a `terrawheel.WongReece` (its soil, c1 and c2); its
+        constants not in `fit` are held.
     fit : tuple of str
         The constants fitted in each fold.
     options : ModelOptions, optional
-        The reading of the paper.
+        The reading of the paper (Muro's model).
     kwargs : dict
         Further arguments of `calibrate` (start, bounds, starts, seed, numerics).
     """
@@ -55,10 +55,9 @@ class Candidate:
     kwargs: Dict[str, object] = field(default_factory=dict)
 
     def calibrate(self, wheel, table, threads):
-        """(calibration, a solver of the calibrated model) on the training table."""
+        """(calibration, the calibrated model) on the training table."""
         calibration = calibrate(wheel, self.base, table, self.fit, self.options, threads=threads, **self.kwargs)
-        numerics = self.kwargs.get("numerics") or NumericalOptions()
-        return calibration, Solver(wheel, calibration.terrain, calibration.options, numerics)
+        return calibration, calibration.model
 
 
 def muro_readings(terrain, fit, readings, **kwargs):

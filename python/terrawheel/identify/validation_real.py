@@ -71,12 +71,9 @@ def data_sets(directory):
 
 def _predict(calibration, table, rows, outputs):
     """(measured - predicted) / sigma at the rows, NaN where the calibrated model has no equilibrium."""
-    from ..solver import Solver
-
     c = table.columns
     speed = c.get("peripheral_speed", np.full(len(table), calibration.wheel.peripheral_speed))
-    sweep = Solver(calibration.wheel, calibration.terrain, calibration.options).solve_batch(
-        c["slip"][rows], c["load"][rows], speed[rows], threads=1)
+    sweep = calibration.model.solve_batch(c["slip"][rows], c["load"][rows], speed[rows], threads=1)
     out = {}
     for o in outputs:
         predicted = np.where(sweep.converged, getattr(sweep, o), math.nan)
@@ -149,7 +146,6 @@ def only(table, outputs):
 def curves(data_set, readings=READINGS, threads=None):
     """Markdown: per slip group, the measured means of each output against Muro's model calibrated on every slip
     (default reading), to show which output the model follows."""
-    from ..solver import Solver
     from .crossval import slip_groups
 
     table = load_wheel_data(data_set.file)
@@ -162,8 +158,7 @@ def curves(data_set, readings=READINGS, threads=None):
     outputs = tuple(o for o in ("td", "qd", "s", "wheel_sinkage", "theta_f") if o in c)
     rows = [int(np.flatnonzero(group == g)[0]) for g in range(means.size)]
     speed = c.get("peripheral_speed", np.full(len(table), data_set.wheel.peripheral_speed))
-    sweep = Solver(data_set.wheel, fit.terrain, fit.options).solve_batch(means, c["load"][rows], speed[rows],
-                                                                         threads=1)
+    sweep = fit.model.solve_batch(means, c["load"][rows], speed[rows], threads=1)
     scale = {"td": 1.0, "qd": 1.0, "s": 1e3, "wheel_sinkage": 1e3, "theta_f": 1.0}
     unit = {"td": "N", "qd": "N m", "s": "mm", "wheel_sinkage": "mm", "theta_f": "rad"}
     lines = [f"Muro's model (defaults) calibrated on every slip ({', '.join(data_set.fit)}: "

@@ -26,29 +26,20 @@ from typing import Dict, Optional
 
 import numpy as np
 
-from .._core import ModelOptions, NumericalOptions, Sensitivities, Status, Terrain, sensitivity_parameters
-from ..solver import Solver
+from .._core import ModelOptions, Sensitivities, Status, Terrain
 from .errors import BranchEndWarning, IdentificationError, NotIdentifiableWarning
 from .fit import Estimates, _least_squares, t_quantile
+from .models import MURO_BOUNDS, MURO_CONSTANTS, family_of
 from .table import Table, load
 
 #: The measured outputs a wheel test may give (columns and outputs of the solver), with their sigma columns:
 #: drawbar pull, torque, rut depth s = s0 - u0 + s_s, the wheel's own depth below the original surface s0 + s_s,
 #: entry angle.
 OUTPUTS = ("td", "qd", "s", "wheel_sinkage", "theta_f")
-#: The constants a calibration may fit: the terrain constants of the sensitivities.
-CONSTANTS = tuple(sensitivity_parameters[3:])
-#: Plausible range (SI) of each constant: the bounds of a calibration (docs/identification.md, "Bounds"). Wide
-#: enough for the published soils from snow to clay (Wong, Theory of Ground Vehicles, Table 2.3; Muro's Table 1),
-#: narrow enough that a fit cannot run to a meaningless value (a friction angle of 89 degrees, a Janosi modulus of
-#: a kilometre).
-BOUNDS = {
-    "kc1": (1e-2, 1e7), "kphi1": (1e2, 1e10), "n1": (0.05, 2.0),
-    "kc2": (1e-2, 1e8), "kphi2": (1e2, 1e11), "n2": (0.05, 2.0),
-    "lam": (1e-9, 1e9), "kappa": (0.01, 3.0), "v0": (1e-7, 1.0),
-    "ca": (1e-3, 1e6), "tan_phi": (0.02, 1.5), "a": (1.0, 1e5),
-    "c0": (1e-60, 1e10), "c1": (0.01, 5.0), "c2": (0.01, 5.0),
-}
+#: The constants a calibration of Muro's model may fit (`models.MURO_CONSTANTS`), and their plausible ranges
+#: (`models.MURO_BOUNDS`; those of the Wong-Reece model: `models.WONG_REECE_BOUNDS`).
+CONSTANTS = MURO_CONSTANTS
+BOUNDS = MURO_BOUNDS
 #: Above this condition number of the column-normalised Jacobian (1e10 for the information matrix J^T J) the
 #: data do not determine the weakest combination of the constants: a relative error of 1e-5 in the data moves it
 #: by order one.
@@ -143,10 +134,11 @@ class WheelCalibration(Estimates):
         Their estimates (SI).
     log_covariance : numpy.ndarray
         Covariance of their logarithms (inf where the data do not determine a constant).
-    terrain : Terrain
-        The base terrain with the fitted constants.
-    base : Terrain
-        The terrain the fit started from (its other constants are held).
+    terrain : Terrain, BekkerSoil or ReeceSoil
+        The base terrain with the fitted constants (of a Wong-Reece calibration: its soil; c1 and c2 are in
+        `constants` when fitted, and `model` has them).
+    base : Terrain or WongReece
+        The model the fit started from (its other constants are held).
     outputs : tuple of str
         The measured outputs fitted.
     residuals : numpy.ndarray
@@ -178,6 +170,8 @@ class WheelCalibration(Estimates):
         The cost each start of the fit reached (NaN: a start without an equilibrium at every data point).
     bounds : dict of str to tuple of (float, float)
         The bounds of the fitted constants.
+    family : object
+        The model family (`terrawheel.identify.models`).
     """
 
     names: tuple
@@ -200,6 +194,17 @@ class WheelCalibration(Estimates):
     branch_ends: tuple = ()
     start_costs: tuple = ()
     bounds: Dict[str, tuple] = field(default_factory=dict)
+    family: object = field(repr=False, default=None)
+
+    @property
+    def kind(self):
+        """str: the model calibrated: ``"muro"`` (`terrain` is a Terrain) or ``"wong-reece"`` (a soil)."""
+        return self.family.kind if self.family is not None else "muro"
+
+    @property
+    def model(self):
+        """The calibrated model: a `Solver` (Muro's) or a `terrawheel.WongReece`, at the estimates."""
+        return self.family.build(self.names, self.values)
 
     @property
     def pinned(self):
@@ -266,15 +271,20 @@ class WheelCalibration(Estimates):
                 out[n] = (float(v * math.exp(-half)), float(v * math.exp(half)))
         return out
 
+    @property
+    def fields(self):
+        """tuple of str: the rows of `terrain_covariance`: `Terrain.fields`, or the Wong-Reece constants."""
+        return tuple(Terrain.fields) if self.kind == "muro" else tuple(self.family.constants)
+
     def terrain_covariance(self):
-        """The covariance over `Terrain.fields` (SI): the fitted block, zero rows elsewhere (inf or NaN where the
-        data do not determine a constant, and everywhere for a `pinned` fit: nothing to propagate).
+        """The covariance over `fields` (SI): the fitted block, zero rows elsewhere (inf or NaN where the data do
+        not determine a constant, and everywhere for a `pinned` fit: nothing to propagate).
 
         Returns
         -------
         numpy.ndarray
         """
-        fields = list(Terrain.fields)
+        fields = list(self.fields)
         out = np.zeros((len(fields), len(fields)))
         index = [fields.index(n) for n in self.names]
         out[np.ix_(index, index)] = np.full((len(index),) * 2, math.nan) if self.pinned else self.covariance
@@ -318,9 +328,12 @@ class WheelCalibration(Estimates):
         dict
         """
         intervals = self.intervals()
+        values = ([getattr(self.terrain, n) for n in Terrain.fields] if self.kind == "muro" else
+                  [self.constants.get(n, self.family.value(n)) for n in self.fields])
         return {
-            "names": list(Terrain.fields),
-            "values": [_plain(getattr(self.terrain, n)) for n in Terrain.fields],  # None: an unknown rate-law speed
+            "model": self.kind,
+            "names": list(self.fields),
+            "values": [_plain(v) for v in values],  # None: an unknown rate-law speed
             "covariance": _plain(self.terrain_covariance()),
             "fitted": list(self.names),
             "calibration": {
@@ -370,13 +383,12 @@ class _Model:
     """The model at the data's operating points for trial constants, with the weighted residuals and their
     Jacobian in log space from one batch of solves per trial (cached for the Jacobian call at the same point)."""
 
-    def __init__(self, wheel, base, table, names, options, numerics, threads):
-        self.wheel, self.base, self.names = wheel, base, tuple(names)
-        self.options, self.numerics, self.threads = options, numerics, threads
+    def __init__(self, family, table, names, threads):
+        self.family, self.wheel, self.names, self.threads = family, family.wheel, tuple(names), threads
         self.table = table
         c = table.columns
         self.slip, self.load = c["slip"], c["load"]
-        self.speed = c.get("peripheral_speed", np.full(len(self.slip), wheel.peripheral_speed))
+        self.speed = c.get("peripheral_speed", np.full(len(self.slip), self.wheel.peripheral_speed))
         self.outputs = tuple(name for name in OUTPUTS if name in c)
         self.measured = np.concatenate([c[name] for name in self.outputs])
         self.sigmas_given = all(f"sigma_{name}" in c for name in self.outputs)
@@ -393,18 +405,9 @@ class _Model:
         self.evaluations = 0
         self._cache = (None, None, None, None)
 
-    def terrain(self, values):
-        """The base terrain with `values` of the fitted constants, or None if that is no valid terrain."""
-        fields = self.base.to_dict()
-        fields.update(zip(self.names, (float(v) for v in values)))
-        try:
-            return Terrain(**fields)
-        except ValueError:
-            return None
-
     def solver(self, values):
-        terrain = self.terrain(values)
-        return None if terrain is None else Solver(self.wheel, terrain, self.options, self.numerics)
+        """The model of `values` of the fitted constants, or None if they are invalid."""
+        return self.family.build(self.names, values)
 
     def evaluate(self, u):
         """(weighted residuals, Jacobian d residual / d u, status of each operating point) at u = ln(values).
@@ -424,18 +427,22 @@ class _Model:
                                        sensitivities=Sensitivities.ALL)
             model = np.concatenate([getattr(sweep, name) for name in self.outputs])
             jac = np.column_stack([
-                np.concatenate([_derivative(sweep, name, constant, self.wheel.radius) for name in self.outputs])
+                np.concatenate([self.family.derivative(sweep, name, constant) for name in self.outputs])
                 * value for constant, value in zip(self.names, values)]) / -self.sigma[:, None]
             residuals = (self.measured - model) / self.sigma
             failed = ~np.tile(sweep.converged, len(self.outputs)) | ~np.all(np.isfinite(jac), axis=1)
             residuals[failed] = _PENALTY
             jac[failed] = 0.0
-            status = np.asarray(sweep.status).copy()
+            status = np.asarray(sweep.status, dtype=int).copy()
             status[np.any(failed.reshape(len(self.outputs), n), axis=0) & (status == int(Status.CONVERGED))] = \
                 int(Status.SOLVER_FAILURE)
             out = (residuals, jac, status)
         self._cache = (key, *out)
         return out
+
+    def probe(self, values, row):
+        """(converged, status, where the branch ends) of the model of `values` at a data row."""
+        return self.family.probe(self.solver(values), self.slip[row], self.load[row], self.speed[row])
 
     def branch_ends(self, values):
         """The data points that pin an end of the branch on the terrain of `values`: per load and speed, the point
@@ -447,13 +454,11 @@ class _Model:
             groups.setdefault(key, []).append(k)
         for (load, speed), rows in groups.items():
             k = max(rows, key=lambda r: self.slip[r])
-            probe = solver.try_solve(min(self.slip[k] + END_GAP, 1.0 - 1e-9), load, speed)
-            if probe.converged:
+            converged, status, end = self.family.probe(solver, min(self.slip[k] + END_GAP, 1.0 - 1e-9), load, speed)
+            if converged:
                 continue
-            status = Status(int(probe.status))
-            end = float(probe.last_solved_slip)
             out.append(BranchEnd(int(k), self.table.where(k), float(self.slip[k]), float(load),
-                                 end if math.isfinite(end) else math.nan, _status_text(status)))
+                                 end if math.isfinite(end) else math.nan, _status_text(Status(int(status)))))
         return out
 
 
@@ -463,23 +468,15 @@ def _status_text(status):
     return status_text(status)
 
 
-def _derivative(sweep, output, constant, radius):
-    """d output / d constant of a sweep: the solver's, and for the wheel's own sinkage s0 + s_s, with
-    s0 = R(1 - cos theta_f) (eq. 12), d s0 = R sin(theta_f) d theta_f."""
-    if output != "wheel_sinkage":
-        return sweep.derivative(output, constant)
-    return radius * np.sin(sweep.theta_f) * sweep.derivative("theta_f", constant) + sweep.derivative("ss", constant)
-
-
-def _bounds(names, bounds):
-    """(lower, upper) arrays of the fitted constants: `BOUNDS` with the caller's replacements, checked."""
+def _bounds(names, bounds, plausible):
+    """(lower, upper) of the fitted constants: the plausible ranges with the caller's replacements, checked."""
     given = dict(bounds or {})
     for n in given:
         if n not in names:
             raise IdentificationError(f"bounds: {n!r} is not a fitted constant (fit: {', '.join(names)})")
     out = {}
     for n in names:
-        lo, hi = (float(v) for v in given.get(n, BOUNDS[n]))
+        lo, hi = (float(v) for v in given.get(n, plausible[n]))
         if not (0.0 < lo < hi and math.isfinite(hi)):
             raise IdentificationError(f"bounds of {n} = ({lo:g}, {hi:g}) are invalid: need 0 < lower < upper < inf "
                                       f"(the constant is fitted as its logarithm)")
@@ -538,21 +535,24 @@ def calibrate(wheel, terrain, data, fit, options=None, numerics=None, start=None
         points without an equilibrium on the starting terrain (naming them and where their branch ends), or
         several outputs without sigmas.
     """
-    options = ModelOptions() if options is None else options
-    numerics = NumericalOptions() if numerics is None else numerics
+    try:
+        family = family_of(wheel, terrain, options, numerics)
+    except TypeError as error:
+        raise IdentificationError(str(error)) from None
     table = data if isinstance(data, Table) else load_wheel_data(data)
     names = tuple(fit)
     if not names:
         raise IdentificationError("fit: no constants chosen (e.g. fit=['tan_phi', 'a'])")
     for name in names:
-        if name not in CONSTANTS:
-            raise IdentificationError(f"fit: {name!r} is not a terrain constant (one of {', '.join(CONSTANTS)})")
+        if name not in family.constants:
+            what = "terrain constant" if family.kind == "muro" else f"constant of the {family.kind} model"
+            raise IdentificationError(f"fit: {name!r} is not a {what} (one of {', '.join(family.constants)})")
     if len(set(names)) != len(names):
         raise IdentificationError(f"fit: a constant is named twice in {', '.join(names)}")
     if not (isinstance(starts, (int, np.integer)) and starts >= 1):
         raise IdentificationError(f"starts = {starts!r} is invalid: must be an integer >= 1")
-    limits = _bounds(names, bounds)
-    begin = {n: float(getattr(terrain, n)) for n in names}
+    limits = _bounds(names, bounds, family.bounds)
+    begin = {n: family.value(n) for n in names}
     begin.update({n: float(v) for n, v in dict(start or {}).items() if n in names})
     for n, v in begin.items():
         if not (math.isfinite(v) and v > 0.0):
@@ -562,7 +562,7 @@ def calibrate(wheel, terrain, data, fit, options=None, numerics=None, start=None
         if not lo <= v <= hi:
             raise IdentificationError(f"{n} = {v:g} is invalid as a starting value: outside its bounds "
                                       f"[{lo:g}, {hi:g}] (give bounds={{'{n}': (lower, upper)}} to widen them)")
-    model = _Model(wheel, terrain, table, names, options, numerics, threads)
+    model = _Model(family, table, names, threads)
     if model.measured.size <= len(names):
         raise IdentificationError(f"too few measured values: {model.measured.size} for {len(names)} constants "
                                   f"({', '.join(names)})")
@@ -593,12 +593,10 @@ def _check_start(model, u0):
     bad = np.flatnonzero(np.asarray(status) != int(Status.CONVERGED))
     if not bad.size:
         return
-    solver = model.solver(np.exp(u0))
     k = int(bad[0])
-    probe = solver.try_solve(model.slip[k], model.load[k], model.speed[k])
-    end = float(probe.last_solved_slip)
-    why = (f"its branch ends ({_status_text(Status(int(probe.status)))}) at slip {end:.10g}" if math.isfinite(end)
-           else f"{_status_text(Status(int(probe.status)))}: {probe.reason}")
+    _, status, end = model.probe(np.exp(u0), k)
+    why = (f"its branch ends ({_status_text(Status(int(status)))}) at slip {end:.10g}" if math.isfinite(end)
+           else _status_text(Status(int(status))))
     raise IdentificationError(f"{model.table.where(k)}: no equilibrium on the starting terrain at slip "
                               f"{model.slip[k]:g}, load {model.load[k]:g} N: {why} ({bad.size} such rows): start "
                               f"nearer the soil, or leave those rows out")
@@ -630,9 +628,11 @@ def _report(model, result, terrain, limits, costs):
     for n, active, lo, hi in zip(names, result.active_mask, *zip(*(limits[m] for m in names))):
         if active:
             flags[n] = f"on its {'lower' if active < 0 else 'upper'} bound {lo if active < 0 else hi:g}"
-    calibration = WheelCalibration(names, values, log_covariance, model.terrain(values), terrain, model.outputs,
-                                   residuals, dof, model.sigmas_given, condition, weakest, True, model.options,
-                                   model.wheel, model.evaluations, model.table, flags, tuple(ends), costs, limits)
+    fitted = model.family.parameters(names, values)
+    calibration = WheelCalibration(names, values, log_covariance, fitted if model.family.kind == "muro" else fitted[0],
+                                   terrain, model.outputs, residuals, dof, model.sigmas_given, condition, weakest,
+                                   True, model.family.options, model.wheel, model.evaluations, model.table, flags,
+                                   tuple(ends), costs, limits, model.family)
     if ends:
         for n in names:
             flags.setdefault(n, "branch end pinned by the data")
