@@ -13,7 +13,8 @@ pybind11_add_module(_core
   src/laws.cpp
   src/presets.cpp
   src/solver.cpp
-  src/tabulated.cpp)
+  src/tabulated.cpp
+  src/wong_reece.cpp)
 target_link_libraries(_core PRIVATE terrawheel::terrawheel)
 target_compile_options(_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
 

@@ -12,6 +12,11 @@ Every quantity is SI (N, m, s, Pa, rad); `terrawheel.units` converts the paper's
 
 from . import _core, laws, plot, presets, units
 from ._core import (
+    BekkerSoil,
+    ReeceSoil,
+    SkidTransition,
+    WongReeceOptions,
+    WongReeceResult,
     CompactionFactor,
     CompactionSpeed,
     CorrectedEntry,
@@ -50,10 +55,20 @@ from .params import ParameterFileError, load_parameters, load_terrain, load_whee
 from .solver import Solver
 from .sweep import Optimum, SweepResult
 from .tabulated import TabulatedValues, TabulatedWheel
+from . import soils  # noqa: E402 (adds Terrain.from_bekker and Terrain.to_bekker)
+from .wong_reece import WongReece, WongReeceSweep
 
 __version__ = _core.__version__
 
 __all__ = [
+    "BekkerSoil",
+    "ReeceSoil",
+    "SkidTransition",
+    "WongReece",
+    "WongReeceOptions",
+    "WongReeceResult",
+    "WongReeceSweep",
+    "soils",
     "CompactionFactor",
     "CompactionSpeed",
     "CorrectedEntry",

@@ -429,3 +429,105 @@ class TabulatedWheel:
     def speed_points(self) -> int: ...
     @property
     def slip_nodes(self) -> int: ...
+
+# Bekker-Wong soils and the Wong-Reece wheel (wong_reece.cpp; docs/soils.md, docs/wong_reece.md)
+
+class BekkerSoil:
+    fields: ClassVar[Tuple[str, ...]]
+    units: ClassVar[Dict[str, str]]
+    paper_units: ClassVar[Dict[str, str]]
+    n: float
+    kc: float
+    kphi: float
+    cohesion: float
+    friction_angle: float
+    shear_deformation_modulus: float
+    def __init__(self, *, n: float, kc: float, kphi: float, cohesion: float, friction_angle: float,
+                 shear_deformation_modulus: float) -> None: ...
+    def to_dict(self) -> Dict[str, float]: ...
+    @staticmethod
+    def from_dict(mapping: Mapping[str, float]) -> BekkerSoil: ...
+    def validate(self) -> None: ...
+
+class ReeceSoil:
+    fields: ClassVar[Tuple[str, ...]]
+    units: ClassVar[Dict[str, str]]
+    paper_units: ClassVar[Dict[str, str]]
+    n: float
+    k1: float
+    k2: float
+    cohesion: float
+    friction_angle: float
+    shear_deformation_modulus: float
+    def __init__(self, *, n: float, k1: float, k2: float, cohesion: float, friction_angle: float,
+                 shear_deformation_modulus: float) -> None: ...
+    def to_dict(self) -> Dict[str, float]: ...
+    @staticmethod
+    def from_dict(mapping: Mapping[str, float]) -> ReeceSoil: ...
+    def validate(self) -> None: ...
+
+class SkidTransition(enum.Enum):
+    SLIP_MAGNITUDE = 0
+    CONSTANT = 1
+
+class WongReeceOptions:
+    fields: ClassVar[Tuple[str, ...]]
+    c1: float
+    c2: float
+    rear_angle_ratio: float
+    skid_transition: SkidTransition
+    quadrature_nodes: int
+    def __init__(self, *, c1: float = 0.43, c2: float = 0.32, rear_angle_ratio: float = 0.0,
+                 skid_transition: SkidTransition = ..., quadrature_nodes: int = 32) -> None: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    @staticmethod
+    def from_dict(mapping: Mapping[str, Any]) -> WongReeceOptions: ...
+    def validate(self) -> None: ...
+
+wong_reece_outputs: Tuple[str, ...]
+wong_reece_fields: Tuple[ResultField, ...]
+
+class WongReeceResult:
+    slip: float
+    load: float
+    theta_f: float
+    theta_m: float
+    theta_r: float
+    sigma_max: float
+    td: float
+    qd: float
+    driving_force: float
+    lcd: float
+    wheel_sinkage: float
+    s: float
+    status: Status
+    reason: str
+    iterations: int
+    converged: bool
+    sensitivity: Any
+
+class WongReeceBekker:
+    sensitivity_parameters: ClassVar[Tuple[str, ...]]
+    wheel: Wheel
+    soil: BekkerSoil
+    options: WongReeceOptions
+    def __init__(self, wheel: Wheel, soil: BekkerSoil, options: WongReeceOptions = ...) -> None: ...
+    def try_solve(self, slip: float, load: Optional[float] = None,
+                  sensitivities: Sensitivities = ...) -> WongReeceResult: ...
+    def solve(self, slip: float, load: Optional[float] = None,
+              sensitivities: Sensitivities = ...) -> WongReeceResult: ...
+    def solve_batch(self, slips: Any, loads: Any, threads: int = 1,
+                    sensitivities: Sensitivities = ...) -> Dict[str, Any]: ...
+
+class WongReeceReece:
+    sensitivity_parameters: ClassVar[Tuple[str, ...]]
+    wheel: Wheel
+    soil: ReeceSoil
+    options: WongReeceOptions
+    def __init__(self, wheel: Wheel, soil: ReeceSoil, options: WongReeceOptions = ...) -> None: ...
+    def try_solve(self, slip: float, load: Optional[float] = None,
+                  sensitivities: Sensitivities = ...) -> WongReeceResult: ...
+    def solve(self, slip: float, load: Optional[float] = None,
+              sensitivities: Sensitivities = ...) -> WongReeceResult: ...
+    def solve_batch(self, slips: Any, loads: Any, threads: int = 1,
+                    sensitivities: Sensitivities = ...) -> Dict[str, Any]: ...
