@@ -352,6 +352,7 @@ def test_real_data_table_regenerates_and_shows_which_output_muro_cannot_follow()
     assert value["Muro, defaults, td only"][td] < value["interpolation"][td]
     assert value["Muro, defaults"][sinkage] > 10 * value["interpolation"][sinkage]
     assert all(v[failures] == 0 for v in value.values())
+    assert value["Wong-Reece"][sinkage] < value["Muro, defaults"][sinkage]  # Wong-Reece follows its rise better
 
 
 def test_fit_command_takes_the_error_model(tmp_path):
@@ -366,3 +367,46 @@ def test_fit_command_takes_the_error_model(tmp_path):
     expected = identify.fit_traction(str(path), error_model="proportional")
     assert tw.load_terrain(out).tan_phi == pytest.approx(expected["tan_phi"], rel=1e-6)
     assert expected["tan_phi"] != pytest.approx(identify.fit_traction(str(path))["tan_phi"], rel=1e-6)
+
+
+# --- the Wong-Reece model in the calibration and the cross-validation -------------------------------------------
+
+@pytest.fixture(scope="module")
+def wong_reece_tests():
+    wheel = tw.Wheel(load=80.0, radius=0.157, width=0.165, peripheral_speed=0.05)
+    soil = tw.soils.get("dry_sand").soil
+    slips = np.array([0.05, 0.1, 0.2, 0.3, 0.4, 0.5])
+    truth = tw.WongReece(wheel, soil).solve_batch(slips, np.full(slips.size, 80.0))
+    rng = np.random.default_rng(17)
+    data = {"slip [-]": slips, "load [N]": np.full(slips.size, 80.0), "td [N]": truth.td + rng.normal(0, 0.5, 6),
+            "wheel sinkage [m]": truth.wheel_sinkage + rng.normal(0, 2e-4, 6), "sigma td [N]": 0.5,
+            "sigma wheel sinkage [m]": 2e-4}
+    start = tw.WongReece(wheel, tw.BekkerSoil(**{**soil.to_dict(), "kphi": 1.3 * soil.kphi,
+                                                    "friction_angle": 0.9 * soil.friction_angle}))
+    return wheel, soil, data, start
+
+
+def test_wong_reece_constants_and_c1_are_recovered_by_the_calibration(wong_reece_tests):
+    wheel, soil, data, start = wong_reece_tests
+    fit = identify.calibrate(wheel, start, data, ("kphi", "friction_angle", "c1"))
+    assert fit.kind == "wong-reece" and fit.identifiable and isinstance(fit.terrain, tw.BekkerSoil)
+    truth = {"kphi": soil.kphi, "friction_angle": soil.friction_angle, "c1": 0.43}
+    for name, (lo, hi) in fit.intervals(0.997).items():
+        assert lo < truth[name] < hi, name
+    assert fit.model.options.c1 == pytest.approx(fit["c1"])
+    document = json.loads(json.dumps(fit.to_dict(), allow_nan=False))
+    assert document["model"] == "wong-reece" and document["names"][-2:] == ["c1", "c2"]
+    with pytest.raises(IdentificationError, match=r"'tan_phi' is not a constant of the wong-reece model"):
+        identify.calibrate(wheel, start, data, ("tan_phi",))
+
+
+def test_wong_reece_is_a_candidate_of_the_cross_validation(wong_reece_tests, tmp_path, capsys):
+    wheel, _, data, start = wong_reece_tests
+    cv = identify.cross_validate(wheel, data, [identify.Candidate("wong-reece", start, ("kphi", "friction_angle"))],
+                                 scheme="k-fold", k=3, seed=2)
+    assert len(cv.folds) == 3 and cv.scores["wong-reece"].failures == 0
+    assert identify.rank_models(cv)[0][0] == "wong-reece"  # the model of the data beats interpolation
+    report = tmp_path / "fit.json"
+    report.write_text(json.dumps(identify.calibrate(wheel, start, data, ("kphi",)).to_dict()))
+    assert cli.main(["uncertainty", "--fit", str(report)]) == 2
+    assert "a calibration of the wong-reece model" in capsys.readouterr().err

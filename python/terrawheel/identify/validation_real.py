@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: MIT
 """Validation on published single-wheel tests (docs/validation-real.md): each data set is calibrated on part of
 its slips and predicts the rest, by Muro's model under its default reading and under the reading whose
-calibration fits the training slips best, and by linear interpolation of the training data; leave-one-slip-out
-cross-validation of the same models follows.
+calibration fits the training slips best, by the Wong-Reece model, and by linear interpolation of the training
+data; leave-one-slip-out cross-validation of the same models follows.
 
     python -m terrawheel.identify.validation_real docs/validation-real        # writes table.md there
 
@@ -38,6 +38,8 @@ class DataSet:
     fit: Tuple[str, ...]
     held_out: Tuple[float, ...]
     start: Dict[str, float] = field(default_factory=dict)
+    wong_reece: object = None           # the starting Wong-Reece model (a terrawheel.WongReece)
+    wong_reece_fit: Tuple[str, ...] = ()
 
 
 #: Readings of the paper tried for the "best reading": the defaults and one change each of the options that move
@@ -62,10 +64,15 @@ def _cmu_base():
 
 def data_sets(directory):
     """The data sets of docs/validation-real.md, read from `directory`."""
+    from .. import soils
+    from ..wong_reece import WongReece
+
     cmu_wheel = Wheel(radius=0.058, width=0.05, load=24.83, peripheral_speed=0.02)
     return [
         DataSet("CMU smooth wheel (Pavlov)", os.path.join(directory, "cmu-smooth-wheel.csv"), cmu_wheel,
-                _cmu_base(), ("kphi1", "tan_phi", "c0"), (0.23, 0.75)),
+                _cmu_base(), ("kphi1", "tan_phi", "c0"), (0.23, 0.75),
+                wong_reece=WongReece(cmu_wheel, soils.get("dry_sand").soil),
+                wong_reece_fit=("kphi", "friction_angle", "shear_deformation_modulus")),
     ]
 
 
@@ -107,6 +114,15 @@ def evaluate(data_set, readings=READINGS, cross=True, threads=None):
             continue
         errors = _predict(r.calibration, table, held, outputs)
         split[label] = _summary(errors, r.calibration)
+    if data_set.wong_reece is not None:
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", NotIdentifiableWarning)
+                wr = calibrate(data_set.wheel, data_set.wong_reece, _training(table, data_set), data_set.wong_reece_fit,
+                               threads=threads)
+            split["Wong-Reece"] = _summary(_predict(wr, table, held, outputs), wr)
+        except IdentificationError as error:
+            split["Wong-Reece"] = {"failures": int(held.size * len(outputs)), "notes": [str(error)]}
     if len(outputs) > 1:  # each output alone: which one the model cannot follow
         for output in outputs:
             label = f"Muro, defaults, {output} only"
@@ -132,6 +148,8 @@ def evaluate(data_set, readings=READINGS, cross=True, threads=None):
         if best and best != "defaults":
             candidates.append(Candidate(f"Muro, {best}", data_set.base, data_set.fit, readings[best],
                                         {"start": data_set.start}))
+        if data_set.wong_reece is not None:
+            candidates.append(Candidate("Wong-Reece", data_set.wong_reece, data_set.wong_reece_fit))
         validation = cross_validate(data_set.wheel, table, candidates, threads=threads)
     return {"split": split, "best": best, "cross": validation, "outputs": outputs}
 
@@ -220,8 +238,10 @@ def run(directory, fast=False, threads=None):
     for data_set in data_sets(directory):
         result = evaluate(data_set, readings, cross=not fast, threads=threads)
         outputs = result["outputs"]
-        lines += [f"### {data_set.name}: calibrated on the other slips, held out {', '.join(f'{s:g}' for s in data_set.held_out)}",
-                  "", f"Fitted: {', '.join(data_set.fit)}. Held-out sum of squared errors in sigma units:", "",
+        held = ", ".join(f"{s:g}" for s in data_set.held_out)
+        lines += [f"### {data_set.name}: calibrated on the other slips, held out {held}", "",
+                  f"Fitted: {', '.join(data_set.fit)} (Muro), {', '.join(data_set.wong_reece_fit)} (Wong-Reece). "
+                  f"Held-out sum of squared errors in sigma units:", "",
                   f"| model | {' | '.join(outputs)} | total | failures |", "|---" * (len(outputs) + 3) + "|"]
         for model, s in result["split"].items():
             cells = [f"{s[o]:.4g}" if o in s else "-" for o in outputs]
