@@ -69,8 +69,9 @@ def add_uncertainty_arguments(parser):
     parser.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the draws (default 0)")
     parser.add_argument("--quantiles", default="0.05,0.5,0.95", metavar="P,...",
                         help="probabilities of the band's quantiles (default 0.05,0.5,0.95)")
-    parser.add_argument("--outputs", default="td,s,efficiency", metavar="NAMES",
-                        help="comma-separated outputs (default td,s,efficiency)")
+    parser.add_argument("--outputs", metavar="NAMES",
+                        help="comma-separated outputs (default td,s,efficiency; td,qd,wheel_sinkage for a "
+                             "Wong-Reece calibration)")
     parser.add_argument("--threads", type=_positive_int, metavar="N", help="worker threads (default: all cores)")
     parser.add_argument("--scheduler", metavar="ADDRESS",
                         help="solve the draws on the dask.distributed cluster of this scheduler, e.g. "
@@ -174,14 +175,15 @@ def read_fit(path):
 
 def read_fit_report(path):
     """(Terrain, covariance, names, recorded) of a fit's JSON; `recorded` is (Wheel, ModelOptions) of a
-    calibration's report, None for a fit of plate tests (no wheel).
+    calibration's report, None for a fit of plate tests (no wheel). Of a Wong-Reece calibration: (soil,
+    covariance, names, (Wheel, WongReeceOptions with its c1 and c2)).
 
     Raises
     ------
     ValueError
         As `read_fit`.
     """
-    from ._core import ModelOptions, Terrain, Wheel
+    from ._core import BekkerSoil, ModelOptions, ReeceSoil, Terrain, Wheel, WongReeceOptions
 
     try:
         with open(path, encoding="utf-8") as stream:
@@ -190,18 +192,19 @@ def read_fit_report(path):
         raise ValueError(f"{path}: cannot read the file: {error.strerror}") from None
     except json.JSONDecodeError as error:
         raise ValueError(f"{path}: not JSON: {error}") from None
-    if document.get("model", "muro") != "muro":
-        raise ValueError(f"{path}: a calibration of the {document['model']} model: terrawheel uncertainty propagates "
-                         f"the constants of Muro's model")
+    kind = document.get("model", "muro")
+    if kind not in ("muro", "wong-reece"):
+        raise ValueError(f"{path}: a calibration of an unknown model {kind!r}")
     missing = [key for key in ("names", "values", "covariance") if key not in document]
     if missing:
         raise ValueError(f"{path}: no {', '.join(missing)}: expected the fit.json of 'terrawheel fit --report' or "
                          f"the --report of 'terrawheel calibrate'")
     values = {n: (math.nan if v is None else float(v)) for n, v in zip(document["names"], document["values"])}
+    coefficients = {n: values.pop(n) for n in ("c1", "c2") if kind == "wong-reece" and n in values}
     try:
-        terrain = Terrain(**values)
+        terrain = (Terrain if kind == "muro" else BekkerSoil if "kc" in values else ReeceSoil)(**values)
     except (TypeError, ValueError) as error:
-        raise ValueError(f"{path}: the terrain is invalid: {error}") from None
+        raise ValueError(f"{path}: the {'terrain' if kind == 'muro' else 'soil'} is invalid: {error}") from None
     calibration = document.get("calibration") or {}
     covariance = np.array([[math.nan if c is None else c for c in row] for row in document["covariance"]],
                           dtype=float)
@@ -214,10 +217,11 @@ def read_fit_report(path):
     if "wheel" in calibration:
         try:
             wheel = Wheel.from_dict(calibration["wheel"])
-            defaults = ModelOptions()
-            options = ModelOptions.from_dict({
-                n: type(getattr(defaults, n))[v] if isinstance(getattr(defaults, n), enum.Enum) else v
-                for n, v in calibration.get("options", {}).items()})
+            cls = ModelOptions if kind == "muro" else WongReeceOptions
+            defaults = cls()
+            fields = {n: type(getattr(defaults, n))[v] if isinstance(getattr(defaults, n), enum.Enum) else v
+                      for n, v in calibration.get("options", {}).items()}
+            options = cls(**{**fields, **coefficients})
         except (TypeError, ValueError, KeyError) as error:
             raise ValueError(f"{path}: the wheel or options of the calibration are invalid: {error}") from None
         recorded = (wheel, options)
@@ -241,6 +245,7 @@ def _write_bands_csv(target, results):
 
 def _uncertainty(args, problem_of):
     from . import plot, uncertainty
+    from ._core import Terrain
     from .cli import UsageError, _slips
     from .solver import Solver
 
@@ -255,8 +260,16 @@ def _uncertainty(args, problem_of):
         wheel, options = _recorded_problem(args, wheel, options, recorded)
     slips = _slips(args)
     levels = [float(q) for q in _names(args.quantiles, "--quantiles")]
-    outputs = _names(args.outputs, "--outputs")
-    solver = Solver(wheel, terrain, options)
+    outputs = _names(args.outputs, "--outputs") if args.outputs else None
+    if isinstance(terrain, Terrain):
+        solver = Solver(wheel, terrain, options)
+    else:  # a Wong-Reece calibration: its soil, c1 and c2
+        from .wong_reece import WongReece
+
+        o = options
+        solver = WongReece(wheel, terrain, o.c1, o.c2, o.rear_angle_ratio, o.skid_transition, o.quadrature_nodes)
+        if args.scheduler:
+            raise UsageError("--scheduler: the draws of a Wong-Reece calibration are solved locally")
     results = []
     if args.method in ("both", "monte-carlo"):
         solve = None
@@ -289,7 +302,7 @@ def _uncertainty(args, problem_of):
         except ImportError as error:
             raise UsageError(f"--plot needs matplotlib: pip install terrawheel[plot] ({error})") from None
     if "-" not in (args.csv, args.json):
-        _print_bands(results, outputs)
+        _print_bands(results, results[0].outputs)
     return 0
 
 

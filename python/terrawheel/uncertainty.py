@@ -2,7 +2,9 @@
 """Uncertainty bands over slip from a terrain and the covariance of its constants (docs/identification.md,
 "Uncertainty").
 
-Two ways, which agree while the outputs are close to linear in the constants over their spread:
+Of Muro's model (a `Solver`: the terrain constants) or of the Wong-Reece model (a `terrawheel.WongReece`: its
+soil constants and c1, c2). Two ways, which agree while the outputs are close to linear in the constants over their
+spread:
 
 - `monte_carlo`: draws of the constants from the normal distribution of that mean and covariance (seeded, so
   reproducible), each draw solved at every slip as a case of `terrawheel.cases.solve_cases` (or on a cluster,
@@ -119,11 +121,27 @@ class Bands:
                 "points": [{k: plain(v) for k, v in row.items()} for row in self.to_records()]}
 
 
-def _propagated(terrain, covariance, names):
-    """(names, mean, covariance) of the constants with a nonzero variance, checked."""
+def _model_of(solver):
+    """(value of a constant by name, the constants that can be propagated, the outputs with sensitivities) of a
+    Solver (Muro's model) or a `terrawheel.WongReece`."""
+    if hasattr(solver, "terrain"):
+        from ._core import sensitivity_outputs
+
+        return (lambda n: getattr(solver.terrain, n)), CONSTANTS, tuple(sensitivity_outputs)
+    from .wong_reece import OUTPUTS as wong_reece_outputs
+
+    options, soil = solver.options, solver.soil
+    return ((lambda n: getattr(options if n in ("c1", "c2") else soil, n)), tuple(solver.parameters[2:]),
+            wong_reece_outputs)
+
+
+def _propagated(terrain, covariance, names, value=None, constants=CONSTANTS):
+    """(names, mean, covariance) of the constants with a nonzero variance, checked; `value` gives a constant's
+    value by name (the terrain's if omitted), `constants` those that can be propagated."""
+    value = (lambda n: getattr(terrain, n)) if value is None else value
     covariance = np.asarray(covariance, dtype=float)
-    names = tuple(Terrain.fields if names is None and covariance.shape == (len(Terrain.fields),) * 2
-                  else CONSTANTS if names is None else names)
+    names = tuple(Terrain.fields if names is None and constants is CONSTANTS
+                  and covariance.shape == (len(Terrain.fields),) * 2 else constants if names is None else names)
     if covariance.shape != (len(names), len(names)):
         raise ValueError(f"covariance has shape {covariance.shape}: must be ({len(names)}, {len(names)}) for the "
                          f"constants {', '.join(names)}")
@@ -131,14 +149,14 @@ def _propagated(terrain, covariance, names):
         raise ValueError("covariance must be finite and symmetric")
     keep = [k for k, n in enumerate(names) if covariance[k, k] != 0.0]
     for k in keep:
-        if names[k] not in CONSTANTS:
-            raise ValueError(f"{names[k]} has a variance but is not a terrain constant that can be propagated "
-                             f"(one of {', '.join(CONSTANTS)})")
+        if names[k] not in constants:
+            raise ValueError(f"{names[k]} has a variance but is not a constant that can be propagated "
+                             f"(one of {', '.join(constants)})")
     out = tuple(names[k] for k in keep)
     sub = covariance[np.ix_(keep, keep)]
     if np.linalg.eigvalsh(sub).min() < -1e-9 * max(np.abs(np.diag(sub)).max(), 0.0):
         raise ValueError("covariance is not positive semi-definite")
-    return out, np.array([getattr(terrain, n) for n in out], dtype=float), sub
+    return out, np.array([value(n) for n in out], dtype=float), sub
 
 
 def _slips(slips):
@@ -148,12 +166,13 @@ def _slips(slips):
     return slips
 
 
-def _check_outputs(outputs):
+def _check_outputs(outputs, known=None):
     from ._core import sensitivity_outputs
 
+    known = tuple(sensitivity_outputs) if known is None else tuple(known)
     for out in outputs:
-        if out not in sensitivity_outputs:
-            raise ValueError(f"output {out!r} is invalid: must be one of {sensitivity_outputs}")
+        if out not in known:
+            raise ValueError(f"output {out!r} is invalid: must be one of {known}")
     return tuple(outputs)
 
 
@@ -185,7 +204,12 @@ def draw_terrains(terrain, covariance, draws, seed, names=None):
     dict of str to numpy.ndarray
         Constant -> its `draws` values, for the constants with a nonzero variance.
     """
-    names, mean, cov = _propagated(terrain, covariance, names)
+    return _draw(_propagated(terrain, covariance, names), draws, seed)
+
+
+def _draw(propagated, draws, seed):
+    """Constant -> its draws, from (names, mean, covariance) of `_propagated`."""
+    names, mean, cov = propagated
     if not (isinstance(draws, (int, np.integer)) and draws >= 2):
         raise ValueError(f"draws = {draws!r} is invalid: must be an integer >= 2")
     w, v = np.linalg.eigh(cov)
@@ -196,13 +220,14 @@ def draw_terrains(terrain, covariance, draws, seed, names=None):
 
 
 def monte_carlo(solver, covariance, slips, names=None, draws=1000, seed=0, levels=(0.05, 0.5, 0.95),
-                outputs=OUTPUTS, threads=None, solve=None):
+                outputs=None, threads=None, solve=None):
     """Monte Carlo bands: every draw of the constants solved at every slip.
 
     Parameters
     ----------
-    solver : Solver
-        The wheel, the terrain (the mean of the draws), the options and the numerics.
+    solver : Solver or WongReece
+        The wheel, the terrain (the mean of the draws), the options and the numerics; or a Wong-Reece model,
+        whose soil constants and c1, c2 are drawn (`names`: those of its sensitivities, ``solver.parameters[2:]``).
     covariance : array_like
         Covariance of the constants (SI) over `names`; constants with zero variance are held.
     slips : array_like
@@ -212,12 +237,13 @@ def monte_carlo(solver, covariance, slips, names=None, draws=1000, seed=0, level
     seed : int, default 0
     levels : sequence of float, default (0.05, 0.5, 0.95)
         Probabilities of the quantiles.
-    outputs : sequence of str, default ("td", "s", "efficiency")
+    outputs : sequence of str, optional
+        Default ("td", "s", "efficiency"); ("td", "qd", "wheel_sinkage") for a Wong-Reece model.
     threads : int, optional
         Threads of the local batch.
     solve : callable, optional
         ``solve(wheel, terrain, cases, options, numerics)`` -> SweepResult, e.g. `terrawheel.cluster.Runner`;
-        `terrawheel.cases.solve_cases` on `threads` threads if omitted.
+        `terrawheel.cases.solve_cases` on `threads` threads if omitted (Muro's model only).
 
     Returns
     -------
@@ -225,20 +251,26 @@ def monte_carlo(solver, covariance, slips, names=None, draws=1000, seed=0, level
         A draw without an equilibrium at a slip (or outside the valid range of a constant) is left out of that
         slip's statistics; `converged` counts the others.
     """
-    slips, outputs, levels = _slips(slips), _check_outputs(outputs), _check_levels(levels)
-    values = draw_terrains(solver.terrain, covariance, draws, seed, names)
+    value, constants, known = _model_of(solver)
+    outputs = _default_outputs(solver) if outputs is None else outputs
+    slips, outputs, levels = _slips(slips), _check_outputs(outputs, known), _check_levels(levels)
+    values = _draw(_propagated(None, covariance, names, value, constants), draws, seed)
     nominal = solver.sweep(slips, threads=threads)
-    columns = {"slip": np.tile(slips, draws)}  # draw-major: the slips of one terrain are consecutive
-    columns.update({n: np.repeat(v, slips.size) for n, v in values.items()})
-    problem = (solver.wheel.copy(), solver.terrain.copy(), solver.options.copy(), solver.numerics.copy())
-    if solve is None:
-        result = _cases.solve_cases(*problem[:2], columns, *problem[2:], threads=threads)
+    if not hasattr(solver, "terrain"):
+        ok, arrays = _wong_reece_draws(solver, values, slips, outputs, draws, threads)
     else:
-        result = solve(problem[0], problem[1], columns, problem[2], problem[3])
-    ok = result.converged.reshape(draws, slips.size)
+        columns = {"slip": np.tile(slips, draws)}  # draw-major: the slips of one terrain are consecutive
+        columns.update({n: np.repeat(v, slips.size) for n, v in values.items()})
+        problem = (solver.wheel.copy(), solver.terrain.copy(), solver.options.copy(), solver.numerics.copy())
+        if solve is None:
+            result = _cases.solve_cases(*problem[:2], columns, *problem[2:], threads=threads)
+        else:
+            result = solve(problem[0], problem[1], columns, problem[2], problem[3])
+        ok = result.converged.reshape(draws, slips.size)
+        arrays = {out: getattr(result, out).reshape(draws, slips.size) for out in outputs}
     mean, std, quantiles = {}, {}, {}
     for out in outputs:
-        y = np.where(ok, getattr(result, out).reshape(draws, slips.size), np.nan)
+        y = np.where(ok, arrays[out], np.nan)
         with warnings.catch_warnings():  # a slip where no draw converged is NaN, by design
             warnings.simplefilter("ignore", RuntimeWarning)
             mean[out] = np.nanmean(y, axis=0)
@@ -248,7 +280,7 @@ def monte_carlo(solver, covariance, slips, names=None, draws=1000, seed=0, level
                  quantiles, ok.sum(axis=0), int(draws), seed, tuple(values))
 
 
-def linearised(solver, covariance, slips, names=None, levels=(0.05, 0.5, 0.95), outputs=OUTPUTS, threads=None):
+def linearised(solver, covariance, slips, names=None, levels=(0.05, 0.5, 0.95), outputs=None, threads=None):
     """Linearised bands: sqrt(g^T C g) with the exact sensitivities g at the terrain, normal quantiles.
 
     Parameters
@@ -262,8 +294,10 @@ def linearised(solver, covariance, slips, names=None, levels=(0.05, 0.5, 0.95), 
     """
     from statistics import NormalDist
 
-    slips, outputs, levels = _slips(slips), _check_outputs(outputs), _check_levels(levels)
-    names, _, cov = _propagated(solver.terrain, covariance, names)
+    value, constants, known = _model_of(solver)
+    outputs = _default_outputs(solver) if outputs is None else outputs
+    slips, outputs, levels = _slips(slips), _check_outputs(outputs, known), _check_levels(levels)
+    names, _, cov = _propagated(None, covariance, names, value, constants)
     sweep = solver.sweep(slips, threads=threads, sensitivities=Sensitivities.ALL)
     z = np.array([NormalDist().inv_cdf(q) for q in levels])
     nominal, std, quantiles = {}, {}, {}
@@ -274,6 +308,30 @@ def linearised(solver, covariance, slips, names=None, levels=(0.05, 0.5, 0.95), 
         quantiles[out] = nominal[out] + z[:, None] * std[out]
     return Bands("linearised", slips, outputs, levels, nominal, dict(nominal), std, quantiles,
                  sweep.converged.astype(int), 0, None, names)
+
+
+def _default_outputs(solver):
+    return OUTPUTS if hasattr(solver, "terrain") else ("td", "qd", "wheel_sinkage")
+
+
+def _wong_reece_draws(model, values, slips, outputs, draws, threads):
+    """(converged, output -> array draws x slips) of a Wong-Reece model at every draw of its constants (a draw
+    outside the valid ranges counts as not converged)."""
+    from .identify.models import WongReece
+
+    family = WongReece(model.wheel, model)
+    names = tuple(values)
+    ok = np.zeros((draws, slips.size), dtype=bool)
+    arrays = {out: np.full((draws, slips.size), np.nan) for out in outputs}
+    for k in range(draws):
+        drawn = family.build(names, [values[n][k] for n in names])
+        if drawn is None:
+            continue
+        sweep = drawn.sweep(slips, threads=threads)
+        ok[k] = sweep.converged
+        for out in outputs:
+            arrays[out][k] = getattr(sweep, out)
+    return ok, arrays
 
 
 def compare(mc, linear):

@@ -57,8 +57,8 @@ def test_wheel_sinkage_derivative_is_exact(paper):
 
 def test_wheel_sinkage_is_a_calibration_target(paper):
     wheel, terrain = paper
-    data = synthetic.wheel_test(wheel, terrain, SLIPS, loads=(1200.0, 1520.0), sigmas={"td": 2.0, "wheel_sinkage": 2e-4},
-                                rng=np.random.default_rng(3))
+    data = synthetic.wheel_test(wheel, terrain, SLIPS, loads=(1200.0, 1520.0),
+                                sigmas={"td": 2.0, "wheel_sinkage": 2e-4}, rng=np.random.default_rng(3))
     assert "wheel sinkage [m]" in data
     fit = identify.calibrate(wheel, shifted(terrain, 1.2, ("tan_phi", "c0")), data, ("tan_phi", "c0"))
     assert fit.outputs == ("td", "wheel_sinkage") and fit.identifiable
@@ -400,13 +400,34 @@ def test_wong_reece_constants_and_c1_are_recovered_by_the_calibration(wong_reece
         identify.calibrate(wheel, start, data, ("tan_phi",))
 
 
-def test_wong_reece_is_a_candidate_of_the_cross_validation(wong_reece_tests, tmp_path, capsys):
+def test_wong_reece_is_a_candidate_of_the_cross_validation_and_of_the_uncertainty_command(wong_reece_tests, tmp_path):
     wheel, _, data, start = wong_reece_tests
     cv = identify.cross_validate(wheel, data, [identify.Candidate("wong-reece", start, ("kphi", "friction_angle"))],
                                  scheme="k-fold", k=3, seed=2)
     assert len(cv.folds) == 3 and cv.scores["wong-reece"].failures == 0
     assert identify.rank_models(cv)[0][0] == "wong-reece"  # the model of the data beats interpolation
+    fit = identify.calibrate(wheel, start, data, ("kphi", "c1"))
     report = tmp_path / "fit.json"
-    report.write_text(json.dumps(identify.calibrate(wheel, start, data, ("kphi",)).to_dict()))
-    assert cli.main(["uncertainty", "--fit", str(report)]) == 2
-    assert "a calibration of the wong-reece model" in capsys.readouterr().err
+    report.write_text(json.dumps(fit.to_dict()))
+    bands = tmp_path / "bands.json"
+    assert cli.main(["uncertainty", "--fit", str(report), "--method", "linearised", "--slip-min", "0.2",
+                     "--slip-max", "0.2", "--json", str(bands)]) == 0
+    point = json.loads(bands.read_text())["bands"][0]["points"][0]
+    assert point["td_nominal"] == pytest.approx(fit.model.solve(0.2).td, rel=1e-9)  # its soil, c1 and wheel
+    assert point["wheel_sinkage_std"] > 0 and "efficiency_nominal" not in point
+
+
+def test_uncertainty_bands_of_a_wong_reece_calibration(wong_reece_tests):
+    """The linearised bands of a Wong-Reece calibration agree with Monte Carlo draws of its covariance."""
+    from terrawheel import uncertainty
+
+    wheel, _, data, start = wong_reece_tests
+    fit = identify.calibrate(wheel, start, data, ("kphi", "friction_angle"))
+    model, slips = fit.model, np.array([0.1, 0.3])
+    linear = uncertainty.linearised(model, fit.covariance, slips, names=fit.names)
+    mc = uncertainty.monte_carlo(model, fit.covariance, slips, names=fit.names, draws=400, seed=3)
+    assert linear.outputs == ("td", "qd", "wheel_sinkage") and mc.converged.min() == 400
+    for out in linear.outputs:
+        assert np.all(linear.std[out] > 0)
+        np.testing.assert_allclose(mc.std[out], linear.std[out], rtol=0.2, err_msg=out)  # 400 draws: 3.5 % se
+        np.testing.assert_allclose(mc.mean[out], linear.nominal[out], atol=4 * linear.std[out].max() / 20)
