@@ -431,3 +431,24 @@ def test_uncertainty_bands_of_a_wong_reece_calibration(wong_reece_tests):
         assert np.all(linear.std[out] > 0)
         np.testing.assert_allclose(mc.std[out], linear.std[out], rtol=0.2, err_msg=out)  # 400 draws: 3.5 % se
         np.testing.assert_allclose(mc.mean[out], linear.nominal[out], atol=4 * linear.std[out].max() / 20)
+
+
+def test_the_proportional_error_model_gives_intervals_of_the_right_width():
+    """2 % proportional errors of the pressure and the shear stress: weighted equally, the z-scores of kc1, kphi1
+    and tan phi spread wider than 1 (the intervals are too narrow); with the proportional model, about 1 (pooled
+    root-mean-square z over 30 seeded repetitions of short tests)."""
+    rng = np.random.default_rng(18)
+    z = {"constant": [], "proportional": []}
+    for _ in range(30):
+        for make, key, names, fit in ((lambda r: synthetic.plate_test(LOAM, widths=(0.05, 0.2), depths=(0.05,),
+                                                                      points=10, noise=0.0, rng=r),
+                                       "pressure [Pa]", ("kc1", "kphi1"), identify.fit_plate),
+                                      (lambda r: synthetic.traction_test(LOAM, points=12, noise=0.0, rng=r),
+                                       "shear stress [Pa]", ("tan_phi",), identify.fit_traction)):
+            noisy = _proportional(make(rng), key, 0.02, rng)
+            for model in z:
+                result = fit(noisy, error_model=model)
+                z[model] += [(result[n] - getattr(LOAM, n)) / result.standard_errors[n] for n in names]
+    rms = {model: float(np.sqrt(np.mean(np.square(v)))) for model, v in z.items()}
+    assert 0.8 < rms["proportional"] < 1.2, rms
+    assert rms["constant"] > 1.25 * rms["proportional"], rms
