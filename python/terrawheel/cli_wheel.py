@@ -150,6 +150,10 @@ def _calibrate(args, problem_of):
               f"[{intervals[n][0]:.6g}, {intervals[n][1]:.6g}]"
               + (f" ({result.flags[n]})" if n in result.flags else "") for n in result.names]
     notes += [f"  {end}" for end in result.branch_ends]
+    for column, name in (("load", "load"), ("peripheral_speed", "peripheral_speed")):  # the tests' operating point
+        values = np.unique(result.table.columns.get(column, []))
+        if values.size == 1:
+            setattr(wheel, name, float(values[0]))
     save_parameters(args.output, wheel=wheel, terrain=result.terrain, units="si", notes=notes)
     if args.report:
         with open(args.report, "w", encoding="utf-8") as stream:

@@ -188,7 +188,7 @@ def test_calibrate_at_a_fold_writes_its_report_and_uncertainty_refuses_it(tmp_pa
 
 def test_the_wheel_of_a_calibration_is_recorded_and_used_by_uncertainty(tmp_path, paper, capsys):
     wheel, terrain = paper
-    tested = tw.Wheel(radius=0.20, width=0.12, load=wheel.load, peripheral_speed=wheel.peripheral_speed)
+    tested = tw.Wheel(radius=0.20, width=0.12, load=1200.0, peripheral_speed=wheel.peripheral_speed)
     data = synthetic.wheel_test(tested, terrain, SLIPS, sigmas={"td": 2.0, "s": 2e-4}, rng=np.random.default_rng(9))
     path = tmp_path / "tests.csv"
     synthetic.write_csv(path, data)
@@ -200,6 +200,7 @@ def test_the_wheel_of_a_calibration_is_recorded_and_used_by_uncertainty(tmp_path
     assert "radius 0.2 m, width 0.12 m (the paper's wheel completed by --radius and --width" in err
     read_wheel, read_terrain = tw.load_parameters(out)
     assert read_wheel.radius == 0.20 and read_wheel.width == 0.12  # the [wheel] table is kept
+    assert read_wheel.load == 1200.0  # one load in the data: the wheel's (the paper's is 1520 N)
     assert json.loads(report.read_text())["calibration"]["wheel"]["radius"] == 0.20
     bands = tmp_path / "bands.json"
     status = cli.main(["uncertainty", "--fit", str(report), "--method", "linearised", "--slip-min", "0.1",
