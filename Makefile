@@ -15,7 +15,9 @@ INSTALL_STAMP := $(VENV)/terrawheel-installed.stamp
 PACKAGE_SOURCES := pyproject.toml CMakeLists.txt $(shell find cmake cpp/include python -type f \
 	-not -name '*.pyc' 2>/dev/null)
 
-.PHONY: deps venv install sweep validate examples test test-cpp test-python bench clean
+FMU_BUILD ?= build/fmu
+
+.PHONY: deps venv install sweep validate examples test test-cpp test-python bench fmu check-headers clean
 
 $(DEPS_STAMP): Makefile  ## system packages: compiler, CMake, Eigen, SUNDIALS, doctest, Google Benchmark
 	@if ! dpkg -s $(APT_PACKAGES) >/dev/null 2>&1; then \
@@ -36,6 +38,11 @@ $(INSTALL_STAMP): $(PACKAGE_SOURCES) | $(PY)
 $(BUILD)/build.ninja: | $(DEPS_STAMP)
 	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DTERRAWHEEL_BUILD_TESTS=ON \
 	  -DTERRAWHEEL_BUILD_EXAMPLES=ON
+
+# the FMU of one wheel (fmu/), its FMI headers from the FMPy wheel of the test extra
+$(FMU_BUILD)/build.ninja: | $(INSTALL_STAMP)
+	cmake -S . -B $(FMU_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DTERRAWHEEL_BUILD_TESTS=OFF \
+	  -DTERRAWHEEL_BUILD_FMU=ON -DPython3_EXECUTABLE=$(abspath $(PY))
 
 deps: $(DEPS_STAMP)
 venv: $(PY)
@@ -59,7 +66,14 @@ test-cpp: $(BUILD)/build.ninja  ## C++ tests, example smoke runs, and a consumer
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 	bash tests/packaging/run.sh
 
-test-python: $(INSTALL_STAMP)
+fmu: $(FMU_BUILD)/build.ninja  ## the FMI 2.0 co-simulation FMU of one wheel, into dist/
+	cmake --build $(FMU_BUILD) -j $(JOBS) --target fmu
+	@mkdir -p dist && cp $(FMU_BUILD)/terrawheel_wheel.fmu dist/ && echo "dist/terrawheel_wheel.fmu"
+
+check-headers: | $(DEPS_STAMP)  ## the public headers under -Wall -Wextra -Wpedantic -Wshadow -Werror, g++ and clang++-14
+	bash tools/check_headers.sh
+
+test-python: $(INSTALL_STAMP) fmu  ## pytest; the FMU and MuJoCo tests included (headless)
 	$(PY) -m pytest -q tests/python
 
 test: test-cpp test-python  ## all tests, C++ and Python

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-find_package(doctest REQUIRED)
+# doctest is found by the top-level CMakeLists (the tests are skipped with a message without it)
 
 # One test executable per concept: terrawheel_add_test(kinematics) builds test_kinematics.cpp.
 function(terrawheel_add_test name)

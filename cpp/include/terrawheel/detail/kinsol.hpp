@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// \file detail/kinsol.hpp
-/// RAII owner of one KINSOL instance for a small dense system (SUNDIALS 6).
+/// RAII owner of one KINSOL instance for a small dense system (SUNDIALS 6 or 7).
 
 #include <kinsol/kinsol.h>
 #include <nvector/nvector_serial.h>
@@ -10,6 +10,13 @@
 
 #include <cstdio>
 #include <new>
+
+// SUNDIALS 7 takes a SUNComm for the context and reports errors through the context's handler stack; SUNDIALS 6
+// takes a void* and a per-solver handler (KINSetErrHandlerFn, removed in 7). Both are in the supported range of
+// cmake/terrawheelConfig.cmake.in.
+#if !defined(SUNDIALS_VERSION_MAJOR) || SUNDIALS_VERSION_MAJOR < 6 || SUNDIALS_VERSION_MAJOR > 7
+#error "terrawheel needs SUNDIALS 6.x or 7.x"
+#endif
 
 namespace terrawheel {
 namespace detail {
@@ -25,7 +32,14 @@ class Kinsol {
   /// A Newton solver for n unknowns with an exact Jacobian: stops at the max-norm `tolerance` of the residuals,
   /// and limits each Newton step to `max_step` (scaled) so the iterates stay near the branch they start on.
   Kinsol(int n, Residual residual, Jacobian jacobian, void* user_data, double tolerance, double max_step) {
+#if SUNDIALS_VERSION_MAJOR >= 7
+    if (SUNContext_Create(SUN_COMM_NULL, &ctx_) != 0) throw std::bad_alloc();
+    // only this handler: the default one would print every error of a failed corrector to stderr
+    SUNContext_ClearErrHandlers(ctx_);
+    SUNContext_PushErrHandler(ctx_, &Kinsol::on_error, this);
+#else
     if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::bad_alloc();
+#endif
     u_ = N_VNew_Serial(n, ctx_);
     scale_ = N_VNew_Serial(n, ctx_);
     jac_ = SUNDenseMatrix(n, n, ctx_);
@@ -36,7 +50,9 @@ class Kinsol {
       throw std::bad_alloc();
     }
     N_VConst(1.0, scale_);
+#if SUNDIALS_VERSION_MAJOR < 7
     KINSetErrHandlerFn(mem_, &Kinsol::on_error, this);
+#endif
     KINInit(mem_, residual, u_);
     KINSetUserData(mem_, user_data);
     KINSetLinearSolver(mem_, ls_, jac_);
@@ -68,10 +84,18 @@ class Kinsol {
   const char* message() const noexcept { return message_; }
 
  private:
+#if SUNDIALS_VERSION_MAJOR >= 7
+  static void on_error(int, const char* function, const char*, const char* msg, SUNErrCode code, void* self,
+                       SUNContext) {
+    std::snprintf(static_cast<Kinsol*>(self)->message_, sizeof message_, "KINSOL %s (flag %d): %s", function,
+                  static_cast<int>(code), msg);
+  }
+#else
   static void on_error(int code, const char* module, const char* function, char* msg, void* self) {
     std::snprintf(static_cast<Kinsol*>(self)->message_, sizeof message_, "%s %s (flag %d): %s", module, function,
                   code, msg);
   }
+#endif
 
   void release() noexcept {
     if (mem_) KINFree(&mem_);
