@@ -1,0 +1,88 @@
+# SPDX-License-Identifier: MIT
+"""The MuJoCo rover (examples/mujoco/rover.py): terrawheel as the soil of a real rigid-body simulator, headless."""
+
+import importlib.util
+import math
+import os
+
+import numpy as np
+import pytest
+
+import terrawheel as tw
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+spec = importlib.util.spec_from_file_location("mujoco_rover", os.path.join(ROOT, "examples", "mujoco", "rover.py"))
+rover_module = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(rover_module)
+
+
+DRAWBAR = 40.0  # [N], a drawbar test: the rover pulls back on a horizontal rope
+
+
+@pytest.fixture(scope="module")
+def flat_run():
+    """10 s at 1 ms steps on flat ground against a drawbar pull: the motors ramp up over 2 s, then the rover runs at
+    its steady speed."""
+    return rover_module.run(10.0, rover_module.Ground(slope_deg=0.0), every=10, drawbar=DRAWBAR)
+
+
+def test_ten_seconds_of_millisecond_steps_stay_bounded(flat_run):
+    rover, rows = flat_run
+    assert rover.model.opt.timestep == 0.001 and rover.time == pytest.approx(10.0)
+    speeds = np.array([r[1] for r in rows])
+    sinkages = np.array([r[4] for r in rows])
+    loads = np.array([r[5] for r in rows])
+    assert np.all(np.isfinite(rover.data.qpos)) and np.all(np.isfinite(rover.data.qvel))
+    assert np.all(np.array([r[8] for r in rows]))  # every wheel on its branch at every step
+    # (the compaction resistance at rest nudges the rover back by a few mm/s while the motors ramp up)
+    assert np.all((speeds > -5e-3) & (speeds < rover_module.NO_LOAD_RIM_SPEED))
+    assert np.all((sinkages > 0.0) & (sinkages < rover_module.RADIUS))
+    assert np.all((loads > 0.0) & (loads < rover.weight))
+    assert abs(rover.data.qpos[2]) < 0.05  # pitch [rad]
+    # the vertical spring does not ring: over the last 5 s the loads move by less than 0.1 %
+    late = loads[len(loads) // 2:]
+    assert np.all(np.ptp(late, axis=0) <= 1e-3 * late.mean(axis=0))
+
+
+def test_steady_state_on_flat_ground_is_the_single_wheel_solve(flat_run):
+    rover, _ = flat_run
+    m, d = rover.model, rover.data
+    total_td = 0.0
+    for k, wheel in enumerate(rover.wheels):
+        speed, omega, depth, _, _, _ = rover.wheel_state(k)
+        c = rover.contacts[k]
+        # an independent solve at the wheel's load, rim speed and slip from the simulated speeds
+        rim = rover_module.RADIUS * omega
+        slip = tw.slip_ratio(speed, rim)
+        r = tw.Solver(tw.Wheel(load=c.load, radius=rover_module.RADIUS, width=rover_module.WIDTH,
+                               peripheral_speed=rim), tw.presets.muro1993()[1]).try_solve(slip)
+        assert r.converged
+        assert c.slip == pytest.approx(slip, rel=1e-2)
+        assert 0.0 < slip < 0.5
+        # the motor's torque balances the soil's at steady state; the depth is the wheel sinkage at that load
+        assert d.actuator_force[k] == pytest.approx(r.qd, rel=1e-2)
+        assert c.fx == pytest.approx(r.td, rel=1e-2, abs=1e-2 * r.driving_force)
+        assert depth == pytest.approx(r.s0 + r.ss, rel=1e-2)
+        total_td += r.td
+    # the wheels carry the rover and, at a steady speed on flat ground, pull the drawbar
+    assert sum(c.load for c in rover.contacts) == pytest.approx(rover.weight, rel=1e-2)
+    assert total_td == pytest.approx(DRAWBAR, rel=1e-2)
+    assert abs(d.qacc[0]) < 1e-4
+
+
+def test_motor_energy_is_soil_work_plus_kinetic_and_potential_energy():
+    rover, _ = rover_module.run(3.0, rover_module.Ground(slope_deg=15.0, start=0.42), every=100)
+    gained = rover.mechanical_energy()
+    assert rover.data.qpos[1] - rover.start[1] > 1e-3  # it climbed
+    assert rover.motor_energy > 0.0 and rover.soil_energy < 0.0
+    # E_motor + W_soil = dE_kinetic + dE_potential
+    balance = rover.motor_energy + rover.soil_energy - gained
+    print(f"motors {rover.motor_energy:.4f} J, soil {rover.soil_energy:.4f} J, kinetic + potential {gained:.4f} J, "
+          f"residual {balance:.2e} J")
+    assert abs(balance) <= 1e-2 * rover.motor_energy
+
+
+def test_command_line_writes_the_plot(tmp_path):
+    out = tmp_path / "rover.png"
+    assert rover_module.main(["--seconds", "0.05", "--plot", str(out)]) == 0
+    assert out.stat().st_size > 0
