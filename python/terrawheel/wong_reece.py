@@ -141,6 +141,34 @@ class WongReece:
         """tuple of str: the parameters of the sensitivities: slip, load, the soil's constants, c1, c2."""
         return tuple(self._core.sensitivity_parameters)
 
+    @property
+    def constants(self):
+        """dict: the constants a calibration may fit (the soil's fields, c1, c2; `parameters` after slip and load)
+        with their values."""
+        options = self.options
+        return {**self.soil.to_dict(), "c1": options.c1, "c2": options.c2}
+
+    def replace(self, **constants):
+        """A new WongReece with some of `constants` changed (e.g. ``replace(kphi=2e6, c1=0.3)``).
+
+        Raises
+        ------
+        TypeError
+            For a name that is not one of `constants`.
+        ValueError
+            For a value out of range (naming the field).
+        """
+        unknown = [name for name in constants if name not in self.constants]
+        if unknown:
+            raise TypeError(f"WongReece.replace: unknown constant {unknown[0]!r} (expected one of "
+                            f"{tuple(self.constants)})")
+        values = {**self.constants, **{name: float(value) for name, value in constants.items()}}
+        c1, c2 = values.pop("c1"), values.pop("c2")
+        options = self.options
+        return WongReece(self.wheel, type(self.soil)(**values), c1=c1, c2=c2,
+                         rear_angle_ratio=options.rear_angle_ratio, skid_transition=options.skid_transition,
+                         quadrature_nodes=options.quadrature_nodes)
+
     def solve(self, slip, load=None, sensitivities=Sensitivities.NONE):
         """The wheel at one signed slip.
 

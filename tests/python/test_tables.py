@@ -45,7 +45,7 @@ def test_enum_bindings_and_stubs_follow_the_table(cls):
 
 
 def test_stub_lists_exactly_the_bound_enums():
-    others = ("Status", "Domain", "PaperSpeed", "Sensitivities")
+    others = ("Status", "Domain", "PaperSpeed", "Sensitivities", "SkidTransition")
     bound = {cls.__name__ for cls in OPTION_ENUMS} | set(others)
     assert set(stub_enums()) == bound
     for name in others:

@@ -64,7 +64,7 @@ def test_towed_wheel_compaction_resistance_of_part_ii():
         lo, hi = (mid, hi) if model.solve(mid).qd < 0.0 else (lo, mid)
     towed = model.solve(hi)
     assert abs(towed.qd) < 1e-9
-    assert -towed.td == pytest.approx(towed.lcd, rel=0.35)
+    assert -towed.td == pytest.approx(towed.lcd, rel=0.2)  # measured: 18.0 N against 21.0 N
     assert towed.lcd == pytest.approx(WHEEL.width * (DRY_SAND.kc / WHEEL.width + DRY_SAND.kphi)
                                       * towed.wheel_sinkage ** 2.1 / 2.1, rel=1e-12)
 
@@ -123,3 +123,15 @@ def test_reece_parameters_and_bad_input():
         tw.WongReece(WHEEL, tw.presets.muro1993_terrain())
     with pytest.raises(TypeError, match="missing keyword 'shear_deformation_modulus'"):
         tw.BekkerSoil(n=1.0, kc=0.0, kphi=1e6, cohesion=0.0, friction_angle=0.5)
+
+
+def test_constants_and_replace_for_calibration():
+    model = tw.WongReece(WHEEL, DRY_SAND, rear_angle_ratio=0.1)
+    assert tuple(model.constants) == model.parameters[2:]
+    changed = model.replace(kphi=2e6, c1=0.3)
+    assert changed.soil.kphi == 2e6 and changed.options.c1 == 0.3 and changed.options.rear_angle_ratio == 0.1
+    assert changed.soil.kc == DRY_SAND.kc and model.soil.kphi == DRY_SAND.kphi
+    with pytest.raises(TypeError, match="unknown constant 'kc1'"):
+        model.replace(kc1=1.0)
+    with pytest.raises(ValueError, match="soil.n = 3"):
+        model.replace(n=3.0)

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// \file terrawheel.hpp
-/// All of terrawheel: the Muro (1993) driven rigid wheel on soft ground.
+/// All of terrawheel: the Muro (1993) driven rigid wheel on soft ground, and the Wong-Reece (1967) wheel beside it.
 
+#include "terrawheel/bekker.hpp"
 #include "terrawheel/errors.hpp"
 #include "terrawheel/forces.hpp"
 #include "terrawheel/kinematics.hpp"
@@ -19,3 +20,4 @@
 #include "terrawheel/units.hpp"
 #include "terrawheel/version.hpp"
 #include "terrawheel/wheel_slip.hpp"
+#include "terrawheel/wong_reece.hpp"

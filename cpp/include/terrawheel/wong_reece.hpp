@@ -161,8 +161,8 @@ inline double shear_reversal(double tf, double v, double lo, double hi) {
   return 0.5 * (lo + hi);
 }
 
-/// The stresses integrated along the rim for an entry angle theta_f (Wong & Reece 1967, Part I, eqs. 1-6 and
-/// 10-11; docs/wong_reece.md). S is BasicBekkerSoil<T> or BasicReeceSoil<T>.
+/// The stresses integrated along the rim for an entry angle theta_f (Wong & Reece 1967, Part I; docs/wong_reece.md).
+/// S is BasicBekkerSoil<T> or BasicReeceSoil<T>.
 template <class T, class S>
 WongReeceForces<T> wong_reece_forces(const Wheel& wheel, const S& soil, const T& theta_f, const T& slip,
                                      const T& c1, const T& c2, const WongReeceOptions& o) {
@@ -172,13 +172,13 @@ WongReeceForces<T> wong_reece_forces(const Wheel& wheel, const S& soil, const T&
   const T k = pressure_coefficient(soil, b);  // p = k z^n
   const T v = travel_ratio(slip);
   const T slip_term = slip >= 0.0 ? slip : (o.skid_transition == SkidTransition::SlipMagnitude ? T(-slip) : T(0.0));
-  const T theta_m = (c1 + c2 * slip_term) * theta_f;  // Part I, eq. 10 (driven); docs/wong_reece.md (skid)
+  const T theta_m = (c1 + c2 * slip_term) * theta_f;  // Part I, eqs. 10-11 (driven); docs/wong_reece.md (skid)
   const T theta_r = o.rear_angle_ratio * theta_f;
   const T theta_2 = -theta_r;
   const T cos_f = cos(theta_f), sin_f = sin(theta_f);
   const T tan_phi = sin(soil.friction_angle) / cos(soil.friction_angle);
   // the rim's depth below the surface at theta: in front of theta_m its own, behind it the depth at the angle
-  // mapped linearly from [theta_2, theta_m] onto [theta_f, theta_m] (Part I, eqs. 5-6)
+  // mapped linearly from [theta_2, theta_m] onto [theta_f, theta_m] (Part I)
   const auto depth = [&](const T& t) {
     if (t >= theta_m) return T(r * (cos(t) - cos_f));
     const T mapped = theta_f - (t - theta_2) / (theta_m - theta_2) * (theta_f - theta_m);
@@ -192,13 +192,14 @@ WongReeceForces<T> wong_reece_forces(const Wheel& wheel, const S& soil, const T&
     const T h = bnd - a;
     for (int q = 0; q < rule.size(); ++q) {
       const T t = a + h * rule.x(q);
-      const T sigma = k * positive_power(depth(t), soil.n);                         // eq. 1 (Bekker) / Reece
-      const T j = r * ((theta_f - t) - v * (sin_f - sin(t)));                        // eq. 3; braked: docs
-      const T tau = (soil.cohesion + sigma * tan_phi) * mobilised(j, soil.shear_deformation_modulus);  // eq. 2
+      const T sigma = k * positive_power(depth(t), soil.n);                         // p = k z^n (Bekker / Reece)
+      const T j = r * ((theta_f - t) - v * (sin_f - sin(t)));                        // shear displacement; braked: docs
+      // Janosi-Hanamoto
+      const T tau = (soil.cohesion + sigma * tan_phi) * mobilised(j, soil.shear_deformation_modulus);
       const T c = cos(t), s = sin(t), wq = rule.w(q) * h;
-      sums.w += wq * (sigma * c + tau * s);   // eq. 7
-      sums.dp += wq * (tau * c - sigma * s);  // eq. 8
-      sums.torque += wq * tau;                // eq. 9
+      sums.w += wq * (sigma * c + tau * s);   // vertical force
+      sums.dp += wq * (tau * c - sigma * s);  // drawbar pull
+      sums.torque += wq * tau;                // torque
     }
   };
   Sums sums{T(0.0), T(0.0), T(0.0)};
@@ -357,7 +358,8 @@ class WongReeceModel {
     for (int k = 0; k < soil_constant_count; ++k)
       soil.*members<D>()[k] = D::variable(soil_.*members<double>()[k], 3 + k);
     const D tf = D::variable(theta_f, 0), slip = D::variable(out.slip, 1);
-    const D c1 = D::variable(options_.c1, 3 + soil_constant_count), c2 = D::variable(options_.c2, 4 + soil_constant_count);
+    const D c1 = D::variable(options_.c1, 3 + soil_constant_count);
+    const D c2 = D::variable(options_.c2, 4 + soil_constant_count);
     const auto f = detail::wong_reece_forces<D>(wheel_, soil, tf, slip, c1, c2, options_);
     const double r = wheel_.radius;
     const D z0 = r * (1.0 - cos(tf));
