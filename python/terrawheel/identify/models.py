@@ -89,32 +89,22 @@ class WongReece:
     bounds = WONG_REECE_BOUNDS
 
     def __init__(self, wheel, model):
+        self.template = _on_wheel(model, wheel)
         self.wheel, self.base, self.options = wheel, model.soil, model.options
-        self.constants = tuple(model.parameters[2:])
+        self.constants = tuple(model.constants)
 
     def value(self, name):
-        return float(getattr(self.options if name in ("c1", "c2") else self.base, name))
+        return float(self.template.constants[name])
 
     def parameters(self, names, values):
         """(soil, c1, c2) of the fitted values, or None if they are invalid."""
-        fields, c = self.base.to_dict(), {"c1": self.options.c1, "c2": self.options.c2}
-        for name, value in zip(names, values):
-            (c if name in c else fields)[name] = float(value)
-        try:
-            return type(self.base)(**fields), c["c1"], c["c2"]
-        except ValueError:
-            return None
+        model = self.build(names, values)
+        return None if model is None else (model.soil, model.options.c1, model.options.c2)
 
     def build(self, names, values):
-        from ..wong_reece import WongReece as Model
-
-        parameters = self.parameters(names, values)
-        if parameters is None:
-            return None
-        soil, c1, c2 = parameters
-        o = self.options
+        """The WongReece of the fitted values, or None if they are invalid."""
         try:
-            return Model(self.wheel, soil, c1, c2, o.rear_angle_ratio, o.skid_transition, o.quadrature_nodes)
+            return self.template.replace(**{n: float(v) for n, v in zip(names, values)})
         except ValueError:
             return None
 
@@ -126,6 +116,14 @@ class WongReece:
     def probe(model, slip, load, speed):
         r = model.try_solve(slip, load)
         return int(r.status) == int(Status.CONVERGED), r.status, float(getattr(r, "last_solved_slip", math.nan))
+
+
+def _on_wheel(model, wheel):
+    """The Wong-Reece model with its soil and options on another wheel."""
+    from ..wong_reece import WongReece as Model
+
+    o = model.options
+    return Model(wheel, model.soil, o.c1, o.c2, o.rear_angle_ratio, o.skid_transition, o.quadrature_nodes)
 
 
 def family_of(wheel, base, options=None, numerics=None):
