@@ -135,3 +135,23 @@ def test_constants_and_replace_for_calibration():
         model.replace(kc1=1.0)
     with pytest.raises(ValueError, match="soil.n = 3"):
         model.replace(n=3.0)
+
+
+def test_sensitivities_drive_a_calibration_to_the_true_constants():
+    # the calls of a wheel-test calibration: solve_batch with ALL, the derivatives as the Jacobian, replace() for
+    # the trial model; Gauss-Newton in log space recovers kphi and c1 from noise-free synthetic tests
+    slips = np.linspace(0.05, 0.6, 8)
+    loads = np.full(slips.size, WHEEL.load)
+    truth = tw.WongReece(WHEEL, DRY_SAND)
+    outputs = ("td", "qd", "wheel_sinkage")
+    scales = np.repeat([WHEEL.load, WHEEL.load * WHEEL.radius, WHEEL.radius], slips.size)
+    data = np.concatenate([getattr(truth.solve_batch(slips, loads), name) for name in outputs])
+    names, u = ("kphi", "c1"), np.log([1.5 * DRY_SAND.kphi, 0.3])
+    for _ in range(20):
+        trial = truth.replace(**dict(zip(names, np.exp(u))))
+        sweep = trial.solve_batch(slips, loads, threads=2, sensitivities=tw.Sensitivities.ALL)
+        residual = (np.concatenate([getattr(sweep, name) for name in outputs]) - data) / scales
+        jac = np.column_stack([np.concatenate([sweep.derivative(name, c) for name in outputs]) * v
+                               for c, v in zip(names, np.exp(u))]) / scales[:, None]
+        u = u - np.linalg.lstsq(jac, residual, rcond=None)[0]
+    assert np.exp(u) == pytest.approx([DRY_SAND.kphi, 0.43], rel=1e-9)
