@@ -11,6 +11,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <type_traits>
 #include <vector>
@@ -403,7 +404,13 @@ std::vector<WongReeceResult> solve_batch(const Model& model, const std::vector<d
   };
   const std::size_t n = std::max<std::size_t>(1, std::min<std::size_t>(threads > 0 ? threads : 1, slips.size()));
   std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < n; ++t) pool.emplace_back(work, t, n);
+  for (std::size_t t = 1; t < n; ++t) {
+    try {
+      pool.emplace_back(work, t, n);
+    } catch (const std::system_error&) {  // no thread to be had: this share of the points on the calling thread
+      work(t, n);
+    }
+  }
   work(0, n);
   for (auto& th : pool) th.join();
   return out;
