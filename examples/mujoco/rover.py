@@ -30,6 +30,7 @@ import argparse
 import math
 import os
 import sys
+import time
 
 import mujoco
 import numpy as np
@@ -283,11 +284,14 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if not args.seconds > 0.0:
         parser.error(f"--seconds must be > 0, got {args.seconds}")
+    start = time.process_time()
     rover, rows = run(args.seconds, Ground(args.slope, args.slope_start))
+    cost = (time.process_time() - start) / len(range(int(round(args.seconds / rover.model.opt.timestep))))
     t, speed, x, slips, sinkages, loads, fx, torque, converged = rows[-1]
     print(f"after {t:.2f} s: x = {x:.3f} m, speed {100 * speed:.2f} cm/s, slips "
           + ", ".join(f"{n} {s:.3f}" for n, s in zip(WHEELS, slips)))
     balance = rover.motor_energy + rover.soil_energy - rover.mechanical_energy()
+    print(f"CPU per step: {1e6 * cost:.0f} us (MuJoCo, Python and four terrawheel solves)")
     print(f"energy: motors {rover.motor_energy:.3f} J, soil {rover.soil_energy:.3f} J, balance residual "
           f"{balance:.2e} J")
     if args.csv:
