@@ -68,13 +68,30 @@ template <int K>
 double& terrain_constant(WheelModel& m) {
   return m.problem.terrain.*terrain_constants<double>[K];
 }
+/// Unit ("" where the SI unit depends on an exponent: then the description gives it) and meaning of each terrain
+/// constant, in terrain_constants order (parameters.hpp).
+inline constexpr std::array<std::array<const char*, 2>, terrain_constant_count> terrain_meanings{{
+    {"", "loading cohesive modulus kc1 [N/m^(n1+1)] (Table 1)"},
+    {"", "loading frictional modulus kphi1 [N/m^(n1+2)] (Table 1)"},
+    {"", "loading exponent n1 [-] (Table 1)"},
+    {"", "unloading cohesive modulus kc2 [N/m^(n2+1)] (Table 1)"},
+    {"", "unloading frictional modulus kphi2 [N/m^(n2+2)] (Table 1)"},
+    {"", "unloading exponent n2 [-] (Table 1)"},
+    {"", "velocity-effect coefficient lambda [(m/s)^-kappa] (eq. 17)"},
+    {"", "velocity-effect exponent kappa [-] (eq. 17)"},
+    {"m/s", "quasi-static loading speed V0 of the plate test (eq. 17)"},
+    {"Pa", "adhesion ca (eq. 18)"},
+    {"", "tangent of the soil-wheel friction angle tan(phi) [-] (eq. 18)"},
+    {"1/m", "shear-deformation coefficient a (eq. 19)"},
+    {"", "slip-sinkage coefficient c0 [m Pa^-c1 m^-c2] (eq. 23)"},
+    {"", "slip-sinkage pressure exponent c1 [-] (eq. 23)"},
+    {"", "slip-sinkage slip exponent c2 [-] (eq. 23)"},
+}};
+
 template <int... K>
 constexpr std::array<RealVariable, sizeof...(K)> terrain_variables(std::integer_sequence<int, K...>) {
-  // units of the constants in terrain_constants order (parameters.hpp)
-  constexpr const char* units[terrain_constant_count] = {"", "", "", "", "", "", "", "", "m/s",
-                                                         "Pa", "", "1/m", "", "", ""};
-  return {{{terrain_constant_names[K], Causality::Parameter, units[K],
-            "terrain constant (SI, as terrawheel::Terrain; default: the paper's Table 1)", &terrain_constant<K>}...}};
+  return {{{terrain_constant_names[K], Causality::Parameter, terrain_meanings[K][0], terrain_meanings[K][1],
+            &terrain_constant<K>}...}};
 }
 
 template <class E, E ModelOptions::*Member>

@@ -31,6 +31,7 @@ import math
 import os
 import sys
 import time
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
@@ -79,13 +80,17 @@ def slip_partials(travel_speed, rim, radius):
     return -1.0 / SLIP_SPEED, radius / SLIP_SPEED
 
 
-class Solved:
+class Solved(NamedTuple):
     """One solve: Td [N], Qd [N m], the wheel sinkage s0 + s_s [m] and its derivative in W [m/N], the slip, and the
     derivatives (d/dV, d/d omega) of Td [N s/m, N s] and of Qd [N s, N m s]."""
 
-    def __init__(self, td, qd, sinkage, dsinkage, slip, dtd, dqd):
-        self.td, self.qd, self.sinkage, self.dsinkage, self.slip, self.dtd, self.dqd = (
-            td, qd, sinkage, dsinkage, slip, dtd, dqd)
+    td: float
+    qd: float
+    sinkage: float
+    dsinkage: float
+    slip: float
+    dtd: tuple
+    dqd: tuple
 
 
 class SoilWheel:
@@ -121,15 +126,15 @@ class SoilWheel:
         """The forces at this depth below the surface [m] and its rate of increase [m/s]."""
         if depth <= 0.0:  # above the surface: no soil forces
             return Contact()
-        load = self.load
+        guess = self.load
         for _ in range(12):  # Newton in W on s0 + s_s (W) = depth
-            solved = self.solve(travel_speed, angular_velocity, load)
+            load, solved = guess, self.solve(travel_speed, angular_velocity, guess)
             if solved is None:
                 break
             error = depth - solved.sinkage
             if abs(error) <= 1e-12 + 1e-10 * depth:
                 break
-            load = min(max(load + error / solved.dsinkage, 0.5 * load), 2.0 * load)
+            guess = min(max(load + error / solved.dsinkage, 0.5 * load), 2.0 * load)
         if solved is None:  # past the end of the branch: the last forces held (the status says so)
             held = self.last or Contact()
             return Contact(held.fx, held.torque, held.support, held.load, held.slip, held.sinkage, converged=False)
