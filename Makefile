@@ -70,7 +70,7 @@ fmu: $(FMU_BUILD)/build.ninja  ## the FMI 2.0 co-simulation FMU of one wheel, in
 	cmake --build $(FMU_BUILD) -j $(JOBS) --target fmu
 	@mkdir -p dist && cp $(FMU_BUILD)/terrawheel_wheel.fmu dist/ && echo "dist/terrawheel_wheel.fmu"
 
-check-headers: | $(DEPS_STAMP)  ## the public headers under -Wall -Wextra -Wpedantic -Wshadow -Werror, g++ and clang++-14
+check-headers: | $(DEPS_STAMP)  ## the public headers under -Wall -Wextra -Wpedantic -Wshadow, g++ and clang++-14
 	bash tools/check_headers.sh
 
 test-python: $(INSTALL_STAMP) fmu  ## pytest; the FMU and MuJoCo tests included (headless)

@@ -64,7 +64,9 @@ fmi2Status update(Instance& c) {
   return fmi2Warning;
 }
 
-bool parameters_settable(const Instance& c) { return c.phase == Phase::Instantiated || c.phase == Phase::Initialization; }
+bool parameters_settable(const Instance& c) {
+  return c.phase == Phase::Instantiated || c.phase == Phase::Initialization;
+}
 
 Instance* cast(fmi2Component c) { return static_cast<Instance*>(c); }
 

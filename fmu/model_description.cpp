@@ -114,7 +114,8 @@ int main(int argc, char** argv) {
     if (v.causality == Causality::Output) outputs.push_back(index);
   }
   xml << "  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n";
-  for (const int o : outputs) xml << R"(      <Unknown index=")" << o << R"(" dependencies=")" << inputs << R"("/>)" << "\n";
+  for (const int o : outputs)
+    xml << R"(      <Unknown index=")" << o << R"(" dependencies=")" << inputs << R"("/>)" << "\n";
   xml << "    </Outputs>\n    <InitialUnknowns>\n";
   for (const int o : outputs) xml << R"(      <Unknown index=")" << o << R"("/>)" << "\n";
   xml << "    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n";

@@ -146,9 +146,10 @@ inline constexpr std::array<RealVariable, 2> numerical_reals{{
 
 /// Every Real variable: inputs, outputs, the wheel, the 15 terrain constants, numerical settings. A Real's value
 /// reference is its index here.
-inline constexpr auto real_variables = detail::concat(
-    detail::concat(detail::io_and_wheel, detail::terrain_variables(std::make_integer_sequence<int, terrain_constant_count>{})),
-    detail::numerical_reals);
+inline constexpr auto real_variables =
+    detail::concat(detail::concat(detail::io_and_wheel,
+                                  detail::terrain_variables(std::make_integer_sequence<int, terrain_constant_count>{})),
+                   detail::numerical_reals);
 
 /// Every Integer variable: the status, the readings A1-A8, the integer numerical settings. An Integer's value
 /// reference is integer_reference_offset plus its index here.

@@ -193,7 +193,8 @@ class Rover:
         tangent, normal = np.array([math.cos(beta), 0.0, math.sin(beta)]), np.array([-math.sin(beta), 0.0,
                                                                                    math.cos(beta)])
         depth = RADIUS - (z - self.ground.height(x)) * math.cos(beta)  # along the normal, the surface plane at x
-        return float(velocity[3:] @ tangent), float(velocity[1]), depth, float(-(velocity[3:] @ normal)), tangent, normal
+        sink_rate = float(-(velocity[3:] @ normal))
+        return float(velocity[3:] @ tangent), float(velocity[1]), depth, sink_rate, tangent, normal
 
     def step(self):
         """One step of MuJoCo's Euler integrator with the soil's forces of its start state. Their slopes in the
