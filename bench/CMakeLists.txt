@@ -33,7 +33,11 @@ target_link_libraries(cases PRIVATE terrawheel::terrawheel)
 add_executable(profile_driver cpp/profile_driver.cpp)
 target_link_libraries(profile_driver PRIVATE terrawheel::terrawheel)
 
-foreach(target bench_solver bench_tabulated alloc_check accuracy census_cold cases profile_driver)
+# The drive-cycle rover of examples/cpp (4 wheels solved per step): its step times (bench/run.py, rover_p99).
+add_executable(rover_cycle ${PROJECT_SOURCE_DIR}/examples/cpp/rover_drive_cycle.cpp)
+target_link_libraries(rover_cycle PRIVATE terrawheel::terrawheel)
+
+foreach(target bench_solver bench_tabulated alloc_check accuracy census_cold cases profile_driver rover_cycle)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
 endforeach()
 

@@ -189,6 +189,21 @@ def census(bindir, outdir, cases_):
                                 "n": c["cases"] - c["without_branch"]}}
 
 
+def rover(bindir, outdir, repeats):
+    """The drive-cycle rover (examples/cpp/rover_drive_cycle.cpp), 4 wheels solved per step at 1 kHz: p99 and
+    median of the wall time per step, one value per run."""
+    log("drive-cycle rover (%d runs)" % repeats)
+    p99, median = [], []
+    for _ in range(repeats):
+        out = run([bindir / "rover_cycle", outdir / "rover_cycle.csv"], capture_output=True).stdout
+        line = next(x for x in out.splitlines() if x.startswith("wall time per step"))
+        numbers = [float(w) for w in line.replace(",", " ").split() if w.replace(".", "", 1).isdigit()]
+        median.append(1e-6 * numbers[0]), p99.append(1e-6 * numbers[1])
+        log("  " + line)
+    (outdir / "rover_cycle.csv").unlink()
+    return {"rover.p99_step_s": python_side.summary(p99), "rover.median_step_s": python_side.summary(median)}
+
+
 def scipy_comparison(bindir, acc, meas, repeats):
     """The SciPy baseline on the warm sweep's slips; its ratios to the engine at equal accuracy (the cheapest
     setting of the accuracy study) and for a cold solve (a new Solver). Adds to `meas`."""
@@ -248,6 +263,7 @@ def main():
     data["accuracy"] = acc
     meas.update(meas_warm)
     meas.update(census(bindir, outdir, reps["census"]))
+    meas.update(rover(bindir, outdir, 1 if args.quick else 3))
 
     log("Python package")
     gb = "gbench.bench_solver."

@@ -11,6 +11,7 @@
 //   BM_SweepAPI_0_60        terrawheel::sweep of the CLI's default slips (the branch followed once, every point
 //                           from it, then the refinement of the optimum and of Td_max), 1 and 2 threads
 //   BM_PastBranchEnd        try_solve at a slip past the located end of the branch
+//   BM_PastEndMovingLoad    try_solve_motion past the located end while the load moves by up to 2 % (tracked)
 //   BM_InvalidInput         try_solve at an invalid slip: the input check and the Result
 //   BM_Batch10k/threads     terrawheel::solve_batch on 10,000 random (slip, load) pairs, 1 and 2 threads (and the
 //                           CPU time of all threads per point: equal for 1 and 2 threads = no parallel overhead)
@@ -22,6 +23,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstring>
 #include <ctime>
 #include <random>
@@ -207,6 +209,26 @@ void BM_PastBranchEnd(benchmark::State& st) {
   if (converged) st.SkipWithError("slip 0.6 is expected past the end of the paper's branch");
 }
 BENCHMARK(BM_PastBranchEnd);
+
+// Past the end while the load moves (a simulator's wheel spinning past its end): try_solve_motion tracks the end in
+// load and speed, so a call clearly past it is answered without following the branch at the new load.
+void BM_PastEndMovingLoad(benchmark::State& st) {
+  tw::Solver solver(paper_wheel(), paper_terrain());
+  const double W = paper_wheel().load;
+  const double u = paper_wheel().peripheral_speed, V = 0.1 * u, omega = u / paper_wheel().radius;  // slip 0.9
+  solver.try_solve_motion(V, omega, W);  // locates the end at the wheel's load
+  long evals = 0, converged = 0, k = 0;
+  for (auto _ : st) {
+    const double load = W * (1.0 + 0.02 * std::sin(0.1 * static_cast<double>(++k)));
+    const tw::Result r = solver.try_solve_motion(V, omega, load);
+    benchmark::DoNotOptimize(r);
+    evals += r.evaluations;
+    converged += r.converged();
+  }
+  set_per_solve_counters(st, evals, 0, 0);
+  if (converged) st.SkipWithError("slip 0.9 is expected past the end of the paper's branch");
+}
+BENCHMARK(BM_PastEndMovingLoad);
 
 // An invalid slip: the input check and the Result, the floor of any call (the C++ side of the Python overhead).
 void BM_InvalidInput(benchmark::State& st) {

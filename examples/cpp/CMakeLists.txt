@@ -15,6 +15,12 @@ add_executable(rover_on_sand rover_on_sand.cpp)
 target_link_libraries(rover_on_sand PRIVATE terrawheel::terrawheel)
 target_compile_options(rover_on_sand PRIVATE -Wall -Wextra -Wpedantic)
 
+# The same rover through a drive cycle from what a simulator has (travel speed, angular velocity, load): drives off,
+# climbs, coasts, brakes to a stop and stands still, with its energy ledger and the time per step.
+add_executable(rover_drive_cycle rover_drive_cycle.cpp)
+target_link_libraries(rover_drive_cycle PRIVATE terrawheel::terrawheel)
+target_compile_options(rover_drive_cycle PRIVATE -Wall -Wextra -Wpedantic)
+
 # Smoke tests under ctest when the project's tests are enabled: a short climb, and a slope too steep for the wheels,
 # which dig to the end of their equilibrium branch (the example exits non-zero if its state becomes non-finite or a
 # wheel cannot be solved at rest).
@@ -25,4 +31,7 @@ if(TERRAWHEEL_BUILD_TESTS)
     COMMAND rover_on_sand --tabulated --duration 3 ${CMAKE_CURRENT_BINARY_DIR}/rover_on_sand_tabulated.csv)
   add_test(NAME example_rover_on_sand_too_steep
     COMMAND rover_on_sand --slope 25 --ramp 1 --duration 3 ${CMAKE_CURRENT_BINARY_DIR}/rover_on_sand_too_steep.csv)
+  # drive off and climb (the driving half of the branch); the whole cycle is run by tests/python/test_examples_motion.py
+  add_test(NAME example_rover_drive_cycle_climb
+    COMMAND rover_drive_cycle --duration 4 --coast 4 --brake 4 ${CMAKE_CURRENT_BINARY_DIR}/rover_drive_cycle.csv)
 endif()

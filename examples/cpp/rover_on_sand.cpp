@@ -24,7 +24,7 @@
 // wheel, constructed once and called every step with try_solve(i_k, W_k, R omega_k, Sensitivities::OperatingPoint):
 // warm-started from that wheel's previous state, no allocation, and one solve per wheel and step, which also gives
 // the derivatives of Td and Qd with respect to slip and rim speed that the integrator needs. The slip is
-// i_k = slip_ratio(V, R omega_k, v_eps) (wheel_slip.hpp, eq. 2), regularised below v_eps = 1 mm/s; below v_eps the
+// i_k = driving_slip(V, R omega_k, v_eps) (eq. 2), regularised below v_eps = 1 mm/s; below v_eps the
 // rate effect is taken at R omega = v_eps (the solver needs a speed > 0). The loads carry the slope and the load
 // transfer of the acceleration a of the previous step (rigid body, no pitch dynamics, no suspension):
 //   W_front axle = (m g cos(beta) l_rear - m (g sin(beta) + a) h) / L,   W_rear axle = m g cos(beta) - W_front axle,
@@ -136,6 +136,15 @@ struct Config {
 };
 
 constexpr double wheel_radius = 0.15, wheel_width = 0.12;  // [m]
+
+/// This program's slip of a driven wheel (header comment): eq. 2 where the wheel turns faster than the rover moves,
+/// the slip velocity over v_eps below R omega = v_eps, 0 where the rover runs ahead of the wheel (its own policy for
+/// the states it keeps on the driving half of the branch), capped below 1.
+double driving_slip(double V, double r_omega, double v_eps) {
+  if (!(r_omega > V)) return 0.0;
+  const double slip = r_omega >= v_eps ? terrawheel::slip_ratio(V, r_omega) : (r_omega - V) / v_eps;  // eq. 2
+  return std::min(slip, terrawheel::max_slip_ratio);
+}
 
 /// What a wheel's forces were taken from in one step (the CSV's state column).
 enum class WheelState { OnBranch = 0, BranchEnd = 1, Held = 2 };
@@ -469,7 +478,7 @@ int main(int argc, char** argv) {
       Corner& c = *wheels[k];
       c.load = std::max(0.5 * (k < 2 ? front : normal - front), 0.01 * 0.25 * normal);  // no lift-off in these runs
       const double r_omega = R * c.omega;
-      c.slip = terrawheel::slip_ratio(V, r_omega, cfg.v_eps);
+      c.slip = driving_slip(V, r_omega, cfg.v_eps);
       c.rim = std::max(r_omega, cfg.v_eps);
       c.solve_step(n);
       any_end |= c.state == WheelState::BranchEnd;
@@ -482,10 +491,10 @@ int main(int argc, char** argv) {
       drive += roll * c.forces.td;
       // slip's partial derivatives (central differences of the regularised definition, kinks included)
       const double hw = 1e-6 * std::max(1.0, c.omega), hv = 1e-6 * std::max(1.0, V);
-      const double s_w = (terrawheel::slip_ratio(V, R * (c.omega + hw), cfg.v_eps) -
-                          terrawheel::slip_ratio(V, R * (c.omega - hw), cfg.v_eps)) / (2.0 * hw);
-      const double s_v = (terrawheel::slip_ratio(V + hv, r_omega, cfg.v_eps) -
-                          terrawheel::slip_ratio(V - hv, r_omega, cfg.v_eps)) / (2.0 * hv);
+      const double s_w = (driving_slip(V, R * (c.omega + hw), cfg.v_eps) -
+                          driving_slip(V, R * (c.omega - hw), cfg.v_eps)) / (2.0 * hw);
+      const double s_v = (driving_slip(V + hv, r_omega, cfg.v_eps) -
+                          driving_slip(V - hv, r_omega, cfg.v_eps)) / (2.0 * hv);
       const double rim_w = r_omega > cfg.v_eps ? R : 0.0;  // d(rim speed)/domega
       const double qi = std::max(c.dqd_di, 0.0), ti = std::max(c.dtd_di, 0.0);  // stabilising part only
       a[k] = -(motor_slope + qi * s_w + c.dqd_dv * rim_w) / I;
@@ -579,7 +588,7 @@ int main(int argc, char** argv) {
     reports += c.no_equilibrium_reports;
     std::printf("  %s: rim speed %.5f m/s, slip %.5f, W %6.1f N, Td %7.2f N, Qd %6.3f N m, rut depth %5.2f mm, "
                 "steps past the branch end %ld\n",
-                wheel_names[k], R * c.omega, terrawheel::slip_ratio(V, R * c.omega, cfg.v_eps), c.load, c.forces.td,
+                wheel_names[k], R * c.omega, driving_slip(V, R * c.omega, cfg.v_eps), c.load, c.forces.td,
                 c.forces.qd, 1e3 * c.forces.s, c.end_steps);
   }
   std::printf("steps with a wheel past the end of its equilibrium branch (no equilibrium at its slip): %ld of %zu\n",

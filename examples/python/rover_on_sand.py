@@ -48,7 +48,16 @@ import terrawheel as tw
 WHEEL_RADIUS, WHEEL_WIDTH = 0.15, 0.12  # [m]
 NAMES = ("fl", "fr", "rl", "rr")
 ON_BRANCH, BRANCH_END, HELD = 0, 1, 2  # what a wheel's forces were taken from (the CSV's state column)
-MAX_SLIP = tw.slip_ratio(0.0, 1.0)  # the largest slip ratio, that of a wheel spinning on a stopped rover
+MAX_SLIP = 1.0 - 1e-9  # the largest slip this program applies, that of a wheel spinning on a stopped rover
+
+
+def driving_slip(speed, r_omega, v_eps):
+    """This program's slip of a driven wheel, as the C++ twin's driving_slip: eq. 2 where the wheel turns faster
+    than the rover moves, the slip velocity over v_eps below R omega = v_eps, 0 where the rover runs ahead."""
+    if not r_omega > speed:
+        return 0.0
+    slip = tw.slip_ratio(speed, r_omega) if r_omega >= v_eps else (r_omega - speed) / v_eps  # eq. 2
+    return min(slip, MAX_SLIP)
 
 
 class Corner:
@@ -264,7 +273,7 @@ def simulate(cfg, csv):
         any_end = False
         for k, c in enumerate(wheels):
             c.load = max(0.5 * (front if k < 2 else normal - front), 0.01 * 0.25 * normal)
-            c.slip = tw.slip_ratio(speed, radius * c.omega, v_eps)
+            c.slip = driving_slip(speed, radius * c.omega, v_eps)
             c.rim = max(radius * c.omega, v_eps)
             if table is None:
                 c.solve_step(n)
@@ -282,9 +291,9 @@ def simulate(cfg, csv):
             drive += roll * c.forces.td
             # slip's partial derivatives (central differences of the regularised definition, kinks included)
             hw, hv = 1e-6 * max(1.0, c.omega), 1e-6 * max(1.0, speed)
-            s_w = (tw.slip_ratio(speed, radius * (c.omega + hw), v_eps)
-                   - tw.slip_ratio(speed, radius * (c.omega - hw), v_eps)) / (2.0 * hw)
-            s_v = (tw.slip_ratio(speed + hv, r_omega, v_eps) - tw.slip_ratio(speed - hv, r_omega, v_eps)) / (2.0 * hv)
+            s_w = (driving_slip(speed, radius * (c.omega + hw), v_eps)
+                   - driving_slip(speed, radius * (c.omega - hw), v_eps)) / (2.0 * hw)
+            s_v = (driving_slip(speed + hv, r_omega, v_eps) - driving_slip(speed - hv, r_omega, v_eps)) / (2.0 * hv)
             rim_w = radius if r_omega > v_eps else 0.0  # d(rim speed)/domega
             qi, ti = max(c.dqd_di, 0.0), max(c.dtd_di, 0.0)  # stabilising part only
             a[k] = -(motor_slope + qi * s_w + c.dqd_dv * rim_w) / inertia
@@ -356,7 +365,7 @@ def simulate(cfg, csv):
     print(f"\nat t = {steps * dt:.3f} s: V = {speed:.5f} m/s, distance {distance:.4f} m; wheels (forces of the last "
           "step):")
     for name, c in zip(NAMES, wheels):
-        slip = tw.slip_ratio(speed, radius * c.omega, v_eps)
+        slip = driving_slip(speed, radius * c.omega, v_eps)
         print(f"  {name}: rim speed {radius * c.omega:.5f} m/s, slip {slip:.5f}, W {c.load:6.1f} N, "
               f"Td {c.forces.td:7.2f} N, Qd {c.forces.qd:6.3f} N m, rut depth {1e3 * c.forces.s:5.2f} mm, "
               f"steps past the branch end {c.end_steps}")

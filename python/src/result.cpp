@@ -32,6 +32,14 @@ py::array_t<double> sensitivity_array(const Result& r) {
   return a;
 }
 
+py::array_t<double> motion_sensitivity_array(const Result& r) {
+  py::array_t<double> a({py::ssize_t{output_count}, py::ssize_t{motion_parameter_count}});
+  auto v = a.mutable_unchecked<2>();
+  for (int i = 0; i < output_count; ++i)
+    for (int j = 0; j < motion_parameter_count; ++j) v(i, j) = r.motion_sensitivity[i][j];
+  return a;
+}
+
 int index_of(const py::tuple& names, const std::string& name, const char* what) {
   for (std::size_t k = 0; k < names.size(); ++k)
     if (names[k].cast<std::string>() == name) return static_cast<int>(k);
@@ -45,11 +53,11 @@ py::tuple result_state(const Result& r) {
   for (std::size_t k = 0; k < result_fields.size(); ++k) values[k] = r.*result_fields[k].member;
   return py::make_tuple(static_cast<int>(r.status), values, residual_tuple(r.residual), r.iterations, r.evaluations,
                         r.kinsol_flag, r.last_solved_slip, residual_tuple(r.end_state), std::string(r.reason),
-                        r.warnings, sensitivity_array(r));
+                        r.warnings, sensitivity_array(r), motion_sensitivity_array(r), r.end_qd, r.end_s);
 }
 
 Result result_from_state(const py::tuple& state) {
-  if (state.size() != 11) throw std::runtime_error("Result: invalid pickle state");
+  if (state.size() != 14) throw std::runtime_error("Result: invalid pickle state");
   Result r;
   r.status = static_cast<Status>(state[0].cast<int>());
   const auto values = state[1].cast<py::tuple>();
@@ -66,6 +74,13 @@ Result result_from_state(const py::tuple& state) {
   if (d.size() != output_count * parameter_count) throw std::runtime_error("Result: invalid pickle state");
   for (int i = 0; i < output_count; ++i)
     for (int j = 0; j < parameter_count; ++j) r.sensitivity[i][j] = d.data()[i * parameter_count + j];
+  const auto dm = state[11].cast<py::array_t<double, py::array::c_style | py::array::forcecast>>();
+  if (dm.size() != output_count * motion_parameter_count) throw std::runtime_error("Result: invalid pickle state");
+  for (int i = 0; i < output_count; ++i)
+    for (int j = 0; j < motion_parameter_count; ++j)
+      r.motion_sensitivity[i][j] = dm.data()[i * motion_parameter_count + j];
+  r.end_qd = state[12].cast<double>();
+  r.end_s = state[13].cast<double>();
   return r;
 }
 
@@ -81,6 +96,8 @@ py::dict result_dict(const Result& r) {
   out["kinsol_flag"] = r.kinsol_flag;
   out["last_solved_slip"] = r.last_solved_slip;
   out["end_state"] = residual_tuple(r.end_state);
+  out["end_qd"] = r.end_qd;
+  out["end_s"] = r.end_s;
   return out;
 }
 
@@ -125,6 +142,8 @@ void register_result(py::module_& m) {
              "the largest loading speed exceeds Terrain.rate_speed_max")
       .value("NO_INPUT_POWER", Warning::NoInputPower, "Qd <= 0: efficiency reported as 0")
       .value("NO_COMPACTION", Warning::NoCompaction, "Lcd = 0: ld (eq. 37) undefined, reported as 0")
+      .value("LOW_SPEED", Warning::LowSpeed,
+             "solve_motion below v_eps: the static state blended with the rolling state at v_eps")
       .finalize();
   m.def("status_text", [](Status s) { return to_string(s); }, py::arg("status"),
         "A short description of a status.\n\nParameters\n----------\nstatus : Status\n\n"
@@ -153,6 +172,9 @@ void register_result(py::module_& m) {
     parameters[operating_parameter_count + j] = terrain_constant_names[j];
   m.attr("sensitivity_outputs") = outputs;
   m.attr("sensitivity_parameters") = parameters;
+  py::tuple motion(motion_parameter_count);
+  for (int j = 0; j < motion_parameter_count; ++j) motion[j] = motion_parameter_names[j];
+  m.attr("motion_parameters") = motion;
 
   py::class_<Result> result(m, "Result",
                             ("The driven wheel at one operating point, in SI units; NaN values where the solve "
@@ -178,21 +200,30 @@ void register_result(py::module_& m) {
                     "Past the end of the branch: the slip where it ends (NaN if there is no branch).")
       .def_property_readonly("end_state", [](const Result& r) { return residual_tuple(r.end_state); },
                              "Past the end of the branch: (theta_f [rad], theta_r [rad], Td [N]) at the end.")
+      .def_readonly("end_qd", &Result::end_qd,
+                    "Past the end of the branch: Qd [N m] at the end (with end_state[2], the forces to saturate at).")
+      .def_readonly("end_s", &Result::end_s, "Past the end of the branch: the sinkage s [m] at the end.")
       .def_property_readonly("sensitivity", &sensitivity_array,
                              "d(output)/d(parameter), shape (len(sensitivity_outputs), len(sensitivity_parameters)); "
                              "NaN unless requested.")
+      .def_property_readonly("motion_sensitivity", &motion_sensitivity_array,
+                             "d(output)/d(travel_speed, angular_velocity) of a solve_motion result, shape "
+                             "(len(sensitivity_outputs), 2); NaN unless requested.")
       .def(
           "derivative",
           [](const Result& r, const std::string& output, const std::string& wrt) {
             const py::module_ core = py::module_::import("terrawheel._core");
             const int i = index_of(core.attr("sensitivity_outputs"), output, "output");
+            for (int j = 0; j < motion_parameter_count; ++j)
+              if (wrt == motion_parameter_names[j]) return r.motion_sensitivity[i][j];
             const int j = index_of(core.attr("sensitivity_parameters"), wrt, "wrt");
             return r.sensitivity[i][j];
           },
           py::arg("output"), py::arg("wrt"),
           "d(output)/d(wrt), e.g. derivative('td', 'slip') [N]; NaN unless requested with `sensitivities`.\n\n"
           "Parameters\n----------\noutput : str\n    One of `sensitivity_outputs`.\nwrt : str\n    One of "
-          "`sensitivity_parameters` (slip, load, peripheral_speed, then the terrain constants).\n\nReturns\n"
+          "`sensitivity_parameters` (slip, load, peripheral_speed, then the terrain constants), or of\n    "
+          "`motion_parameters` (travel_speed, angular_velocity: a solve_motion result).\n\nReturns\n"
           "-------\nfloat\n    In SI units of the output per SI unit of the parameter.\n")
       .def_property_readonly("converged", &Result::converged, "True if an equilibrium was found.")
       .def("to_dict", &result_dict,

@@ -252,16 +252,14 @@ py::dict solve_cases(const Wheel& wheel, const Terrain& terrain, const ModelOpti
 }  // namespace
 
 void register_solver(py::module_& m) {
-  m.attr("default_slip_speed") = default_slip_speed;
-  m.def("slip_ratio", &slip_ratio, py::arg("vehicle_speed"), py::arg("peripheral_speed"),
-        py::arg("v_eps") = default_slip_speed,
-        "Slip ratio i_d = 1 - V/(R omega) (eq. 2), defined for a simulator everywhere.\n\n"
-        "Parameters\n----------\nvehicle_speed : float\n    V [m/s].\nperipheral_speed : float\n"
-        "    R omega [m/s].\nv_eps : float, default default_slip_speed\n"
-        "    Regularisation speed [m/s]: i_d = (R omega - V) / max(R omega, v_eps), so the slip is continuous "
-        "and finite at rest.\n\nReturns\n-------\nfloat\n    i_d in [0, 1): 0 when R omega <= V (braking or "
-        "free rolling, outside the driven-wheel model), capped just below 1.\n\n"
-        "Raises\n------\nValueError\n    For a non-finite speed or a v_eps that is not finite and > 0.\n");
+  m.attr("default_low_speed") = default_low_speed;
+  m.def("slip_ratio", &slip_ratio, py::arg("travel_speed"), py::arg("peripheral_speed"),
+        "Signed slip ratio sgn(V + R omega) (R omega - V) / max(|V|, |R omega|), never clamped.\n\n"
+        "Parameters\n----------\ntravel_speed : float\n    V [m/s].\nperipheral_speed : float\n"
+        "    R omega [m/s].\n\nReturns\n-------\nfloat\n    Driving: 1 - V/(R omega) (eq. 2) in (0, 1]; braking: "
+        "the skid R omega/V - 1 in [-1, 0);\n    reversing: the mirrored motion's; 0 at rest (V = omega = 0, the "
+        "static state); |i| > 1 for\n    speeds of opposite signs (outside the model).\n\n"
+        "Raises\n------\nValueError\n    For a speed that is not finite (NaN or infinite).\n");
   py::native_enum<Sensitivities>(m, "Sensitivities", "enum.Enum", "What a solve computes besides the equilibrium.")
       .value("NONE", Sensitivities::None, "nothing")
       .value("OPERATING_POINT", Sensitivities::OperatingPoint,
@@ -307,6 +305,63 @@ void register_solver(py::module_& m) {
           },
           py::arg("slip"), py::arg("load") = py::none(), py::arg("peripheral_speed") = py::none(),
           py::arg("sensitivities") = Sensitivities::None)
+      .def(
+          "try_solve_motion",
+          [](Solver& s, double v, double omega, std::optional<double> load, Sensitivities want, double low_speed) {
+            const double w = load.value_or(s.wheel().load);
+            py::gil_scoped_release release;  // safe: doubles in, a Result out; the Solver has its own mutex
+            return s.try_solve_motion(v, omega, w, want, low_speed);
+          },
+          py::arg("travel_speed"), py::arg("angular_velocity"), py::arg("load") = py::none(),
+          py::arg("sensitivities") = Sensitivities::None, py::arg("low_speed") = default_low_speed)
+      .def(
+          "solve_motion",
+          [](Solver& s, double v, double omega, std::optional<double> load, Sensitivities want, double low_speed) {
+            const double w = load.value_or(s.wheel().load);
+            Result r;
+            {
+              py::gil_scoped_release release;  // safe: doubles in, a Result out; the Solver has its own mutex
+              r = s.try_solve_motion(v, omega, w, want, low_speed);
+            }
+            if (r.status == Status::InvalidInput) throw py::value_error(r.reason);
+            throw_if_failed(r);
+            return r;
+          },
+          py::arg("travel_speed"), py::arg("angular_velocity"), py::arg("load") = py::none(),
+          py::arg("sensitivities") = Sensitivities::None, py::arg("low_speed") = default_low_speed)
+      .def(
+          "try_solve_towed",
+          [](Solver& s, std::optional<double> v, std::optional<double> load, Sensitivities want) {
+            const double speed = v.value_or(s.wheel().peripheral_speed), w = load.value_or(s.wheel().load);
+            py::gil_scoped_release release;  // safe: doubles in, a Result out; the Solver has its own mutex
+            return s.try_solve_towed(speed, w, want);
+          },
+          py::arg("travel_speed") = py::none(), py::arg("load") = py::none(),
+          py::arg("sensitivities") = Sensitivities::None)
+      .def(
+          "solve_towed",
+          [](Solver& s, std::optional<double> v, std::optional<double> load, Sensitivities want) {
+            const double speed = v.value_or(s.wheel().peripheral_speed), w = load.value_or(s.wheel().load);
+            Result r;
+            {
+              py::gil_scoped_release release;  // safe: doubles in, a Result out; the Solver has its own mutex
+              r = s.try_solve_towed(speed, w, want);
+            }
+            if (r.status == Status::InvalidInput && !(speed > 0.0 && w > 0.0)) throw py::value_error(r.reason);
+            throw_if_failed(r);
+            return r;
+          },
+          py::arg("travel_speed") = py::none(), py::arg("load") = py::none(),
+          py::arg("sensitivities") = Sensitivities::None)
+      .def(
+          "static_state",
+          [](const Solver& s, std::optional<double> load, Sensitivities want) {
+            const Result r = s.static_state(load.value_or(s.wheel().load), want);
+            if (r.status == Status::InvalidInput) throw py::value_error(r.reason);
+            throw_if_failed(r);
+            return r;
+          },
+          py::arg("load") = py::none(), py::arg("sensitivities") = Sensitivities::None)
       .def("reset", &Solver::reset)
       .def("distribution", &distribution, py::arg("result"), py::arg("points") = 101)
       .def("evaluate", &evaluate, py::arg("slip"), py::arg("theta_f"), py::arg("theta_r"), py::arg("td"),

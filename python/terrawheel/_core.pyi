@@ -203,6 +203,7 @@ class Warning(enum.IntFlag):
     RATE_LAW_EXTRAPOLATED = 1
     NO_INPUT_POWER = 2
     NO_COMPACTION = 4
+    LOW_SPEED = 8
 
 class Sensitivities(enum.Enum):
     NONE = 0
@@ -219,7 +220,7 @@ def no_equilibrium(status: Status) -> bool: ...
 
 min_entry_angle: float
 
-default_slip_speed: float
+default_low_speed: float
 
 sweep_block: int
 case_columns: Tuple[str, ...]
@@ -235,7 +236,7 @@ def solve_cases(
     progress: _Progress = None,
 ) -> Dict[str, Any]: ...
 
-def slip_ratio(vehicle_speed: float, peripheral_speed: float, v_eps: float = ...) -> float: ...
+def slip_ratio(travel_speed: float, peripheral_speed: float) -> float: ...
 
 class ResultField(NamedTuple):
     name: str
@@ -246,6 +247,7 @@ class ResultField(NamedTuple):
 result_fields: Tuple[ResultField, ...]
 sensitivity_outputs: Tuple[str, ...]
 sensitivity_parameters: Tuple[str, ...]
+motion_parameters: Tuple[str, ...]
 
 class Result:
     status: Status
@@ -257,7 +259,10 @@ class Result:
     kinsol_flag: int
     last_solved_slip: float
     end_state: Tuple[float, float, float]
+    end_qd: float
+    end_s: float
     sensitivity: npt.NDArray[np.float64]
+    motion_sensitivity: npt.NDArray[np.float64]
     converged: bool
     # one float per entry of result_fields
     slip: float
@@ -325,6 +330,29 @@ class Solver:
         peripheral_speed: Optional[float] = None,
         sensitivities: Sensitivities = ...,
     ) -> Result: ...
+    def solve_motion(
+        self,
+        travel_speed: float,
+        angular_velocity: float,
+        load: Optional[float] = None,
+        sensitivities: Sensitivities = ...,
+        low_speed: float = ...,
+    ) -> Result: ...
+    def try_solve_motion(
+        self,
+        travel_speed: float,
+        angular_velocity: float,
+        load: Optional[float] = None,
+        sensitivities: Sensitivities = ...,
+        low_speed: float = ...,
+    ) -> Result: ...
+    def solve_towed(
+        self, travel_speed: Optional[float] = None, load: Optional[float] = None, sensitivities: Sensitivities = ...
+    ) -> Result: ...
+    def try_solve_towed(
+        self, travel_speed: Optional[float] = None, load: Optional[float] = None, sensitivities: Sensitivities = ...
+    ) -> Result: ...
+    def static_state(self, load: Optional[float] = None, sensitivities: Sensitivities = ...) -> Result: ...
     def reset(self) -> None: ...
     def distribution(self, result: Result, points: int = 101) -> Dict[str, npt.NDArray[np.float64]]: ...
     def evaluate(

@@ -138,6 +138,98 @@ class Solver:
         """
         return self._core.try_solve(slip, load, peripheral_speed, sensitivities)
 
+    def solve_motion(self, travel_speed, angular_velocity, load=None, sensitivities=Sensitivities.NONE,
+                     low_speed=_core.default_low_speed):
+        """The wheel in motion, what a simulator has each step (docs/model.md, "The wheel in motion").
+
+        The slip is the signed ``slip_ratio(V, R omega)``, solved at the reference speed u = max(|V|, |R omega|)
+        (``Result.peripheral_speed``); ``Result.speed`` is V. Reversing (V + R omega < 0) is the mirrored
+        forward motion: td, alpha, qd and driving_force change sign, every other output is the mirrored
+        motion's. Below u = `low_speed` the static state is blended with the rolling state at u = low_speed
+        and the slip (R omega - V)/low_speed, with weight u/low_speed (``Warning.LOW_SPEED``): continuous through
+        rest, and at V = omega = 0 the static state itself.
+
+        Parameters
+        ----------
+        travel_speed : float
+            V [m/s], signed.
+        angular_velocity : float
+            omega [rad/s], signed.
+        load : float, optional
+            Axle load W [N]; the wheel's load if omitted.
+        sensitivities : Sensitivities, default NONE
+            Not NONE: ``derivative(output, 'travel_speed')``, ``'angular_velocity'`` and ``'load'``, exact
+            (below `low_speed` the slip, peripheral-speed and terrain columns are NaN).
+        low_speed : float, default default_low_speed (1 mm/s)
+            v_eps [m/s] of the low-speed treatment.
+
+        Returns
+        -------
+        Result
+
+        Raises
+        ------
+        ValueError
+            For a non-finite speed, a load or low_speed not finite and > 0, speeds of opposite signs beyond
+            the low-speed band, or a wheel spinning in place (V = 0, R omega >= low_speed: slip 1).
+        NoEquilibriumError
+            Past the end of the equilibrium branch.
+        SolverError
+            When the nonlinear solver fails otherwise.
+        """
+        return self._core.solve_motion(travel_speed, angular_velocity, load, sensitivities, low_speed)
+
+    def try_solve_motion(self, travel_speed, angular_velocity, load=None, sensitivities=Sensitivities.NONE,
+                         low_speed=_core.default_low_speed):
+        """As `solve_motion`, but never raises: the Result's status and reason say why it failed."""
+        return self._core.try_solve_motion(travel_speed, angular_velocity, load, sensitivities, low_speed)
+
+    def solve_towed(self, travel_speed=None, load=None, sensitivities=Sensitivities.NONE):
+        """The towed (free-rolling) wheel: the state of the branch with Qd = 0 (docs/model.md, "The towed wheel").
+
+        Found by Newton's method in slip with the exact dQd/dslip, safeguarded by a bracket; the reference speed
+        follows the slip (u = V braking, V / (1 - i) driving). Its rolling resistance is ``-result.td``.
+
+        Parameters
+        ----------
+        travel_speed : float, optional
+            V [m/s], > 0; the wheel's peripheral speed if omitted.
+        load : float, optional
+            Axle load W [N]; the wheel's load if omitted.
+        sensitivities : Sensitivities, default NONE
+
+        Returns
+        -------
+        Result
+
+        Raises
+        ------
+        ValueError
+            For a speed or load that is not finite and > 0, or where the slip the state lies at is not available.
+        NoEquilibriumError
+            Where the branch ends before Qd reaches 0.
+        """
+        return self._core.solve_towed(travel_speed, load, sensitivities)
+
+    def try_solve_towed(self, travel_speed=None, load=None, sensitivities=Sensitivities.NONE):
+        """As `solve_towed`, but never raises: the Result's status and reason say why it failed."""
+        return self._core.try_solve_towed(travel_speed, load, sensitivities)
+
+    def static_state(self, load=None, sensitivities=Sensitivities.NONE):
+        """The static state (V = omega = 0): the wheel pressed into the soil at `load` without rolling.
+
+        theta_f = theta_r, no force along the ground and no torque, sinkage s = s0 = R(1 - cos theta_f)
+        (docs/model.md, "The static state"). With `sensitivities`, the derivatives with respect to the load.
+
+        Raises
+        ------
+        ValueError
+            For a load that is not finite and > 0.
+        NoEquilibriumError
+            Where the soil cannot carry the load (SINKS_PAST_RADIUS).
+        """
+        return self._core.static_state(load, sensitivities)
+
     def reset(self):
         """Forget the previous solution and the branch: the next call does what it would do on a new Solver."""
         self._core.reset()

@@ -60,10 +60,11 @@ TEST_CASE("result_fields lists every scalar of Result once") {
       if (&f != &g) CHECK(std::string(f.name) != g.name);
   }
   // Result = status + reason + warnings + the listed doubles + residual[3] + last_solved_slip + end_state[3] +
-  // the sensitivities + 3 ints, with at most two 4-byte paddings: a double member missing from result_fields would
-  // make it larger
-  const std::size_t payload = sizeof(Status) + sizeof(const char*) + sizeof(unsigned) + 3 * sizeof(int) +
-                              (doubles + 7 + output_count * parameter_count) * sizeof(double);
+  // end_qd + end_s + the sensitivities (operating point and terrain, motion) + 3 ints, with at most two 4-byte
+  // paddings: a double member missing from result_fields would make it larger
+  const std::size_t payload =
+      sizeof(Status) + sizeof(const char*) + sizeof(unsigned) + 3 * sizeof(int) +
+      (doubles + 9 + output_count * (parameter_count + motion_parameter_count)) * sizeof(double);
   CHECK(sizeof(Result) >= payload);
   CHECK(sizeof(Result) <= payload + 3 * sizeof(int));
 }

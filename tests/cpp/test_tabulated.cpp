@@ -140,6 +140,26 @@ TEST_CASE("the paper's wheel: every field within 1e-6 of its scale off the grid,
       CHECK(std::string(a.reason).size() > 0);
       CHECK(std::isnan(a.td));
     }
+    // the reason names the bound
+    CHECK(std::string(t.evaluate(0.1, 0.8 * W, V).reason) == "load below the table's load_min");
+    CHECK(std::string(t.evaluate(0.1, 2.0 * W, V).reason) == "load above the table's load_max");
+    CHECK(std::string(t.evaluate(0.1, W, 0.5 * V).reason) == "peripheral speed below the table's speed_min");
+    CHECK(std::string(t.evaluate(0.1, W, 9.0 * V).reason) == "peripheral speed above the table's speed_max");
+    CHECK(std::string(t.evaluate(-0.1, W, V).reason) == "slip below the table's slip_min 0");
+    CHECK(std::string(t.evaluate(NAN, W, V).reason) == "slip must be finite");
+    CHECK(std::string(t.evaluate(0.1, NAN, V).reason) == "load must be finite");
+  }
+
+  SUBCASE("above slip_max where the branch ends inside the box: the end, not an invalid input") {
+    const double W = p.wheel.load, V = p.wheel.peripheral_speed;
+    const double top = t.top_slip(W, V);
+    if (t.end() != Status::Converged && top < t.box().slip_max) {
+      const TabulatedResult a = t.evaluate(0.5 * (1.0 + t.box().slip_max), W, V);
+      CHECK(a.status == t.end());
+      CHECK(a.last_solved_slip == doctest::Approx(top).epsilon(1e-12));
+    } else {
+      CHECK(t.evaluate(0.5 * (1.0 + t.box().slip_max), W, V).status == Status::InvalidInput);
+    }
   }
 
   SUBCASE("saved and loaded: the same bytes, the same answers, the problem reported") {

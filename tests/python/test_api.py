@@ -58,7 +58,7 @@ def test_result_is_read_only(solver):
 def test_result_to_dict_repr_and_pickle(solver):
     r = solver.solve(0.1, sensitivities=tw.Sensitivities.OPERATING_POINT)
     d = r.to_dict()
-    assert set(d) == set(FIELDS) | set(DIAGNOSTICS) | {"reason", "end_state"}
+    assert set(d) == set(FIELDS) | set(DIAGNOSTICS) | {"reason", "end_state", "end_qd", "end_s"}
     assert d["status"] is tw.Status.CONVERGED and d["td"] == r.td and d["residual"] == r.residual
     assert d["reason"] == "" and d["warnings"] == 0
     assert repr(r).startswith("Result(status=CONVERGED, slip=0.1, load=1520, peripheral_speed=0.0707, ")

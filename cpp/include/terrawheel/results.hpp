@@ -58,6 +58,7 @@ enum Warning : unsigned {
   RateLawExtrapolated = 1u,  ///< the largest loading speed Vp(theta_f) exceeds Terrain::rate_speed_max
   NoInputPower = 2u,         ///< Qd <= 0: no input power, efficiency reported as 0
   NoCompaction = 4u,         ///< Lcd = 0 (no rut): l_d of eq. 37 is undefined, reported as 0
+  LowSpeed = 8u,             ///< try_solve_motion below v_eps: the static state blended with the rolling one
 };
 
 /// Outputs with sensitivities (rows of Result::sensitivity), and the parameters they are taken with respect to
@@ -70,6 +71,10 @@ constexpr int operating_parameter_count = 3;  ///< slip, load, peripheral speed
 constexpr int parameter_count = operating_parameter_count + terrain_constant_count;
 inline constexpr const char* operating_parameter_names[operating_parameter_count] = {"slip", "load",
                                                                                      "peripheral_speed"};
+/// The speeds of Solver::try_solve_motion (columns of Result::motion_sensitivity); its load column is the load
+/// column of Result::sensitivity.
+constexpr int motion_parameter_count = 2;
+inline constexpr const char* motion_parameter_names[motion_parameter_count] = {"travel_speed", "angular_velocity"};
 
 /// What a solve computes besides the equilibrium.
 enum class Sensitivities {
@@ -119,12 +124,18 @@ struct Result {
   int kinsol_flag = 0;           ///< KINSOL's return flag of the last attempt
   double last_solved_slip = NAN; ///< past the end of the branch: the slip where it ends (NaN if no branch)
   std::array<double, 3> end_state{{NAN, NAN, NAN}};  ///< theta_f [rad], theta_r [rad], Td [N] at that end
+  double end_qd = NAN;           ///< Qd [N m] at that end: with end_state[2], the forces to saturate at
+  double end_s = NAN;            ///< s [m] at that end
   /// d(output)/d(parameter) at this equilibrium (NaN unless requested): rows Output, columns slip, load, peripheral
   /// speed, then the terrain constants (terrain_constants order).
   std::array<std::array<double, parameter_count>, output_count> sensitivity;
+  /// d(output)/d(travel speed V) [per m/s] and d(output)/d(angular velocity omega) [per rad/s] of a
+  /// Solver::try_solve_motion result with sensitivities (NaN otherwise): rows Output, columns motion_parameter_names.
+  std::array<std::array<double, motion_parameter_count>, output_count> motion_sensitivity;
 
   Result() noexcept {
     for (auto& row : sensitivity) row.fill(NAN);
+    for (auto& row : motion_sensitivity) row.fill(NAN);
   }
   bool converged() const noexcept { return status == Status::Converged; }
   double derivative(Output y, int parameter) const noexcept { return sensitivity[static_cast<int>(y)][parameter]; }

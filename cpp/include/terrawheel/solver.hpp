@@ -24,6 +24,7 @@
 #include "terrawheel/detail/search.hpp"
 #include "terrawheel/errors.hpp"
 #include "terrawheel/forces.hpp"
+#include "terrawheel/motion.hpp"
 #include "terrawheel/results.hpp"
 
 namespace terrawheel {
@@ -153,6 +154,7 @@ class Solver {
     const std::lock_guard<std::mutex> lock(mutex_);  // another thread may be inside a call on this Solver
     warm_.valid = false;
     branch_ = detail::Branch{};
+    tracked_ = TrackedEnd{};
   }
 
   /// The equilibrium at slip i_d in [0, 1) for the wheel's load and peripheral speed. Never throws, never
@@ -186,6 +188,53 @@ class Solver {
   }
   Result solve(const OperatingPoint& op, Sensitivities want = Sensitivities::None);
 
+  /// The wheel in motion, what a simulator has each step: travel speed V [m/s], angular velocity omega [rad/s] and
+  /// axle load W [N] (docs/model.md, "The wheel in motion"). The slip is the signed slip_ratio(V, R omega), the
+  /// branch is solved at the reference speed u = max(|V|, |R omega|) (Result::peripheral_speed); Result::speed is
+  /// V. Reversing (V + R omega < 0) is the mirrored forward motion: Td, alpha, Qd and Qd/R change sign, every
+  /// other output (angles and eccentricities towards the direction of travel, sinkages, energies) is the mirrored
+  /// motion's. Below u = low_speed (v_eps) the result is the static state blended with the rolling state at
+  /// u = v_eps and the regularised slip (R omega - V)/v_eps, with weight u/v_eps (Warning::LowSpeed): continuous
+  /// in (V, omega) through rest, and the static state itself at V = omega = 0. Sensitivities: the load column of
+  /// Result::sensitivity and the columns of Result::motion_sensitivity (d/dV, d/d omega), exact (the chain rule
+  /// through slip and u); in the low-speed band the slip, peripheral-speed and terrain columns are NaN.
+  /// Invalid (Status::InvalidInput, with the reason): non-finite speeds, a load that is not finite and > 0, V and
+  /// omega of opposite signs beyond the band, a wheel spinning in place (V = 0, R omega >= v_eps: slip 1).
+  Result try_solve_motion(double travel_speed, double angular_velocity, Sensitivities want = Sensitivities::None,
+                          double low_speed = default_low_speed) noexcept {
+    return try_solve_motion(travel_speed, angular_velocity, pb_.wheel.load, want, low_speed);
+  }
+  Result try_solve_motion(double travel_speed, double angular_velocity, double load,
+                          Sensitivities want = Sensitivities::None, double low_speed = default_low_speed) noexcept;
+  /// As try_solve_motion(), but throws (see throw_if_failed).
+  Result solve_motion(double travel_speed, double angular_velocity, double load,
+                      Sensitivities want = Sensitivities::None, double low_speed = default_low_speed);
+  /// The towed (free-rolling) wheel at travel speed V [m/s] and axle load W [N]: the state of the branch with
+  /// Qd = 0 (docs/model.md, "The towed wheel"), found by Newton's method in slip with the exact dQd/dslip,
+  /// safeguarded by the bracket it builds; its rolling resistance is -Td. The reference speed follows the slip
+  /// (u = V braking, V / (1 - i) driving). Defaults: the wheel's load and its peripheral speed as V. With
+  /// sensitivities as asked (the columns of try_solve). Fails with the status of the first solve that fails on the
+  /// way (e.g. past an end of the branch before Qd reaches 0).
+  Result try_solve_towed(Sensitivities want = Sensitivities::None) noexcept {
+    return try_solve_towed(pb_.wheel.peripheral_speed, pb_.wheel.load, want);
+  }
+  Result try_solve_towed(double travel_speed, double load, Sensitivities want = Sensitivities::None) noexcept;
+  /// As try_solve_towed(), but throws (see throw_if_failed).
+  Result solve_towed(double travel_speed, double load, Sensitivities want = Sensitivities::None);
+
+  /// The static state (V = omega = 0) at axle load W [N]: the wheel pressed into the soil without rolling
+  /// (docs/model.md, "The static state"); with d/d load if `want` is not None.
+  Result static_state(double load, Sensitivities want = Sensitivities::None) const noexcept {
+    if (!(std::isfinite(load) && load > 0.0)) {
+      Result r;
+      r.load = load;
+      r.status = Status::InvalidInput;
+      r.reason = "load must be finite and > 0";
+      return r;
+    }
+    return detail::static_result(pb_.wheel, pb_.terrain, *rule_, load, want != Sensitivities::None);
+  }
+
   /// The branch this Solver followed last (for seeding other Solvers with seed()).
   const detail::Branch& branch() const noexcept { return branch_; }
   /// Adopts a branch followed by another Solver of the same problem, and forgets the previous solution.
@@ -193,6 +242,9 @@ class Solver {
     const std::lock_guard<std::mutex> lock(mutex_);
     branch_ = b;
     warm_.valid = false;
+    tracked_ = TrackedEnd{};
+    if (b.end != Status::Converged && std::isfinite(b.end_slip))
+      track_end(b.end, b.end_slip, {b.end_state[0], b.end_state[1], b.end_state[2] / b.load});
   }
 
   /// Forces and residuals at any trial state (theta_f, theta_r, Td), for tests and diagnostics.
@@ -635,7 +687,104 @@ class Solver {
     branch_.end = end;
     branch_.end_slip = slip;
     branch_.end_state = {x[0], x[1], x[2] * branch_.load};
+    track_end(end, slip, x);
     return end;
+  }
+
+  // ---- the end tracked in load and speed ------------------------------------------------------------------------
+
+  /// The last located end of a branch with its first-order motion in load and speed (docs/model.md, "The end
+  /// tracked in load and speed"): its slip and the outputs y = (theta_f, theta_r, Td, Qd, s) there, with their
+  /// derivatives along the curve of ends, d/d(load, speed).
+  struct TrackedEnd {
+    bool valid = false;
+    Status kind = Status::Converged;
+    double load = NAN, speed = NAN, slip = NAN;
+    std::array<double, 2> dslip{};
+    std::array<double, 5> y{};
+    std::array<std::array<double, 2>, 5> dy{};
+  };
+  /// A try_solve_motion call moved from the tracked end by at most track_reach of its load and speed (relative)
+  /// and more than track_band + |predicted move of the end's slip| past the predicted end is answered at once
+  /// (try_solve answers with the located end: the same answer any way asked).
+  static constexpr double track_reach = 0.05, track_band = 1e-3;
+
+  /// The end's sensitivities from the end condition g(x, slip, p) = 0 on the branch F(x, slip, p) = 0: along the
+  /// curve of ends, d slip / dp = -(g_x dx/dp + g_p) / (g_x dx/dslip + g_slip); at a fold (det F_x = 0, left null
+  /// vector psi) psi^T (F_slip d slip + F_p dp) = 0, and dx the least-norm solution of F_x dx = -(F_slip d slip +
+  /// F_p dp).
+  void track_end(Status kind, double slip, const Vec3& x) noexcept {
+    using D = detail::Dual<6>;
+    tracked_ = TrackedEnd{};
+    const detail::Linearisation<6> lin = linearise<6>({slip, branch_.load, branch_.speed}, x);
+    if (lin.forces.domain != Domain::Inside) return;
+    std::array<double, 2> ds{};
+    std::array<Eigen::Vector3d, 2> dx;
+    if (kind == Status::Fold) {
+      const Eigen::JacobiSVD<Eigen::Matrix3d> svd(lin.fx, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      const Eigen::Vector3d psi = svd.matrixU().col(2);
+      const double den = psi.dot(lin.fp.col(0));
+      for (int j = 0; j < 2; ++j) {
+        ds[j] = -psi.dot(lin.fp.col(1 + j)) / den;
+        const Eigen::Vector3d rhs = -(lin.fp.col(1 + j) + lin.fp.col(0) * ds[j]);
+        dx[j].setZero();
+        for (int k = 0; k < 2; ++k)
+          dx[j] += svd.matrixV().col(k) * (svd.matrixU().col(k).dot(rhs) / svd.singularValues()[k]);
+      }
+    } else {
+      Eigen::Vector3d gx = Eigen::Vector3d::Zero();
+      double gs = 0.0;
+      std::array<double, 2> gp{};
+      if (kind == Status::TractionLimit) {
+        gx[2] = x[2] > 0.0 ? -1.0 : 1.0;
+      } else if (kind == Status::ContactVanishes) {
+        gx[0] = 1.0;
+      } else {
+        const D depth = lin.forces.s0 + lin.forces.slip_sinkage;
+        for (int c = 0; c < 3; ++c) gx[c] = -depth.g[c];
+        gs = -depth.g[3], gp = {{-depth.g[4], -depth.g[5]}};
+      }
+      const double den = gx.dot(lin.dxdp.col(0)) + gs;
+      for (int j = 0; j < 2; ++j) {
+        ds[j] = -(gx.dot(lin.dxdp.col(1 + j)) + gp[j]) / den;
+        dx[j] = lin.dxdp.col(0) * ds[j] + lin.dxdp.col(1 + j);
+      }
+    }
+    const std::array<D, 5> ys{{D::variable(x[0], 0), D::variable(x[1], 1), lin.td, lin.forces.torque,
+                               lin.forces.sinkage}};
+    TrackedEnd t;
+    t.kind = kind, t.load = branch_.load, t.speed = branch_.speed, t.slip = slip, t.dslip = ds;
+    bool finite = std::isfinite(ds[0]) && std::isfinite(ds[1]);
+    for (int k = 0; k < 5; ++k) {
+      t.y[k] = ys[k].v;
+      for (int j = 0; j < 2; ++j) {
+        double d = ys[k].g[3] * ds[j] + ys[k].g[4 + j];
+        for (int c = 0; c < 3; ++c) d += ys[k].g[c] * dx[j][c];
+        t.dy[k][j] = d;
+        finite = finite && std::isfinite(d);
+      }
+    }
+    t.valid = finite && std::isfinite(t.y[3]) && std::isfinite(t.y[4]);
+    if (t.valid) tracked_ = t;
+  }
+
+  /// A call clearly past the tracked end (track_reach, track_band) answered at once: the end's status, and its
+  /// slip and state to first order in the move of load and speed. False otherwise (the call is solved).
+  bool past_tracked_end(const OperatingPoint& op, Result& out) const noexcept {
+    const TrackedEnd& t = tracked_;
+    if (!t.valid) return false;
+    const double dp[2] = {op.load - t.load, op.speed - t.speed};
+    if (!(std::abs(dp[0]) <= track_reach * t.load && std::abs(dp[1]) <= track_reach * t.speed)) return false;
+    const double end = t.slip + t.dslip[0] * dp[0] + t.dslip[1] * dp[1];
+    if (!(op.slip > end + track_band + std::abs(end - t.slip))) return false;
+    std::array<double, 5> y;
+    for (int k = 0; k < 5; ++k) y[k] = t.y[k] + t.dy[k][0] * dp[0] + t.dy[k][1] * dp[1];
+    out.status = t.kind;
+    out.last_solved_slip = end;
+    out.end_state = {y[0], y[1], y[2]};
+    out.end_qd = y[3];
+    out.end_s = y[4];
+    return true;
   }
 
   /// How far the branch may go from p in slip before an end condition g >= 0 is crossed (linear prediction):
@@ -1105,7 +1254,8 @@ class Solver {
     return follow(slip, x);
   }
 
-  Result solve_locked(const OperatingPoint& op, Sensitivities want, bool use_warm) noexcept {
+  /// track: a call clearly past the end tracked from another load and speed is answered at once (try_solve_motion)
+  Result solve_locked(const OperatingPoint& op, Sensitivities want, bool use_warm, bool track = false) noexcept {
     Result out;
     out.slip = op.slip;
     out.load = op.load;
@@ -1124,6 +1274,10 @@ class Solver {
     if (same && (branch_.start != Status::Converged || op.slip > branch_.end_slip)) {
       done = true;  // answered at once by the known start or end of this branch
       status = branch_.start != Status::Converged ? branch_.start : branch_.end;
+    }
+    if (!done && track && past_tracked_end(op, out)) {  // clearly past the end tracked from another load, speed
+      out.reason = reason_of(out.status);
+      return out;
     }
     if (!done && use_warm && warm_.valid && near(warm_.op, op)) {
       Vec3 xp = warm_.x, xt = warm_.x;
@@ -1169,6 +1323,8 @@ class Solver {
     if (branch_.at(op.load, op.speed) && status == branch_.end) {
       out.last_solved_slip = branch_.end_slip;
       out.end_state = branch_.end_state;
+      if (tracked_.valid && tracked_.load == op.load && tracked_.speed == op.speed && tracked_.slip == branch_.end_slip)
+        out.end_qd = tracked_.y[3], out.end_s = tracked_.y[4];
     }
     return out;
   }
@@ -1333,6 +1489,7 @@ class Solver {
   bool lin_valid_ = false;
   detail::WarmStart warm_;
   detail::Branch branch_;
+  TrackedEnd tracked_;
 };
 
 /// Throws the error that matches a failed Result: std::invalid_argument for bad input, NoEquilibriumError past
@@ -1380,6 +1537,163 @@ inline Result Solver::solve(const OperatingPoint& op, Sensitivities want) {
   Result r = try_solve(op, want);
   throw_if_failed(r);
   return r;
+}
+
+inline Result Solver::solve_towed(double travel_speed, double load, Sensitivities want) {
+  detail::require_positive("travel_speed", travel_speed);
+  detail::require_positive("load", load);
+  Result r = try_solve_towed(travel_speed, load, want);
+  if (r.status == Status::InvalidInput) throw std::invalid_argument(r.reason);
+  throw_if_failed(r);
+  return r;
+}
+
+inline Result Solver::try_solve_towed(double V, double load, Sensitivities want) noexcept {
+  Result bad;
+  bad.load = load;
+  bad.speed = V;
+  bad.status = Status::InvalidInput;
+  if (!(std::isfinite(V) && V > 0.0)) return bad.reason = "travel_speed must be finite and > 0", bad;
+  if (!(std::isfinite(load) && load > 0.0)) return bad.reason = "load must be finite and > 0", bad;
+  const double scale = load * pb_.wheel.radius;  // of Qd
+  constexpr double tolerance = 1e-10;             // |Qd| <= tolerance W R
+  auto speed = [V](double i) { return i > 0.0 ? V / (1.0 - i) : V; };  // u = max(V, R omega)
+  // g(i) = Qd(i, W, u(i)) and g'(i) = dQd/di + dQd/du du/di, exact
+  auto at = [&](double i, Result& r) -> double {
+    r = try_solve(i, load, speed(i), want == Sensitivities::All ? want : Sensitivities::OperatingPoint);
+    if (!r.converged()) return NAN;
+    const double du = i > 0.0 ? V / ((1.0 - i) * (1.0 - i)) : 0.0;
+    return r.derivative(Output::Qd, 0) + r.derivative(Output::Qd, 2) * du;
+  };
+  Result r;
+  double i = 0.0, slope = at(i, r);
+  if (!r.converged()) return r;
+  // the bracket [lo, hi] of the root, widened as Newton's steps find the signs
+  double lo = -1.0, hi = max_slip_ratio, glo = NAN, ghi = NAN;
+  for (int it = 0; it < 60; ++it) {
+    const double g = r.qd;
+    if (std::abs(g) <= tolerance * scale) return r;
+    if (g > 0.0) hi = i, ghi = g;
+    else lo = i, glo = g;
+    double next = slope > 0.0 ? i - g / slope : NAN;
+    const bool bracketed = std::isfinite(glo) && std::isfinite(ghi);
+    if (!(next > lo && next < hi)) {  // Newton leaves the bracket: bisect it, or step towards the root's side
+      next = bracketed ? 0.5 * (lo + hi) : g > 0.0 ? std::max(i - 0.1, 0.5 * (i + lo)) : std::min(i + 0.1,
+                                                                                                  0.5 * (i + hi));
+    }
+    if (bracketed && hi - lo < 1e-14) return r;
+    Result trial;
+    const double s = at(next, trial);
+    if (!trial.converged()) {  // the branch ends before Qd reaches 0 on this side, or the slip is not available
+      if (bracketed && std::abs(next - i) > 1e-9) {
+        (g > 0.0 ? lo : hi) = next;  // shrink towards i and retry
+        continue;
+      }
+      return trial;
+    }
+    i = next, slope = s, r = trial;
+  }
+  r.status = Status::SolverFailure;
+  r.reason = "the towed state (Qd = 0) was not found in 60 Newton steps";
+  return r;
+}
+
+inline Result Solver::solve_motion(double travel_speed, double angular_velocity, double load, Sensitivities want,
+                                   double low_speed) {
+  Result r = try_solve_motion(travel_speed, angular_velocity, load, want, low_speed);
+  if (r.status == Status::InvalidInput) throw std::invalid_argument(r.reason);
+  throw_if_failed(r);
+  return r;
+}
+
+inline Result Solver::try_solve_motion(double V, double omega, double load, Sensitivities want,
+                                       double low_speed) noexcept {
+  Result out;
+  out.load = load;
+  out.speed = V;
+  const char* bad = !std::isfinite(V)                                ? "travel_speed must be finite"
+                    : !std::isfinite(omega)                          ? "angular_velocity must be finite"
+                    : !(std::isfinite(load) && load > 0.0)           ? "load must be finite and > 0"
+                    : !(std::isfinite(low_speed) && low_speed > 0.0) ? "low_speed must be finite and > 0"
+                                                                     : nullptr;
+  const double R = pb_.wheel.radius;
+  const detail::MotionPoint m = detail::motion_point(V, R * omega, low_speed);
+  if (!bad) bad = m.invalid;
+  if (bad) {
+    out.slip = m.slip;
+    out.status = Status::InvalidInput;
+    out.reason = bad;
+    return out;
+  }
+  const bool sens = want != Sensitivities::None;
+  Result roll;  // the rolling state at the (regularised) slip and ue = max(u, v_eps)
+  if (m.u > 0.0 || sens) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    roll = solve_locked({m.slip, load, m.ue}, sens ? want : Sensitivities::None, /*use_warm=*/true, /*track=*/true);
+  }
+  if (m.weight == 1.0) {
+    out = roll;
+  } else {
+    const Result rest = detail::static_result(pb_.wheel, pb_.terrain, *rule_, load, sens);
+    if (!rest.converged() || (m.weight == 0.0 && !roll.converged())) {
+      out = rest;  // at rest the rolling state only gives the speed derivatives
+    } else if (!roll.converged()) {
+      out = roll;
+    } else {
+      out = roll;
+      const double w = m.weight;
+      for (const ResultField& f : result_fields) out.*f.member = w * (roll.*f.member) + (1.0 - w) * (rest.*f.member);
+      const double omega_b = m.r_omega / R;  // in the branch's frame
+      out.e1 = out.qd * omega_b;
+      out.e2 = out.lcd * m.v;
+      out.e3 = out.qd * omega_b * m.slip;
+      out.e4 = out.td * m.v;
+      out.energy_residual = out.e1 - out.e2 - out.e3 - out.e4;
+      out.warnings = Warning::LowSpeed | (roll.warnings & Warning::RateLawExtrapolated) |
+                     (out.qd > 0.0 ? 0u : unsigned{Warning::NoInputPower}) |
+                     (out.lcd > 0.0 ? 0u : unsigned{Warning::NoCompaction});
+      if (sens) {
+        const double ve = m.ue;
+        for (int i = 0; i < output_count; ++i) {
+          const double fr = roll.*output_members[i], fs = rest.*output_members[i], fi = roll.sensitivity[i][0];
+          out.motion_sensitivity[i][0] = m.du_dv / ve * (fr - fs) - w * fi / ve;       // d/dV
+          out.motion_sensitivity[i][1] = R * (m.du_dr / ve * (fr - fs) + w * fi / ve);  // d/d omega
+          out.sensitivity[i].fill(NAN);
+          out.sensitivity[i][1] = w * roll.sensitivity[i][1] + (1.0 - w) * rest.sensitivity[i][1];
+        }
+        // E4 = Td V (recomputed, not blended)
+        auto& e4 = out.motion_sensitivity[static_cast<int>(Output::E4)];
+        const auto& td = out.motion_sensitivity[static_cast<int>(Output::Td)];
+        e4 = {{td[0] * m.v + out.td, td[1] * m.v}};
+        out.sensitivity[static_cast<int>(Output::E4)][1] = out.sensitivity[static_cast<int>(Output::Td)][1] * m.v;
+      }
+    }
+  }
+  if (m.weight == 1.0 && sens && out.converged()) {
+    // the chain rule through i = (R omega - V)/u and u = max(|V|, |R omega|)
+    const double di_dv = (-1.0 - m.slip * m.du_dv) / m.u, di_dr = (1.0 - m.slip * m.du_dr) / m.u;
+    for (int i = 0; i < output_count; ++i) {
+      const double fi = out.sensitivity[i][0], fu = out.sensitivity[i][2];
+      out.motion_sensitivity[i][0] = fi * di_dv + fu * m.du_dv;
+      out.motion_sensitivity[i][1] = R * (fi * di_dr + fu * m.du_dr);
+    }
+  }
+  out.slip = m.slip;
+  out.load = load;
+  out.speed = V;
+  out.peripheral_speed = m.u;
+  if (m.mirrored) {  // x -> -x: the longitudinal force and torque change sign, and d/dV, d/d omega once more
+    for (double Result::*f : {&Result::td, &Result::alpha, &Result::qd, &Result::driving_force}) out.*f = -(out.*f);
+    out.end_state[2] = -out.end_state[2];
+    out.end_qd = -out.end_qd;
+    for (int i = 0; i < output_count; ++i) {
+      const bool flips = i == static_cast<int>(Output::Td) || i == static_cast<int>(Output::Qd) ||
+                         i == static_cast<int>(Output::DrivingForce);
+      for (double& d : out.sensitivity[i]) d = flips ? -d : d;
+      for (double& d : out.motion_sensitivity[i]) d = flips ? d : -d;
+    }
+  }
+  return out;
 }
 
 /// Solves points [begin, end) of `ops` on `solver` from its branch (seeded), each from the branch rather than

@@ -188,22 +188,32 @@ class TabulatedWheel {
   /// Td, Qd, s and their derivatives at (slip, load, peripheral speed). Never throws, never allocates.
   TabulatedResult evaluate(double slip, double load, double speed) const noexcept {
     TabulatedResult out;
-    if (!(slip >= 0.0 && slip <= box_.slip_max)) {
-      out.reason = slip > box_.slip_max ? "slip above the table's slip_max" : "slip must be finite and >= 0";
+    // outside the box: which bound (InvalidInput), checked in the order slip, load, speed
+    if (!(slip >= 0.0)) {
+      out.reason = slip < 0.0 ? "slip below the table's slip_min 0" : "slip must be finite";
       return out;
     }
     if (!(load >= box_.load_min && load <= box_.load_max)) {
-      out.reason = "load outside the table's [load_min, load_max]";
+      out.reason = load < box_.load_min   ? "load below the table's load_min"
+                   : load > box_.load_max ? "load above the table's load_max"
+                                          : "load must be finite";
       return out;
     }
     if (!(speed >= box_.speed_min && speed <= box_.speed_max)) {
-      out.reason = "peripheral speed outside the table's [speed_min, speed_max]";
+      out.reason = speed < box_.speed_min   ? "peripheral speed below the table's speed_min"
+                   : speed > box_.speed_max ? "peripheral speed above the table's speed_max"
+                                            : "peripheral speed must be finite";
       return out;
     }
     const Place pl = place(load, speed);
     double top[3];  // i_top and its x, y derivatives
     top_of(pl, top);
-    if (end_ != Status::Converged && slip > top[0]) {
+    const bool past_end = end_ != Status::Converged && slip > top[0];  // also above slip_max, where it ends below
+    if (!past_end && !(slip <= box_.slip_max)) {
+      out.reason = slip > box_.slip_max ? "slip above the table's slip_max" : "slip must be finite";
+      return out;
+    }
+    if (past_end) {
       out.status = end_;
       out.reason = "past the end of the equilibrium branch";
       out.last_solved_slip = top[0];

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// \file wheel_slip.hpp
-/// The slip ratio of a driven wheel (eq. 2) from the vehicle speed and the wheel's peripheral speed, defined for
-/// every state a vehicle simulator passes through: driving, free rolling, braking, and rest.
+/// The signed slip ratio of a wheel from its travel speed and its rim speed (eq. 2 and its braking counterpart),
+/// for every state a vehicle simulator passes through (docs/model.md, "The wheel in motion").
 
 #include <algorithm>
 #include <cmath>
@@ -11,40 +11,34 @@
 
 namespace terrawheel {
 
-/// Default regularisation speed v_eps of slip_ratio() [m/s].
-inline constexpr double default_slip_speed = 0.01;
-
-/// Largest slip ratio slip_ratio() returns, 1 - 1e-9: inside the [0, 1) that Solver accepts.
+/// The largest slip below 1 that Solver accepts, 1 - 1e-9: a probe for where the driving half of the branch ends.
 inline constexpr double max_slip_ratio = 1.0 - 1e-9;
 
-/// Slip ratio i_d of a driven wheel from the vehicle (axle) speed V [m/s] and the wheel's peripheral speed
-/// R*omega [m/s], with the regularisation speed v_eps [m/s]:
+/// Signed slip ratio of a wheel travelling at V [m/s] whose rim turns at R omega [m/s]:
 ///
-///     i_d = 0                                        if R omega <= V,
-///     i_d = min((R omega - V) / max(R omega, v_eps), max_slip_ratio)   otherwise.
+///     i = sgn(V + R omega) (R omega - V) / max(|V|, |R omega|)    (sgn(0) = +1),
 ///
-/// - Driving (R omega > V, R omega >= v_eps): exactly eq. 2, i_d = 1 - V / (R omega).
-/// - Free rolling and braking (R omega <= V): 0. Muro's model describes a driven wheel; a braked wheel (negative
-///   slip) is outside it, and i_d = 0 is the nearest state it covers. The caller decides what forces to apply there.
-/// - Near rest (R omega < v_eps): the denominator R omega of eq. 2 is replaced by v_eps, so i_d grows linearly with
-///   the slip velocity R omega - V instead of jumping to 1 as soon as the wheel turns on a vehicle at rest. At rest
-///   (V = 0, omega = 0) i_d = 0; a wheel turning on the spot (V = 0) reaches i_d = max_slip_ratio at R omega = v_eps.
-///   Both branches agree at R omega = v_eps, so i_d is continuous in (V, R omega) everywhere.
-/// - The result is in [0, max_slip_ratio] for all finite inputs, overflow included. It is capped at max_slip_ratio
-///   (a wheel spinning on a vehicle at rest, or a vehicle sliding backwards under a forward-turning wheel).
+/// - driving (R omega > V >= 0): i = 1 - V / (R omega) in (0, 1], exactly eq. 2 (1: a wheel spinning in place);
+/// - braking (V > R omega >= 0): the skid i = R omega / V - 1 in [-1, 0) (-1: the locked wheel);
+/// - free rolling (V = R omega): 0; reversing (V + R omega < 0): the slip of the mirrored motion (-V, -R omega)
+///   (the sign factor), so slip_ratio(-V, -R omega) = slip_ratio(V, R omega);
+/// - V and R omega of opposite signs (a wheel turning against its travel): |i| > 1, outside every state of the model
+///   (Solver::try_solve_motion names it); the value is returned as it is, never clamped;
+/// - rest (V = R omega = 0): 0 by definition; the state there is the static state, not the slip-0 rolling state
+///   (Solver::try_solve_motion(0, 0)).
 ///
-/// The definition is for forward driving (V >= 0, R omega >= 0). Negative speeds are accepted and give a continuous
-/// value by the same formula, but a reversing vehicle should pass the mirrored speeds slip_ratio(-V, -R omega).
+/// The result lies in [-2, 2] for all finite inputs (the quotients are formed before the difference, so nothing
+/// overflows). The slip is scale-free and has no limit at rest; what a simulator needs near rest is the low-speed
+/// treatment of Solver::try_solve_motion (NumericalOptions::low_speed).
 ///
-/// Throws std::invalid_argument if V or R omega is not finite (NaN or infinite), or if v_eps is not finite and > 0.
-inline double slip_ratio(double vehicle_speed, double peripheral_speed, double v_eps = default_slip_speed) {
-  detail::require(std::isfinite(vehicle_speed), "slip_ratio: vehicle_speed", vehicle_speed, "finite");
+/// Throws std::invalid_argument if V or R omega is not finite (NaN or infinite).
+inline double slip_ratio(double travel_speed, double peripheral_speed) {
+  detail::require(std::isfinite(travel_speed), "slip_ratio: travel_speed", travel_speed, "finite");
   detail::require(std::isfinite(peripheral_speed), "slip_ratio: peripheral_speed", peripheral_speed, "finite");
-  detail::require_positive("slip_ratio: v_eps", v_eps);
-  if (!(peripheral_speed > vehicle_speed)) return 0.0;
-  const double slip = peripheral_speed >= v_eps ? 1.0 - vehicle_speed / peripheral_speed  // eq. 2
-                                                : (peripheral_speed - vehicle_speed) / v_eps;
-  return std::min(slip, max_slip_ratio);
+  const double u = std::max(std::abs(travel_speed), std::abs(peripheral_speed));
+  if (u == 0.0) return 0.0;
+  const double i = peripheral_speed / u - travel_speed / u;  // eq. 2 (driving), R omega / V - 1 (braking)
+  return travel_speed + peripheral_speed < 0.0 ? -i : i;   // reversing: the mirrored motion's
 }
 
 }  // namespace terrawheel
