@@ -30,6 +30,8 @@ import argparse
 import math
 import os
 import sys
+import time
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
@@ -78,13 +80,17 @@ def slip_partials(travel_speed, rim, radius):
     return -1.0 / SLIP_SPEED, radius / SLIP_SPEED
 
 
-class Solved:
+class Solved(NamedTuple):
     """One solve: Td [N], Qd [N m], the wheel sinkage s0 + s_s [m] and its derivative in W [m/N], the slip, and the
     derivatives (d/dV, d/d omega) of Td [N s/m, N s] and of Qd [N s, N m s]."""
 
-    def __init__(self, td, qd, sinkage, dsinkage, slip, dtd, dqd):
-        self.td, self.qd, self.sinkage, self.dsinkage, self.slip, self.dtd, self.dqd = (
-            td, qd, sinkage, dsinkage, slip, dtd, dqd)
+    td: float
+    qd: float
+    sinkage: float
+    dsinkage: float
+    slip: float
+    dtd: tuple
+    dqd: tuple
 
 
 class SoilWheel:
@@ -120,15 +126,15 @@ class SoilWheel:
         """The forces at this depth below the surface [m] and its rate of increase [m/s]."""
         if depth <= 0.0:  # above the surface: no soil forces
             return Contact()
-        load = self.load
+        guess = self.load
         for _ in range(12):  # Newton in W on s0 + s_s (W) = depth
-            solved = self.solve(travel_speed, angular_velocity, load)
+            load, solved = guess, self.solve(travel_speed, angular_velocity, guess)
             if solved is None:
                 break
             error = depth - solved.sinkage
             if abs(error) <= 1e-12 + 1e-10 * depth:
                 break
-            load = min(max(load + error / solved.dsinkage, 0.5 * load), 2.0 * load)
+            guess = min(max(load + error / solved.dsinkage, 0.5 * load), 2.0 * load)
         if solved is None:  # past the end of the branch: the last forces held (the status says so)
             held = self.last or Contact()
             return Contact(held.fx, held.torque, held.support, held.load, held.slip, held.sinkage, converged=False)
@@ -187,7 +193,8 @@ class Rover:
         tangent, normal = np.array([math.cos(beta), 0.0, math.sin(beta)]), np.array([-math.sin(beta), 0.0,
                                                                                    math.cos(beta)])
         depth = RADIUS - (z - self.ground.height(x)) * math.cos(beta)  # along the normal, the surface plane at x
-        return float(velocity[3:] @ tangent), float(velocity[1]), depth, float(-(velocity[3:] @ normal)), tangent, normal
+        sink_rate = float(-(velocity[3:] @ normal))
+        return float(velocity[3:] @ tangent), float(velocity[1]), depth, sink_rate, tangent, normal
 
     def step(self):
         """One step of MuJoCo's Euler integrator with the soil's forces of its start state. Their slopes in the
@@ -283,11 +290,14 @@ def main(argv=None):
     args = parser.parse_args(argv)
     if not args.seconds > 0.0:
         parser.error(f"--seconds must be > 0, got {args.seconds}")
+    start = time.process_time()
     rover, rows = run(args.seconds, Ground(args.slope, args.slope_start))
+    cost = (time.process_time() - start) / len(range(int(round(args.seconds / rover.model.opt.timestep))))
     t, speed, x, slips, sinkages, loads, fx, torque, converged = rows[-1]
     print(f"after {t:.2f} s: x = {x:.3f} m, speed {100 * speed:.2f} cm/s, slips "
           + ", ".join(f"{n} {s:.3f}" for n, s in zip(WHEELS, slips)))
     balance = rover.motor_energy + rover.soil_energy - rover.mechanical_energy()
+    print(f"CPU per step: {1e6 * cost:.0f} us (MuJoCo, Python and four terrawheel solves)")
     print(f"energy: motors {rover.motor_energy:.3f} J, soil {rover.soil_energy:.3f} J, balance residual "
           f"{balance:.2e} J")
     if args.csv:
