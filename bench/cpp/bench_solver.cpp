@@ -2,9 +2,11 @@
 // Google Benchmark suite of the terrawheel engine on the paper's case (Muro 1993, Table 1).
 //
 //   BM_ColdSolve            reset() then try_solve(0.1): the cold path from the rest state, no construction
+//   BM_ColdSolve_Braked     as above at skids 30 % and 100 % (slip -0.3, the locked wheel -1)
 //   BM_ColdSolve_NewLoad    as above with a new load each time (the load-change path)
 //   BM_ColdSolve_Construct  a new Solver each time (KINSOL memory, rest state, solve)
 //   BM_WarmSolve/step       slip alternating between 0.10 and 0.10 + step: each solve starts from the previous
+//   BM_WarmSolve_Braked     as BM_WarmSolve between -0.30 and -0.30 - step
 //   BM_WarmSolve_Load       slip and load both moving, warm-started
 //   BM_Sweep_0_60           one Solver, 1 % steps, each point from the previous (the branch ends between 0.30
 //                           and 0.60, where the equilibrium ceases to exist: the counter `converged` says where)
@@ -57,13 +59,13 @@ void set_per_solve_counters(benchmark::State& st, long evals, long iters, long f
 
 // ---- cold -------------------------------------------------------------------------------------------------
 
-void BM_ColdSolve(benchmark::State& st) {
+void cold_solve(benchmark::State& st, double slip) {
   tw::Solver solver(paper_wheel(), paper_terrain());
-  solver.try_solve(0.1);
+  solver.try_solve(slip);
   long evals = 0, iters = 0, failures = 0;
   for (auto _ : st) {
     solver.reset();
-    const tw::Result r = solver.try_solve(0.1);
+    const tw::Result r = solver.try_solve(slip);
     benchmark::DoNotOptimize(r);
     evals += r.evaluations;
     iters += r.iterations;
@@ -71,7 +73,11 @@ void BM_ColdSolve(benchmark::State& st) {
   }
   set_per_solve_counters(st, evals, iters, failures);
 }
+void BM_ColdSolve(benchmark::State& st) { cold_solve(st, 0.1); }
 BENCHMARK(BM_ColdSolve);
+// the braked half: skid 30 % and the locked wheel (arg = -100 slip)
+void BM_ColdSolve_Braked(benchmark::State& st) { cold_solve(st, -0.01 * static_cast<double>(st.range(0))); }
+BENCHMARK(BM_ColdSolve_Braked)->ArgName("skid_pct")->Arg(30)->Arg(100);
 
 void BM_ColdSolve_NewLoad(benchmark::State& st) {
   tw::Solver solver(paper_wheel(), paper_terrain());
@@ -104,14 +110,13 @@ BENCHMARK(BM_ColdSolve_Construct);
 
 // ---- warm -------------------------------------------------------------------------------------------------
 
-// Slip alternates between 0.10 and 0.10 + step (step = arg * 1e-4): every solve starts from the previous one.
-void BM_WarmSolve(benchmark::State& st) {
-  const double step = static_cast<double>(st.range(0)) * 1e-4;
+// Slip alternates between base and base + step: every solve starts from the previous one.
+void warm_solve(benchmark::State& st, double base, double step) {
   tw::Solver solver(paper_wheel(), paper_terrain());
-  for (double s : {0.1, 0.1 + step, 0.1}) solver.try_solve(s);
+  for (double s : {base, base + step, base}) solver.try_solve(s);
   long evals = 0, iters = 0, failures = 0, k = 0;
   for (auto _ : st) {
-    const tw::Result r = solver.try_solve(0.1 + ((++k & 1) ? step : 0.0));
+    const tw::Result r = solver.try_solve(base + ((++k & 1) ? step : 0.0));
     benchmark::DoNotOptimize(r);
     evals += r.evaluations;
     iters += r.iterations;
@@ -119,7 +124,12 @@ void BM_WarmSolve(benchmark::State& st) {
   }
   set_per_solve_counters(st, evals, iters, failures);
 }
+// from 0.10 by step = arg * 1e-4
+void BM_WarmSolve(benchmark::State& st) { warm_solve(st, 0.1, static_cast<double>(st.range(0)) * 1e-4); }
 BENCHMARK(BM_WarmSolve)->ArgName("step_1e-4")->Arg(10)->Arg(100);
+// braked: from -0.30 by -step
+void BM_WarmSolve_Braked(benchmark::State& st) { warm_solve(st, -0.3, -static_cast<double>(st.range(0)) * 1e-4); }
+BENCHMARK(BM_WarmSolve_Braked)->ArgName("step_1e-4")->Arg(10)->Arg(100);
 
 // Slip and load both move each call (a vehicle model's inner loop): 0.10..0.12 and 1500..1540 N.
 void BM_WarmSolve_Load(benchmark::State& st) {

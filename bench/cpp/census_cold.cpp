@@ -2,9 +2,11 @@
 // Cold solves over a census of random plausible cases (tests/cpp/census.hpp, the generator of the branch census):
 // for each case, a new Solver plus try_solve at a slip drawn uniformly in [0, branch end], the end located first
 // (untimed) by another Solver. A case without a branch (no rest state) is counted and skipped. Each case is timed
-// `repeats` times and its median kept; prints the median over the cases and writes JSON with --json.
+// `repeats` times and its median kept; prints the median over the cases and writes JSON with --json. --braking
+// draws the slips of the braked half instead, in [branch end, 0] (the end -1, the locked wheel, where none comes
+// before).
 //
-//   census_cold [--cases 200] [--repeats 5] [--seed 1993] [--json out.json]
+//   census_cold [--cases 200] [--repeats 5] [--seed 1993] [--braking 1] [--json out.json]
 
 #include <algorithm>
 #include <chrono>
@@ -38,17 +40,21 @@ int main(int argc, char** argv) {
   int cases = 200, repeats = 5;
   unsigned long seed = 1993;
   const char* json_path = nullptr;
+  bool braking = false;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--cases")) cases = std::max(1, std::atoi(argv[i + 1]));
     else if (!std::strcmp(argv[i], "--repeats")) repeats = std::max(1, std::atoi(argv[i + 1]));
     else if (!std::strcmp(argv[i], "--seed")) seed = std::strtoul(argv[i + 1], nullptr, 10);
     else if (!std::strcmp(argv[i], "--json")) json_path = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--braking")) braking = std::atoi(argv[i + 1]) != 0;
     else {
-      std::fprintf(stderr, "usage: census_cold [--cases N] [--repeats N] [--seed S] [--json out.json]\n");
+      std::fprintf(stderr,
+                   "usage: census_cold [--cases N] [--repeats N] [--seed S] [--braking 0|1] [--json out.json]\n");
       return 2;
     }
   }
-  constexpr double top = 0.99;  // the largest slip asked for: a branch that reaches it ends there for the census
+  // the largest |slip| asked for: a branch that reaches it ends there for the census
+  const double top = braking ? -1.0 : 0.99;
   std::vector<Case> done;
   int no_branch = 0;
   double sink = 0.0;
@@ -59,7 +65,7 @@ int main(int argc, char** argv) {
     tw::Solver probe(p);
     const tw::Result end = probe.try_solve(top);
     const double end_slip = end.converged() ? top : end.last_solved_slip;
-    if (!(end_slip >= 0.0)) {
+    if (!(end_slip * top >= 0.0)) {
       ++no_branch;
       continue;
     }

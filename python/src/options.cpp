@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The readings of the paper's ambiguities (ModelOptions, docs/model.md A1-A8) and the numerical settings.
+// The readings of the paper's ambiguities (ModelOptions, docs/model.md A1-A10) and the numerical settings.
 #include "prelude.hpp"
 
 namespace terrawheel::python {
@@ -18,8 +18,11 @@ struct Record<ModelOptions> {
       field("rut_plate", &ModelOptions::rut_plate, EnumTable<RutPlate>::doc),
       field("eccentricity_moment", &ModelOptions::eccentricity_moment, EnumTable<EccentricityMoment>::doc),
       field("resultant_angle", &ModelOptions::resultant_angle, EnumTable<ResultantAngle>::doc),
-      field("corrected_entry", &ModelOptions::corrected_entry, EnumTable<CorrectedEntry>::doc));
-  static constexpr const char* doc = "One reading of every ambiguity of the paper (docs/model.md, A1-A8).";
+      field("corrected_entry", &ModelOptions::corrected_entry, EnumTable<CorrectedEntry>::doc),
+      field("skid_sinkage", &ModelOptions::skid_sinkage, EnumTable<SkidSinkage>::doc),
+      field("braking_efficiency", &ModelOptions::braking_efficiency, EnumTable<BrakingEfficiency>::doc));
+  static constexpr const char* doc =
+      "One reading of every ambiguity of the paper (docs/model.md, A1-A8) and of its extension to braking (A9-A10).";
 };
 
 template <>
@@ -44,6 +47,8 @@ void register_options(py::module_& m) {
   bind_enum<EccentricityMoment>(m);
   bind_enum<ResultantAngle>(m);
   bind_enum<CorrectedEntry>(m);
+  bind_enum<SkidSinkage>(m);
+  bind_enum<BrakingEfficiency>(m);
   bind_record<ModelOptions>(m);
   bind_record<NumericalOptions>(m);
 }

@@ -12,6 +12,7 @@ Every quantity is SI (N, m, s, Pa, rad); `terrawheel.units` converts the paper's
 
 from . import _core, laws, plot, presets, units
 from ._core import (
+    BrakingEfficiency,
     CompactionFactor,
     CompactionSpeed,
     CorrectedEntry,
@@ -25,6 +26,7 @@ from ._core import (
     ResultField,
     ResultantAngle,
     RutPlate,
+    SkidSinkage,
     SlipSinkage,
     Sensitivities,
     SolverError,
@@ -54,6 +56,7 @@ from .tabulated import TabulatedValues, TabulatedWheel
 __version__ = _core.__version__
 
 __all__ = [
+    "BrakingEfficiency",
     "CompactionFactor",
     "CompactionSpeed",
     "CorrectedEntry",
@@ -69,6 +72,7 @@ __all__ = [
     "Result",
     "ResultantAngle",
     "RutPlate",
+    "SkidSinkage",
     "SlipSinkage",
     "Solver",
     "Sensitivities",

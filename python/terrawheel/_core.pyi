@@ -142,6 +142,14 @@ class CorrectedEntry(enum.Enum):
     WHEEL_DEPTH = 0
     LITERAL = 1
 
+class SkidSinkage(enum.Enum):
+    MAGNITUDE = 0
+    NONE = 1
+
+class BrakingEfficiency(enum.Enum):
+    AXLE_OVER_DRAWBAR = 0
+    NO_INPUT = 1
+
 class ModelOptions:
     fields: ClassVar[Tuple[str, ...]]
     switch_point: SwitchPoint
@@ -154,6 +162,8 @@ class ModelOptions:
     eccentricity_moment: EccentricityMoment
     resultant_angle: ResultantAngle
     corrected_entry: CorrectedEntry
+    skid_sinkage: SkidSinkage
+    braking_efficiency: BrakingEfficiency
     def __init__(
         self,
         *,
@@ -167,6 +177,8 @@ class ModelOptions:
         eccentricity_moment: EccentricityMoment = ...,
         resultant_angle: ResultantAngle = ...,
         corrected_entry: CorrectedEntry = ...,
+        skid_sinkage: SkidSinkage = ...,
+        braking_efficiency: BrakingEfficiency = ...,
     ) -> None: ...
     def to_dict(self) -> Dict[str, Any]: ...
     @staticmethod

@@ -147,7 +147,8 @@ def build_parser():
 
     solve = commands.add_parser("solve", parents=[common], help="solve one slip",
                                 description="Solve the wheel at one slip and print its state.")
-    solve.add_argument("--slip", type=float, required=True, metavar="I", help="slip ratio i_d in [0, 1)")
+    solve.add_argument("--slip", type=float, required=True, metavar="I",
+                       help="signed slip in [-1, 1): driving >= 0, braking < 0 (-1 the locked wheel)")
 
     fields = commands.add_parser("fields", help="what every output means: symbol, unit, description",
                                  description="The glossary of the outputs (the columns of CSV and JSON).")

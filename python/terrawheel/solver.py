@@ -104,11 +104,13 @@ class Solver:
         Parameters
         ----------
         slip : float
-            Slip ratio i_d in [0, 1).
+            Signed slip i = (R omega - V) / max(V, R omega) in [-1, 1): driving 1 - V/(R omega) >= 0 (the
+            paper's i_d), braking R omega/V - 1 < 0 (the skid); -1 is the locked wheel (docs/model.md, "Braking").
         load : float, optional
             Axle load W [N]; the wheel's load if omitted.
         peripheral_speed : float, optional
-            Peripheral speed R omega [m/s]; the wheel's if omitted.
+            Reference speed u = max(V, R omega) [m/s], held fixed along the slip axis: the peripheral speed
+            R omega when driving, the travel speed V when braking; the wheel's if omitted.
         sensitivities : Sensitivities, default NONE
             OPERATING_POINT adds d(output)/d(slip, load, peripheral speed) to the Result (no extra cost),
             ALL also the derivatives with respect to the 15 terrain constants (`Result.derivative`).
@@ -120,7 +122,7 @@ class Solver:
         Raises
         ------
         ValueError
-            For a slip outside [0, 1), or a load or speed that is not finite and > 0.
+            For a slip outside [-1, 1) or NaN, or a load or speed that is not finite and > 0.
         NoEquilibriumError
             Past the end of the equilibrium branch (its `reason` says how it ends) or without a branch.
         SolverError
@@ -190,13 +192,13 @@ class Solver:
     def sweep(self, slips, threads=None, sensitivities=Sensitivities.NONE, progress=None):
         """Solve every slip at the wheel's load and peripheral speed, on several threads with the serial result.
 
-        The branch is followed once up to the largest slip, then every point is solved from it; a slip past
-        its end costs a lookup.
+        The branch is followed once up to the largest slip and down to the smallest, then every point is solved
+        from it; a slip past an end costs a lookup.
 
         Parameters
         ----------
         slips : array_like
-            1-D array of slip ratios; a point outside [0, 1) (NaN and inf included) is marked
+            1-D array of signed slips (see `solve`); a point outside [-1, 1) (NaN and inf included) is marked
             ``Status.INVALID_INPUT`` and the others are still solved.
         threads : int, optional
             Worker threads (1 = serial); all hardware threads if omitted.

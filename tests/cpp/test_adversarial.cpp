@@ -239,18 +239,19 @@ TEST_CASE("exponents at and just outside their ranges") {
   }
 }
 
-TEST_CASE("slip outside [0, 1): InvalidInput from try_solve, invalid_argument naming the slip from solve") {
+TEST_CASE("slip outside [-1, 1): InvalidInput from try_solve, invalid_argument naming the slip from solve") {
   Solver solver(presets::muro1993_wheel(), presets::muro1993_terrain());
   const Result good = solver.try_solve(0.1);
   REQUIRE(good.converged());
-  for (double slip : {-1e-300, -0.1, -1.0, 1.0, std::nextafter(1.0, 2.0), 1.5, 1e300, qnan, -qnan, inf, -inf}) {
+  for (double slip : {std::nextafter(-1.0, -2.0), -1.5, -1e300, 1.0, std::nextafter(1.0, 2.0), 1.5, 1e300, qnan, -qnan,
+                      inf, -inf}) {
     INFO("slip " << slip);
     const Result r = solver.try_solve(slip);
     CHECK(r.status == Status::InvalidInput);
     check_clean(r);
     const std::string what = invalid_message([&] { solver.solve(slip); });
     CHECK(contains(what, "slip = "));
-    CHECK(contains(what, "must be in [0, 1)"));
+    CHECK(contains(what, "must be in [-1, 1)"));
     CHECK_THROWS_AS(throw_if_failed(r), std::invalid_argument);
   }
   // the Solver is unharmed: the same state solves again
@@ -261,6 +262,7 @@ TEST_CASE("slip outside [0, 1): InvalidInput from try_solve, invalid_argument na
   // the ends of the range are accepted
   check_clean(solver.try_solve(0.0));
   check_clean(solver.try_solve(-0.0));
+  check_clean(solver.try_solve(-1.0));  // the locked wheel
   check_clean(solver.try_solve(std::nextafter(1.0, 0.0)));
 }
 

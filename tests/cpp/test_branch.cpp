@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The equilibrium branch on a census of random plausible wheels and soils: every way of asking (cold solves, warm
 // solves up, down and in random order, sweeps on one and two threads) returns the state that a plain fixed-step
-// Newton continuation from rest, written here, reaches; every reported end meets its defining condition.
+// Newton continuation from rest, written here, reaches; every reported end meets its defining condition. Both
+// halves: driving (slips 0 to 0.6) and braking (slips 0 to -1, the locked wheel).
 // TERRAWHEEL_CENSUS_CASES sets the number of cases (default 1000; the sanitizer build runs fewer);
 // TERRAWHEEL_CENSUS_ONLY="67,74" runs just those cases (to study one).
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
@@ -30,8 +31,8 @@ using D = detail::Dual<3>;
 using Vec3 = std::array<double, 3>;
 
 struct RefState {
-  double slip;
-  Vec3 x;  // theta_f, theta_r, Td/W
+  double slip;  // |slip| on the half
+  Vec3 x;       // theta_f, theta_r, Td/W
 };
 
 /// Newton on the three residuals with the dual-number Jacobian; a step that leaves the domain is halved (no line
@@ -65,15 +66,15 @@ bool newton(const Problem& p, const QuadratureRule& rule, double slip, Vec3& x) 
   return false;
 }
 
-/// One step of the reference from slip s0 (state a, slope v) to s1: Newton from the linear prediction (from a if
+/// One step of the reference from |slip| s0 (state a, slope v) to s1 on the half dir (slip = dir |slip|): Newton from the linear prediction (from a if
 /// that fails: the prediction may overshoot a bound). No convergence, or a change much larger than the slope
 /// predicts (|dx| > 10 h + 4 max(|v|, v_min) h: Newton left the branch), splits the step in ten, down to steps of
 /// 1e-6 in slip (a steep but continuous stretch); beyond that the branch is taken to end.
-bool advance(const Problem& p, const QuadratureRule& rule, double s0, const Vec3& a, const Vec3& v, double v_min,
-             double s1, Vec3& x) {
+bool advance(const Problem& p, const QuadratureRule& rule, double dir, double s0, const Vec3& a, const Vec3& v,
+             double v_min, double s1, Vec3& x) {
   const double h = s1 - s0;
   for (int i = 0; i < 3; ++i) x[i] = a[i] + v[i] * h;
-  if (newton(p, rule, s1, x) || newton(p, rule, s1, x = a)) {
+  if (newton(p, rule, dir * s1, x) || newton(p, rule, dir * s1, x = a)) {
     bool jump = false;
     for (int i = 0; i < 3; ++i) jump = jump || std::abs(x[i] - a[i]) > (10.0 + 4.0 * std::max(std::abs(v[i]), v_min)) * h;
     if (!jump) return true;
@@ -84,7 +85,7 @@ bool advance(const Problem& p, const QuadratureRule& rule, double s0, const Vec3
   for (int k = 1; k <= 10; ++k) {
     const double sk = s0 + h * k / 10;
     Vec3 z;
-    if (!advance(p, rule, s, y, w, k == 1 ? v_min : 0.0, sk, z)) return false;
+    if (!advance(p, rule, dir, s, y, w, k == 1 ? v_min : 0.0, sk, z)) return false;
     for (int i = 0; i < 3; ++i) w[i] = (z[i] - y[i]) / (sk - s);
     y = z, s = sk;
   }
@@ -92,17 +93,17 @@ bool advance(const Problem& p, const QuadratureRule& rule, double s0, const Vec3
   return true;
 }
 
-/// The branch at slips 0, 1e-3, 2e-3, ... from the slip-0 state, by fixed steps with a secant predictor (the first
-/// step from the slip-0 state itself, allowed a slope of 10: with c2 < 1 the branch leaves slip 0 vertically); it
-/// stops where a step fails.
-std::vector<RefState> reference(const Problem& p, const Vec3& start, double top) {
+/// The half dir of the branch at slips 0, dir 1e-3, dir 2e-3, ... from the slip-0 state, by fixed steps with a
+/// secant predictor (the first step from the slip-0 state itself, allowed a slope of 10: with c2 < 1 the branch
+/// leaves slip 0 vertically); it stops where a step fails.
+std::vector<RefState> reference(const Problem& p, double dir, const Vec3& start, double top) {
   const QuadratureRule& rule = smoothed_gauss_legendre(p.numerics.quadrature_nodes);
   std::vector<RefState> out{{0.0, start}};
   Vec3 v{0.0, 0.0, 0.0};
   for (int k = 1; k * 1e-3 <= top + 1e-12; ++k) {
     const double slip = k * 1e-3;
     Vec3 x;
-    if (!advance(p, rule, out.back().slip, out.back().x, v, k == 1 ? 10.0 : 0.0, slip, x)) break;
+    if (!advance(p, rule, dir, out.back().slip, out.back().x, v, k == 1 ? 10.0 : 0.0, slip, x)) break;
     for (int i = 0; i < 3; ++i) v[i] = (x[i] - out.back().x[i]) / (slip - out.back().slip);
     out.push_back({slip, x});
   }
@@ -149,14 +150,15 @@ double singularity(const Problem& p, double slip, const Vec3& x) {
   return s[2] / s[0];
 }
 
-}  // namespace
-
-TEST_CASE("census: every way of asking returns the branch of a fixed-step continuation, or its located end") {
+/// The census of one half of the branch: dir = 1 driving, slips 0 to 0.6 by 0.01; dir = -1 braking, slips 0 to -1
+/// by 0.02. Returns the converged share in per cent.
+double census_of(double dir) {
   const std::vector<int> indices = census_cases();
   const int cases = static_cast<int>(indices.size());
-  constexpr double top = 0.6;
+  const double top = dir > 0.0 ? 0.6 : 1.0;
+  const int n = dir > 0.0 ? 60 : 50;
   std::vector<double> slips;
-  for (int k = 0; k <= 60; ++k) slips.push_back(0.01 * k);
+  for (int k = 0; k <= n; ++k) slips.push_back(dir * top * k / n);
   std::map<Status, int> ends, starts;
   int points = 0, disagreements = 0, failures = 0, converged = 0, bad_ends = 0;
   std::vector<int> open_cases;    // cases with a disagreement or an end that fails its condition
@@ -178,7 +180,7 @@ TEST_CASE("census: every way of asking returns the branch of a fixed-step contin
       }
       continue;
     }
-    const std::vector<RefState> ref = reference(p, {r0.theta_f, r0.theta_r, r0.td / W}, top);
+    const std::vector<RefState> ref = reference(p, dir, {r0.theta_f, r0.theta_r, r0.td / W}, top);
     const double ref_last = ref.back().slip;
     const bool ref_complete = ref_last >= top - 1e-12;
 
@@ -223,11 +225,12 @@ TEST_CASE("census: every way of asking returns the branch of a fixed-step contin
                             << std::string(r.reason));
           continue;
         }
-        const int k = static_cast<int>(std::lround(r.slip * 1000));
+        const double sigma = dir * r.slip, end_sigma = dir * r.last_solved_slip;  // |slip| on the half
+        const int k = static_cast<int>(std::lround(sigma * 1000));
         if (r.converged()) {
           const bool in_ref = k < static_cast<int>(ref.size());
           if (!in_ref) {  // only within the reference's last step of a located end
-            if (!(r.slip <= ref_last + 1e-3 + 1e-9)) {
+            if (!(sigma <= ref_last + 1e-3 + 1e-9)) {
               ++disagreements;
               if (disagreements + bad_ends == before + 1) MESSAGE("case " << c << " slip " << r.slip << " converged past the reference's end "
                                            << ref_last);
@@ -247,8 +250,8 @@ TEST_CASE("census: every way of asking returns the branch of a fixed-step contin
         // an end: where the reference stops, within its step
         if (std::isnan(end_slip)) end_slip = r.last_solved_slip;
         const bool consistent = std::abs(r.last_solved_slip - end_slip) <= 1e-8;
-        const bool where = !ref_complete && r.last_solved_slip >= ref_last - 1e-6 &&
-                           r.last_solved_slip <= ref_last + 1e-3 + 1e-6 && r.slip > r.last_solved_slip;
+        const bool where = !ref_complete && end_sigma >= ref_last - 1e-6 && end_sigma <= ref_last + 1e-3 + 1e-6 &&
+                           sigma > end_sigma;
         if (!consistent || !where) {
           ++disagreements;
           if (disagreements + bad_ends == before + 1) MESSAGE("case " << c << " way " << w << " slip " << r.slip << ": "
@@ -285,8 +288,8 @@ TEST_CASE("census: every way of asking returns the branch of a fixed-step contin
     if (disagreements + bad_ends > before) open_cases.push_back(c);
     if (failures > failures_before) failed_cases.push_back(c);
   }
-  std::printf("census: %d cases, %d points, %d converged (%.1f %%), %d disagreements, %d failures, %d bad ends; "
-              "slowest cold solve %.1f ms\n  no branch:", cases, points, converged, 100.0 * converged / points,
+  std::printf("census, %s half: %d cases, %d points, %d converged (%.1f %%), %d disagreements, %d failures, %d bad ends; "
+              "slowest cold solve %.1f ms\n  no branch:", dir > 0.0 ? "driving" : "braking", cases, points, converged, 100.0 * converged / points,
               disagreements, failures, bad_ends, 1e3 * slowest);
   for (const auto& [s, n] : starts) std::printf(" %s %d", to_string(s), n);
   std::printf("\n  ends:");
@@ -298,6 +301,15 @@ TEST_CASE("census: every way of asking returns the branch of a fixed-step contin
   std::printf("\n");
   CHECK(open_cases.empty());
   CHECK(failed_cases.empty());
-  // the converged share of the census before every end was named and located (docs/robustness.md), on the same cases
-  if (default_census()) CHECK(100.0 * converged / points >= 69.2);
+  return 100.0 * converged / points;
 }
+
+}  // namespace
+
+TEST_CASE("census, driving half: every way of asking returns the branch of a fixed-step continuation, or its end") {
+  const double share = census_of(1.0);
+  // the converged share of the census before every end was named and located (docs/robustness.md), on the same cases
+  if (default_census()) CHECK(share >= 69.2);
+}
+
+TEST_CASE("census, braking half: the same to the locked wheel") { census_of(-1.0); }

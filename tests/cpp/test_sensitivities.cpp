@@ -153,3 +153,14 @@ TEST_CASE("sensitivities: only on request, and operating-point ones cost no extr
   // dTd/dW at fixed slip and speed agrees between the two requests
   CHECK(all.derivative(Output::Td, 1) == doctest::Approx(op.derivative(Output::Td, 1)).epsilon(1e-9));
 }
+
+TEST_CASE("sensitivities on braked states (paper case): skid, strong skid and the locked wheel") {
+  const Problem paper{presets::muro1993_wheel(), presets::muro1993_terrain(), {}, {}};
+  Check check;
+  // differences in slip are one-sided (forward) below 0; at -1 only forward differences stay in [-1, 1)
+  for (double slip : {-0.05, -0.3, -1.0}) REQUIRE(check_case(paper, slip, check, "braked"));
+  std::printf("braked states: %d derivatives compared, worst |exact - FD| / (|FD| + scale) = %.2g\n", check.compared,
+              check.worst);
+  CHECK(check.failed == 0);
+  CHECK(check.compared >= 3 * 18 * output_count * 9 / 10);
+}

@@ -9,6 +9,8 @@
 #include <terrawheel/solver.hpp>
 #include <terrawheel/sweep.hpp>
 
+#include "census.hpp"
+
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -483,7 +485,7 @@ TEST_CASE("bad slip or load per call: InvalidInput from try_solve, std::invalid_
   Solver solver(paper_wheel, paper_terrain);
   const Result before = solver.solve(0.1);
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  for (double slip : {-0.1, 1.0, 1.5, nan, inf, -inf}) {
+  for (double slip : {-1.1, std::nextafter(-1.0, -2.0), 1.0, 1.5, nan, inf, -inf}) {
     INFO("slip " << slip);
     const Result r = solver.try_solve(slip);
     CHECK(r.status == Status::InvalidInput);
@@ -512,6 +514,7 @@ TEST_CASE("bad slip or load per call: InvalidInput from try_solve, std::invalid_
   CHECK(solver.wheel().load == paper_wheel.load);
   // the edges of the valid range
   CHECK(solver.try_solve(0.0).converged());
+  CHECK(solver.try_solve(-1.0).converged());  // the locked wheel
   CHECK(solver.try_solve(std::nextafter(1.0, 0.0)).status == Status::TractionLimit);
 }
 
@@ -558,4 +561,26 @@ TEST_CASE("distribution: a converged Result of a loose tolerance is an equilibri
   stiffer.kphi1 *= 2;
   const Result h = Solver(paper_wheel, stiffer).solve(0.1);
   CHECK_THROWS_AS(solver.distribution(h, 11), std::invalid_argument);
+}
+
+TEST_CASE("a cold solve at a fold answers the fold: Fold just past it, the state just below it") {
+  // census cases whose driving half ends by a fold; before the fold was polished (Newton on the fold system) a
+  // cold solve 2e-15 past it could converge (case 53, 114) or fail, the located slips of two calls differing by
+  // up to 1.6e-11 (case 56)
+  for (int c : {53, 56, 67, 114}) {
+    INFO("census case " << c);
+    const Problem p = census::make_case(1993, c);
+    const Result end = Solver(p).try_solve(0.95);
+    REQUIRE(end.status == Status::Fold);
+    const double fold = end.last_solved_slip;
+    for (double past : {2e-15, 1e-14, 1e-12, 1e-9}) {
+      const Result r = Solver(p).try_solve(fold + past);
+      CHECK(r.status == Status::Fold);
+      CHECK(std::abs(r.last_solved_slip - fold) <= 1e-14);
+    }
+    for (double below : {1e-15, 1e-9}) {
+      const Result r = Solver(p).try_solve(fold - below);
+      CHECK(r.status == Status::Converged);
+    }
+  }
 }

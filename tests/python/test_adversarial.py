@@ -496,12 +496,12 @@ def test_invalid_slips_are_marked_and_valid_ones_still_come_back(solver):
     valid = np.round(np.linspace(0.0, 0.3, 31), 12)
     slips = []
     for k, s in enumerate(valid):  # an invalid slip after every valid one, across several sweep blocks
-        slips += [s, (-1.0, 1.0, 2.0, -1e-300, 1e300)[k % 5]]
+        slips += [s, (-1.5, 1.0, 2.0, -1.0000001, 1e300)[k % 5]]
     slips = np.array(slips)
     for threads in (1, 3):
         sweep = solver.sweep(slips, threads=threads)
         assert np.array_equal(sweep.slip, slips)
-        invalid = (slips < 0) | (slips >= 1)
+        invalid = (slips < -1) | (slips >= 1)
         assert (sweep.status[invalid] == tw.Status.INVALID_INPUT).all()
         assert (sweep.status[~invalid] == tw.Status.CONVERGED).all()
         for name in FIELDS:
@@ -516,7 +516,7 @@ def test_invalid_slips_are_marked_and_valid_ones_still_come_back(solver):
 
 def test_non_finite_points_are_marked_and_the_others_still_come_back(solver):
     before = solver.solve(0.1)
-    for bad in ([0.1, math.nan, 0.2], [0.1, -1.0, math.inf], np.array([0.1, 2.0, -math.inf])):
+    for bad in ([0.1, math.nan, 0.2], [0.1, -1.5, math.inf], np.array([0.1, 2.0, -math.inf])):
         for threads in (1, 2):
             sweep = solver.sweep(bad, threads=threads)
             assert sweep.status.tolist() == [tw.Status.CONVERGED, tw.Status.INVALID_INPUT,
@@ -534,7 +534,7 @@ def test_non_finite_points_are_marked_and_the_others_still_come_back(solver):
 
 
 def test_batch_marks_invalid_loads_and_slips(solver):
-    slips = np.array([0.1, 0.1, 0.1, 1.0, 0.1, -1.0, 0.2, 0.1])
+    slips = np.array([0.1, 0.1, 0.1, 1.0, 0.1, -1.5, 0.2, 0.1])
     loads = np.array([1520.0, 0.0, -1.0, 1520.0, 1e-300, 1520.0, 1520.0, 5e-324])
     batch = solver.solve_batch(slips, loads, threads=2)
     S = tw.Status

@@ -132,8 +132,8 @@ def test_solver_error_has_flag_and_message(paper):
 
 
 def test_bad_slip_and_load_raise_value_error(solver):
-    for slip in (-0.1, 1.0, 1.5, math.nan, math.inf):
-        with pytest.raises(ValueError, match=r"^slip = .* is invalid: must be in \[0, 1\)"):
+    for slip in (-1.1, 1.0, 1.5, math.nan, math.inf):
+        with pytest.raises(ValueError, match=r"^slip = .* is invalid: must be in \[-1, 1\)"):
             solver.solve(slip)
         assert solver.try_solve(slip).status == tw.Status.INVALID_INPUT
     for load in (0.0, -1.0, math.nan, math.inf):
@@ -421,7 +421,7 @@ def test_sweep_matches_single_solves(paper_sweep, solver):
 
 
 def test_sweep_marks_invalid_slips_without_raising(solver):
-    slips = [-0.1, 0.05, 1.0, 0.1, 1.5, PAST_BRANCH_END, math.nan, math.inf, -math.inf]
+    slips = [-1.1, 0.05, 1.0, 0.1, 1.5, PAST_BRANCH_END, math.nan, math.inf, -math.inf]
     sweep = solver.sweep(slips)
     S = tw.Status
     expected = [S.INVALID_INPUT, S.CONVERGED, S.INVALID_INPUT, S.CONVERGED, S.INVALID_INPUT, S.TRACTION_LIMIT,

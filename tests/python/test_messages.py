@@ -70,6 +70,6 @@ def test_sweep_of_none_is_a_type_error(solver):
 def test_numbers_in_messages_read_as_typed(solver):
     with pytest.raises(ValueError) as info:
         solver.solve(8.09)
-    assert str(info.value) == "slip = 8.09 is invalid: must be in [0, 1)"
+    assert str(info.value) == "slip = 8.09 is invalid: must be in [-1, 1)"
     with pytest.raises(ValueError, match=r"wheel\.radius = -0\.16 is invalid"):
         tw.Wheel(**{**WHEEL, "radius": -0.16})

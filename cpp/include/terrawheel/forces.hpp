@@ -53,11 +53,37 @@ T vertical_traction_zero(const BasicContactStress<T, P>& c) {
   return T(0.5 * (a + b));  // the clamped integrand is continuous here: the point needs no gradient
 }
 
-/// Sorted breakpoints of [-theta_r, theta_f] where an integrand is not smooth: the switch, theta_dmax (a kink of
-/// Vp's clamp), for MaxStress the end of the plateau, and with adhesion the zero of p_v and the angles where sigma
-/// is clamped at 0. Returns the number of points written (2 to 10).
+/// Braking: the angles of (-theta_r, theta_f) where the slip displacement j (eq. 4) changes sign, where the shear of
+/// eq. 19 has a kink (|j|). j(theta_f) = 0 and j' = R(v cos theta - w) vanishes at +-acos(w / v): j is monotone on
+/// the pieces between those angles, so each holds at most one root (at most two in all). tau is continuous there:
+/// the integrals need no gradient of these points. Returns the number written to out.
 template <class T, class P>
-int breakpoints(const BasicContactStress<T, P>& c, std::array<T, 10>& out) {
+int slip_reversals(const BasicContactStress<T, P>& c, std::array<double, 2>& out) {
+  const BasicKinematics<T, P>& k = c.kinematics();
+  if (!braking(k.slip())) return 0;  // driving: j >= 0 (eq. 4)
+  const double lo = -value(c.theta_r()), hi = value(c.theta_f());
+  const double turn = std::acos(std::min(value(k.ratios().rim) / value(k.ratios().travel), 1.0));
+  std::array<double, 4> ends{{lo, -turn, turn, hi}};
+  auto j = [&](double th) { return value(k.slip_amount(T(th))); };
+  int n = 0;
+  double a = lo;
+  for (int e = 1; e < 4; ++e) {
+    const double b = std::min(std::max(ends[e], a), hi);
+    if (b > a && b < hi) {  // the piece ending at theta_f has its root at theta_f itself
+      const double fa = j(a), fb = j(b);
+      if ((fa < 0.0) != (fb < 0.0) && fa != 0.0 && fb != 0.0)
+        out[n++] = illinois(j, a, b, fa, fb, 1e-15 * (1.0 + b - a));
+    }
+    a = b;
+  }
+  return n;
+}
+
+/// Sorted breakpoints of [-theta_r, theta_f] where an integrand is not smooth: the switch, theta_dmax (a kink of
+/// Vp's clamp), for MaxStress the end of the plateau, when braking the sign changes of j, and with adhesion the zero
+/// of p_v and the angles where sigma is clamped at 0. Returns the number of points written (2 to 12).
+template <class T, class P>
+int breakpoints(const BasicContactStress<T, P>& c, std::array<T, 12>& out) {
   const T lo = -c.theta_r(), hi = c.theta_f();
   std::array<T, 4> inner{{c.theta_back(), c.theta_switch(), c.theta_dmax(), vertical_traction_zero(c)}};
   std::sort(inner.begin(), inner.end());
@@ -66,6 +92,11 @@ int breakpoints(const BasicContactStress<T, P>& c, std::array<T, 10>& out) {
   for (const T& x : inner)
     if (x > out[n - 1] + 1e-13 && x < hi - 1e-13) out[n++] = x;
   out[n++] = hi;
+  std::array<double, 2> reversals{};
+  const int m = slip_reversals(c, reversals);
+  for (int i = 0; i < m; ++i)
+    if (reversals[i] > value(lo) + 1e-13 && reversals[i] < value(hi) - 1e-13) out[n++] = T(reversals[i]);
+  if (m > 0) std::sort(out.begin(), out.begin() + n, [](const T& x, const T& y) { return value(x) < value(y); });
   if (!(c.adhesion() > 0.0)) return n;
   // sigma = max(q - ca g sin(alpha + theta), 0) / den: where the numerator changes sign sigma has a kink. Sample it on
   // each smooth piece (just inside its ends: at the entry and the exit the numerator is 0 or tends to it), refine
@@ -96,7 +127,7 @@ int breakpoints(const BasicContactStress<T, P>& c, std::array<T, 10>& out) {
 /// Integral of f(StressPoint) over the contact, piece by piece.
 template <class T, class P, class F>
 void integrate_contact(const BasicContactStress<T, P>& c, const QuadratureRule& rule, F&& f) {
-  std::array<T, 10> pts;
+  std::array<T, 12> pts;
   const int n = breakpoints(c, pts);
   for (int k = 0; k + 1 < n; ++k) {
     const T a = pts[k], h = pts[k + 1] - pts[k];
@@ -110,6 +141,7 @@ template <class T, class P>
 BasicContactForces<T> evaluate_forces(const Wheel& geometry, const BasicOperatingPoint<P>& op,
                                       const BasicTerrain<P>& t, const ModelOptions& o, const QuadratureRule& rule,
                                       const T& theta_f, const T& theta_r, const T& td) {
+  using std::abs;
   using std::acos;
   using std::asin;
   using std::atan2;
@@ -138,9 +170,12 @@ BasicContactForces<T> evaluate_forces(const Wheel& geometry, const BasicOperatin
   f.load = B * R * vertical;
   f.torque = B * R * R * shear;
 
-  f.ground_slip = c.contact_length() * (slip / (1.0 - slip));  // eq. 28
+  const SpeedRatios<P>& ratio = c.kinematics().ratios();
+  f.ground_slip = c.contact_length() * (slip / ratio.travel);  // eq. 28: b (R omega - V) / V, signed
+  // A9: the slip sinkage of a skid, from the ground slip's magnitude, or none
+  const T sliding = o.skid_sinkage == SkidSinkage::Magnitude ? abs(f.ground_slip) : std::max(f.ground_slip, T(0.0));
   if (o.slip_sinkage == SlipSinkage::Integral) {
-    f.slip_sinkage = t.c0 * t.c2 * cpow(f.ground_slip, t.c2) / span * sink;
+    f.slip_sinkage = t.c0 * t.c2 * cpow(sliding, t.c2) / span * sink;
   } else {
     const int N = o.slip_sinkage_steps;
     T sum(0.0);
@@ -148,7 +183,7 @@ BasicContactForces<T> evaluate_forces(const Wheel& geometry, const BasicOperatin
       const BasicStressPoint<T> s = c.stresses(theta_f - span * (double(n) / N));
       sum += cpow(s.sigma * s.cos_t + s.tau * s.sin_t, t.c1);
     }
-    f.slip_sinkage = t.c0 * cpow(f.ground_slip / double(N), t.c2) * sum;
+    f.slip_sinkage = t.c0 * cpow(sliding / double(N), t.c2) * sum;
   }
   f.s0 = R * (1.0 - cos(theta_f));  // eq. 12
   f.u0 = R * (1.0 - cos(theta_r));  // eq. 13
@@ -158,9 +193,11 @@ BasicContactForces<T> evaluate_forces(const Wheel& geometry, const BasicOperatin
     return f;
   }
 
-  // eq. 31, A5: Lcd = B k1' int_0^s F(V_z) z^n1 dz
-  const T plate = o.rut_plate == RutPlate::ContactLength ? c.contact_length() : T(2.0 * M_PI * R * (1.0 - slip));
-  const T k1p = t.kc1 / plate + t.kphi1;
+  // eq. 31, A5: Lcd = B k1' int_0^s F(V_z) z^n1 dz; the wheel advances 2 pi R V / (R omega) per turn (infinite
+  // for the locked wheel: k1' = kphi1)
+  const T k1p = o.rut_plate == RutPlate::ContactLength
+                    ? t.kc1 / c.contact_length() + t.kphi1
+                    : T(t.kc1 * ratio.rim / (2.0 * M_PI * R * ratio.travel)) + t.kphi1;
   const T s = std::max(f.sinkage, T(0.0));
   if (o.compaction_speed == CompactionSpeed::None) {
     f.compaction = B * k1p * cpow(s, t.n1 + 1.0) / (t.n1 + 1.0);

@@ -1,15 +1,43 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// \file kinematics.hpp
-/// Rim kinematics of a driven wheel: amount of slip (eq. 4), rolling locus along the resultant force (eq. 15)
-/// and loading speed (eq. 16), in closed form. T is double, or a dual number for the Jacobian; P, the type of the
-/// operating point (slip, peripheral speed), is double, or T itself when derivatives with respect to it are wanted.
+/// Rim kinematics over the signed slip range: amount of slip (eq. 4), rolling locus along the resultant force
+/// (eq. 15) and loading speed (eq. 16), in closed form. T is double, or a dual number for the Jacobian; P, the type
+/// of the operating point (slip, reference speed), is double, or T itself when derivatives with respect to it are
+/// wanted.
+///
+/// The signed slip is i = (R omega - V) / u with the reference speed u = max(V, R omega) (docs/model.md, "Braking"):
+/// driving (i >= 0) R omega = u, V = u (1 - i) (eq. 2); braking (i < 0) V = u, R omega = u (1 + i); i = -1 is the
+/// locked wheel. The slip displacement j and the horizontal part of the locus d accumulate the rim's velocity
+/// (eqs. 1, 14) over the time R dtheta / u per angle: dtheta / omega, the paper's, when driving; the time the wheel
+/// takes to travel the arc R dtheta when braking, finite for the locked wheel. The vertical part of d is the
+/// rim's depth R (cos theta - cos theta_f) under either reading (eq. 11).
 
 #include <cmath>
 
+#include "terrawheel/detail/dual.hpp"
 #include "terrawheel/detail/inline.hpp"
 
 namespace terrawheel {
+
+/// Speeds over the reference speed u = max(V, R omega) at signed slip i: rim = R omega / u = min(1, 1 + i),
+/// travel = V / u = min(1, 1 - i); rim - travel = i on both sides. Their slopes in i step at i = 0 (the
+/// convention's, not the soil's: the reference speed switches from R omega to V there).
+template <class P>
+struct SpeedRatios {
+  P rim, travel;
+};
+/// True on the braked side, slip <= -0.0 (the sign bit: slip -0.0 is the braked side's limit at 0, with its
+/// one-sided derivatives; +0.0 the driving side's).
+template <class P>
+bool braking(const P& slip) noexcept {
+  return std::signbit(detail::value(slip));
+}
+template <class P>
+SpeedRatios<P> speed_ratios(const P& slip) noexcept {
+  if (!braking(slip)) return {P(1.0), 1.0 - slip};  // driving: eq. 2
+  return {1.0 + slip, P(1.0)};                                   // braking: the skid R omega / V - 1
+}
 
 /// Kinematic state of the rim point at one angle.
 template <class T>
@@ -21,13 +49,13 @@ struct BasicRimPoint {
 };
 using RimPoint = BasicRimPoint<double>;
 
-/// Kinematics of one contact: wheel radius R, peripheral speed R*omega, slip i_d, entry angle theta_f and
-/// direction alpha of the resultant force.
+/// Kinematics of one contact: wheel radius R, reference speed u (R omega when driving, V when braking), signed
+/// slip i, entry angle theta_f and direction alpha of the resultant force.
 template <class T, class P = double>
 class BasicKinematics {
  public:
   BasicKinematics(double radius, const P& peripheral_speed, const P& slip, const T& theta_f, const T& alpha) noexcept
-      : r_(radius), r_omega_(peripheral_speed), slip_(slip), theta_f_(theta_f), alpha_(alpha) {
+      : r_(radius), u_(peripheral_speed), slip_(slip), ratio_(speed_ratios(slip)), theta_f_(theta_f), alpha_(alpha) {
     using std::cos;
     using std::sin;
     sin_f_ = sin(theta_f);
@@ -36,10 +64,11 @@ class BasicKinematics {
     sin_a_ = sin(alpha);
   }
 
-  /// Everything at theta from one sine and cosine:
-  /// j_d = R[(tf - t) - (1 - i)(sin tf - sin t)] (eq. 4);
-  /// d = R[cos a (cos t - cos tf) + sin a ((sin tf - sin t) - (1 - i)(tf - t))], the closed form of eq. 15;
-  /// Vp = R omega [sin(t + a) - (1 - i) sin a] = -omega dd/dtheta (eq. 16).
+  /// Everything at theta from one sine and cosine, with w = R omega / u and v = V / u (speed_ratios):
+  /// j = R[w (tf - t) - v (sin tf - sin t)], eq. 1 (V_s = R omega - V cos t) integrated over R dtheta / u (eq. 4);
+  /// d = R[cos a (cos t - cos tf) + sin a (w (sin tf - sin t) - v (tf - t))], the closed form of eq. 15;
+  /// Vp = u [cos a sin t + sin a (w cos t - v)] = -(u / R) dd/dtheta, the loading speed (eq. 16).
+  /// Driving (w = 1, v = 1 - i) these are the paper's.
   TERRAWHEEL_HOT BasicRimPoint<T> point(const T& theta) const noexcept {
     using std::cos;
     using std::sin;
@@ -47,10 +76,11 @@ class BasicKinematics {
     p.sin_t = sin(theta);
     p.cos_t = cos(theta);
     const T ds = sin_f_ - p.sin_t, dt = theta_f_ - theta;
-    const P keep = 1.0 - slip_;
-    p.jd = r_ * (dt - keep * ds);
-    p.d = r_ * (cos_a_ * (p.cos_t - cos_f_) + sin_a_ * (ds - keep * dt));
-    p.vp = r_omega_ * (p.sin_t * cos_a_ + p.cos_t * sin_a_ - keep * sin_a_);
+    const P& w = ratio_.rim;
+    const P& keep = ratio_.travel;
+    p.jd = r_ * (w * dt - keep * ds);
+    p.d = r_ * (cos_a_ * (p.cos_t - cos_f_) + sin_a_ * (w * ds - keep * dt));
+    p.vp = u_ * (p.sin_t * cos_a_ + w * p.cos_t * sin_a_ - keep * sin_a_);
     return p;
   }
 
@@ -61,15 +91,29 @@ class BasicKinematics {
   /// Loading speed Vp(theta) (eq. 16) [m/s].
   T loading_speed(const T& theta) const noexcept { return point(theta).vp; }
 
-  /// Angle where d is largest (Vp = 0): asin((1 - i) sin alpha) - alpha.
+  /// Angle where d is largest (Vp = 0): cos a sin t + w sin a cos t = v sin a, so
+  /// asin(v sin a / h) - atan2(w sin a, cos a) with h = hypot(cos a, w sin a); driving (w = 1) asin((1 - i) sin a) - a.
+  /// It exists wherever |Td| < W: braking (v = 1) needs (1 - w^2) tan^2 a <= 1.
   T theta_dmax() const noexcept {
     using std::asin;
-    return asin((1.0 - slip_) * sin_a_) - alpha_;
+    using std::atan2;
+    using std::sqrt;
+    if (!braking(slip_)) return asin(ratio_.travel * sin_a_) - alpha_;  // the same angle, as printed
+    const T ws = ratio_.rim * sin_a_;
+    return asin(sin_a_ / sqrt(cos_a_ * cos_a_ + ws * ws)) - atan2(ws, cos_a_);
+  }
+
+  /// dVp/dtheta = u [cos a cos t - w sin a sin t].
+  T loading_speed_slope(const BasicRimPoint<T>& p) const noexcept {
+    return u_ * (p.cos_t * cos_a_ - ratio_.rim * p.sin_t * sin_a_);
   }
 
   double radius() const noexcept { return r_; }
-  const P& peripheral_speed() const noexcept { return r_omega_; }
+  /// The reference speed u = max(V, R omega).
+  const P& peripheral_speed() const noexcept { return u_; }
   const P& slip() const noexcept { return slip_; }
+  /// R omega / u and V / u.
+  const SpeedRatios<P>& ratios() const noexcept { return ratio_; }
   const T& theta_f() const noexcept { return theta_f_; }
   const T& alpha() const noexcept { return alpha_; }
   const T& cos_alpha() const noexcept { return cos_a_; }
@@ -77,7 +121,8 @@ class BasicKinematics {
 
  private:
   double r_;
-  P r_omega_, slip_;
+  P u_, slip_;
+  SpeedRatios<P> ratio_;
   T theta_f_, alpha_;
   T sin_f_, cos_f_, cos_a_, sin_a_;
 };

@@ -66,15 +66,17 @@ auto unloading_pressure(const Z& z, const ZM& z_max, const PM& p_max, const K& k
   return p > 0.0 ? p : R(0.0);
 }
 
-/// Fraction 1 - exp(-a j) of the shear strength mobilised at the shear displacement j (eq. 19).
+/// Fraction 1 - exp(-a j) of the shear strength mobilised at the shear displacement j (eq. 19); for j < 0 (a
+/// braked wheel's rim slides backwards over the soil) the same law on |j| with the sign of j: -(1 - exp(a j)).
 template <class J, class A>
 auto shear_fraction(const J& j, const A& a) noexcept {
   using std::exp;
-  return 1.0 - exp(-a * j);
+  using R = std::decay_t<decltype(1.0 - exp(-a * j))>;
+  return j >= 0.0 ? R(1.0 - exp(-a * j)) : R(exp(a * j) - 1.0);
 }
 
 /// Janosi-Hanamoto shear stress (eq. 19): (ca + sigma tan_phi)(1 - exp(-a j)) at normal stress sigma and shear
-/// displacement j >= 0.
+/// displacement j (signed as shear_fraction).
 template <class J, class S, class Ca, class Tp, class A>
 auto shear_stress(const J& j, const S& sigma, const Ca& ca, const Tp& tan_phi, const A& a) noexcept {
   return (ca + sigma * tan_phi) * shear_fraction(j, a);

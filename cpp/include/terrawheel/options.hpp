@@ -145,6 +145,36 @@ struct EnumTable<CorrectedEntry> {
   }};
 };
 
+/// A9: the slip sinkage (eqs. 23-29) of a braked wheel, whose ground slip j_s of eq. 28 is negative (the soil is
+/// dragged forwards). Values and meanings: EnumTable<SkidSinkage>.
+enum class SkidSinkage { Magnitude, None };
+
+template <>
+struct EnumTable<SkidSinkage> {
+  static constexpr const char* name = "SkidSinkage";
+  static constexpr const char* doc = "A9: the slip sinkage of a braked wheel (ground slip j_s < 0).";
+  static constexpr std::array<EnumValue<SkidSinkage>, 2> values{{
+      {SkidSinkage::Magnitude, "MAGNITUDE", "eq. 23 on |j_s|: the soil sinks under slip either way"},
+      {SkidSinkage::None, "NONE", "no slip sinkage when braking"},
+  }};
+};
+
+/// A10: the efficiency Ed (eq. 43) and the warning NoInputPower where the axle puts no power in (Qd <= 0, a
+/// braked wheel). Values and meanings: EnumTable<BrakingEfficiency>.
+enum class BrakingEfficiency { AxleOverDrawbar, NoInput };
+
+template <>
+struct EnumTable<BrakingEfficiency> {
+  static constexpr const char* name = "BrakingEfficiency";
+  static constexpr const char* doc =
+      "A10: the efficiency Ed (eq. 43) of a braked wheel, whose input power comes from the vehicle (E4 = Td V < 0).";
+  static constexpr std::array<EnumValue<BrakingEfficiency>, 2> values{{
+      {BrakingEfficiency::AxleOverDrawbar, "AXLE_OVER_DRAWBAR",
+       "E1/E4: the share of the power the vehicle puts in (-E4) that reaches the brake (-E1)"},
+      {BrakingEfficiency::NoInput, "NO_INPUT", "0 with the warning NO_INPUT_POWER, as for Qd <= 0 when driving"},
+  }};
+};
+
 /// Number of values of an option's enum.
 template <class E>
 inline constexpr int enum_count = static_cast<int>(EnumTable<E>::values.size());
@@ -178,6 +208,8 @@ struct ModelOptions {
   EccentricityMoment eccentricity_moment = EccentricityMoment::VerticalTraction;
   ResultantAngle resultant_angle = ResultantAngle::FromEccentricity;
   CorrectedEntry corrected_entry = CorrectedEntry::WheelDepth;
+  SkidSinkage skid_sinkage = SkidSinkage::Magnitude;
+  BrakingEfficiency braking_efficiency = BrakingEfficiency::AxleOverDrawbar;
 };
 
 /// Numerical settings. The defaults give about 1e-12 relative accuracy.
@@ -211,6 +243,8 @@ inline void validate(const ModelOptions& o) {
   detail::require_enum(o.eccentricity_moment, "options.eccentricity_moment");
   detail::require_enum(o.resultant_angle, "options.resultant_angle");
   detail::require_enum(o.corrected_entry, "options.corrected_entry");
+  detail::require_enum(o.skid_sinkage, "options.skid_sinkage");
+  detail::require_enum(o.braking_efficiency, "options.braking_efficiency");
   // the literal sum costs one stress evaluation per term in every residual evaluation
   detail::require(o.slip_sinkage_steps >= 1 && o.slip_sinkage_steps <= 1000, "options.slip_sinkage_steps",
                   o.slip_sinkage_steps, "an integer in [1, 1000]");

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// \file results.hpp
-/// The state of a driven wheel at one slip ratio, and the stress distributions on request.
+/// The state of a wheel at one signed slip (driving or braking), and the stress distributions on request.
 
 #include <array>
 #include <cmath>
@@ -56,7 +56,7 @@ constexpr bool no_equilibrium(Status s) noexcept {
 /// Warnings of a converged Result (bits of Result::warnings).
 enum Warning : unsigned {
   RateLawExtrapolated = 1u,  ///< the largest loading speed Vp(theta_f) exceeds Terrain::rate_speed_max
-  NoInputPower = 2u,         ///< Qd <= 0: no input power, efficiency reported as 0
+  NoInputPower = 2u,         ///< Qd <= 0 and no braking input (BrakingEfficiency, A10): efficiency reported as 0
   NoCompaction = 4u,         ///< Lcd = 0 (no rut): l_d of eq. 37 is undefined, reported as 0
 };
 
@@ -78,14 +78,14 @@ enum class Sensitivities {
   All,             ///< and with respect to the 15 terrain constants
 };
 
-/// The driven wheel at one operating point. SI units; NaN where the solve failed.
+/// The wheel at one operating point. SI units; NaN where the solve failed.
 struct Result {
   Status status = Status::SolverFailure;
   const char* reason = "";       ///< why the solve did not converge ("" when it did); a static string
   unsigned warnings = 0;         ///< bits of Warning
-  double slip = NAN;             ///< i_d [-]
+  double slip = NAN;             ///< signed slip i = (R omega - V) / max(V, R omega) [-]
   double load = NAN;             ///< W [N]
-  double peripheral_speed = NAN; ///< R omega [m/s]
+  double peripheral_speed = NAN; ///< reference speed u = max(V, R omega): R omega driving, V braking [m/s]
   double theta_f = NAN;          ///< entry angle [rad]
   double theta_r = NAN;          ///< exit angle [rad]
   double theta_switch = NAN;     ///< loading/unloading switch angle of eq. 17 [rad]
@@ -106,11 +106,11 @@ struct Result {
   double theta_ed = NAN;         ///< angle of G (eq. 35) [rad]
   double e1 = NAN;               ///< effective input energy per second (eq. 39) [W]
   double e2 = NAN;               ///< sinkage deformation energy per second (eq. 40) [W]
-  double e3 = NAN;               ///< slip energy per second (eq. 41) [W]
+  double e3 = NAN;               ///< slip energy per second (eq. 41), (Qd/R)(R omega - V) [W]
   double e4 = NAN;               ///< effective drawbar pull energy per second (eq. 42) [W]
   double energy_residual = NAN;  ///< E1 - E2 - E3 - E4 = V (Qd/R)(1 - cos theta_ed) [W]
-  double efficiency = NAN;       ///< tractive power efficiency Ed (eq. 43) [-]; 0 if Qd <= 0 (Warning::NoInputPower)
-  double speed = NAN;            ///< wheel speed V (eq. 2) [m/s]
+  double efficiency = NAN;       ///< Ed = E4/E1 (eq. 43) [-]; braking E1/E4 (A10); 0 with Warning::NoInputPower
+  double speed = NAN;            ///< wheel speed V (eq. 2; u when braking) [m/s]
   double contact_length = NAN;   ///< b = R(sin theta_f + sin theta_r) [m]
   std::array<double, 3> residual{{NAN, NAN, NAN}};  ///< vertical force /W, exit condition /R, Td consistency /W
   int iterations = 0;            ///< Newton iterations, summed over all attempts
@@ -147,9 +147,11 @@ struct ResultField {
 
 /// Every scalar output, in display order.
 inline constexpr std::array<ResultField, 30> result_fields{{
-    {"slip", &Result::slip, "-", "i_d", "slip ratio 1 - V/(R omega) (eq. 2)"},
+    {"slip", &Result::slip, "-", "i",
+     "signed slip (R omega - V) / max(V, R omega): 1 - V/(R omega) driving (eq. 2), R omega/V - 1 braking"},
     {"load", &Result::load, "N", "W", "axle load"},
-    {"peripheral_speed", &Result::peripheral_speed, "m/s", "R omega", "peripheral speed of the rim (eq. 2)"},
+    {"peripheral_speed", &Result::peripheral_speed, "m/s", "u",
+     "reference speed max(V, R omega), held along the slip axis: R omega driving (eq. 2), V braking"},
     {"theta_f", &Result::theta_f, "rad", "theta_f",
      "entry angle: where the rim meets the soil surface, in front of the bottom-dead-centre"},
     {"theta_r", &Result::theta_r, "rad", "theta_r",
@@ -179,14 +181,14 @@ inline constexpr std::array<ResultField, 30> result_fields{{
      "angle of G, the point of the resultant force (eq. 35; resultant_angle, A7)"},
     {"e1", &Result::e1, "W", "E1", "effective input energy per second, Qd omega (eq. 39)"},
     {"e2", &Result::e2, "W", "E2", "sinkage deformation energy per second, Lcd V (eq. 40)"},
-    {"e3", &Result::e3, "W", "E3", "slip energy per second, Qd omega i_d (eq. 41)"},
+    {"e3", &Result::e3, "W", "E3", "slip energy per second, (Qd/R)(R omega - V) = Qd omega i_d (eq. 41)"},
     {"e4", &Result::e4, "W", "E4", "effective drawbar pull energy per second, Td V (eq. 42)"},
     {"energy_residual", &Result::energy_residual, "W", "E1-E2-E3-E4",
      "energy balance residual, V (Qd/R)(1 - cos theta_ed) (eq. 38)"},
     {"efficiency", &Result::efficiency, "-", "Ed",
-     "tractive power efficiency E4/E1 (eq. 43): the paper's Ed, not the eccentricity `ed`; 0 if Qd <= 0 (warning "
-     "NO_INPUT_POWER)"},
-    {"speed", &Result::speed, "m/s", "V", "wheel (travel) speed R omega (1 - i_d) (eq. 2)"},
+     "tractive power efficiency E4/E1 (eq. 43): the paper's Ed, not the eccentricity `ed`; braking E1/E4, the share "
+     "of the vehicle's power that reaches the brake (braking_efficiency, A10); 0 with the warning NO_INPUT_POWER"},
+    {"speed", &Result::speed, "m/s", "V", "wheel (travel) speed: R omega (1 - i) driving (eq. 2), u braking"},
     {"contact_length", &Result::contact_length, "m", "b", "contact length R(sin theta_f + sin theta_r)"},
     {"max_loading_speed", &Result::max_loading_speed, "m/s", "Vp(theta_f)",
      "largest loading speed of the contact, at the entry (eq. 16): compare with the terrain's rate_speed_max"},

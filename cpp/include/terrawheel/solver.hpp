@@ -58,10 +58,12 @@ struct BranchPoint {
   Eigen::Matrix3d fx = Eigen::Matrix3d::Zero();  ///< dF/dx there: the first Jacobian of a corrector from it
 };
 
-/// The equilibrium branch at one (load, peripheral speed), as far as it has been followed: fixed storage, no
-/// allocation. Points are in increasing slip; the end, once located, answers every larger slip at once.
+/// One half of the equilibrium branch at one (load, reference speed), as far as it has been followed: fixed storage,
+/// no allocation. Its parameter is |slip| (slip = dir |slip|): points are in increasing |slip| from the slip-0
+/// state; the end, once located, answers every larger |slip| at once. Point slips and tangents are in |slip|.
 struct Branch {
   static constexpr int capacity = 96;
+  double dir = 1.0;  ///< +1: the driving half (slip >= 0); -1: the braking half (slip <= 0)
   double load = NAN, speed = NAN;
   Status start = Status::SolverFailure;  ///< Converged when the branch exists (a state at slip 0 was found)
   const char* start_reason = "";
@@ -73,6 +75,17 @@ struct Branch {
   double end_slip = INFINITY;
   Vec3 end_state{{NAN, NAN, NAN}};
   bool at(double l, double v) const noexcept { return load == l && speed == v; }
+};
+
+/// Both halves of the branch through slip 0 (their first points are the same state, with the one-sided
+/// tangents).
+struct Branches {
+  std::array<Branch, 2> half{{Branch{}, braking_half()}};
+  static Branch braking_half() noexcept {
+    Branch b;
+    b.dir = -1.0;
+    return b;
+  }
 };
 
 /// The predictor at `slip` from two states a, b of one (load, speed) with their tangents in slip, `from` being one
@@ -152,11 +165,13 @@ class Solver {
   void reset() noexcept {
     const std::lock_guard<std::mutex> lock(mutex_);  // another thread may be inside a call on this Solver
     warm_.valid = false;
-    branch_ = detail::Branch{};
+    branches_ = detail::Branches{};
+    half_ = &branches_.half[0];
   }
 
-  /// The equilibrium at slip i_d in [0, 1) for the wheel's load and peripheral speed. Never throws, never
-  /// allocates: failures are reported in Result::status and Result::reason.
+  /// The equilibrium at signed slip i in [-1, 1) (docs/model.md, "Braking") for the wheel's load and reference
+  /// speed u (the peripheral speed R omega when driving, i >= 0; the travel speed V when braking, i < 0; i = -1 is
+  /// the locked wheel). Never throws, never allocates: failures are reported in Result::status and Result::reason.
   Result try_solve(double slip, Sensitivities want = Sensitivities::None) noexcept {
     return try_solve(OperatingPoint{slip, pb_.wheel.load, pb_.wheel.peripheral_speed}, want);
   }
@@ -164,7 +179,7 @@ class Solver {
   Result try_solve(double slip, double load, Sensitivities want = Sensitivities::None) noexcept {
     return try_solve(OperatingPoint{slip, load, pb_.wheel.peripheral_speed}, want);
   }
-  /// At slip i_d, axle load W [N] and peripheral speed R omega [m/s]: a simulator's call at every step.
+  /// At slip i, axle load W [N] and reference speed u = max(V, R omega) [m/s]: a simulator's call at every step.
   Result try_solve(double slip, double load, double peripheral_speed,
                    Sensitivities want = Sensitivities::None) noexcept {
     return try_solve(OperatingPoint{slip, load, peripheral_speed}, want);
@@ -186,12 +201,13 @@ class Solver {
   }
   Result solve(const OperatingPoint& op, Sensitivities want = Sensitivities::None);
 
-  /// The branch this Solver followed last (for seeding other Solvers with seed()).
-  const detail::Branch& branch() const noexcept { return branch_; }
+  /// The branch this Solver followed last, both halves (for seeding other Solvers with seed()).
+  const detail::Branches& branch() const noexcept { return branches_; }
   /// Adopts a branch followed by another Solver of the same problem, and forgets the previous solution.
-  void seed(const detail::Branch& b) noexcept {
+  void seed(const detail::Branches& b) noexcept {
     const std::lock_guard<std::mutex> lock(mutex_);
-    branch_ = b;
+    branches_ = b;
+    half_ = &branches_.half[0];
     warm_.valid = false;
   }
 
@@ -252,7 +268,7 @@ class Solver {
   }
 
   static const char* invalid(const OperatingPoint& op) noexcept {
-    if (!(op.slip >= 0.0 && op.slip < 1.0)) return "slip must be in [0, 1)";
+    if (!(op.slip >= -1.0 && op.slip < 1.0)) return "slip must be in [-1, 1)";
     if (!(std::isfinite(op.load) && op.load > 0.0)) return "load must be finite and > 0";
     if (!(std::isfinite(op.speed) && op.speed > 0.0)) return "peripheral_speed must be finite and > 0";
     return nullptr;
@@ -341,8 +357,9 @@ class Solver {
   }
 
   bool is_linearised(const OperatingPoint& op, const Vec3& x) const noexcept {
-    return lin_valid_ && lin_x_ == x && lin_op_.slip == op.slip && lin_op_.load == op.load &&
-           lin_op_.speed == op.speed;
+    // slip -0.0 is not +0.0: the braked side's one-sided derivatives (speed_ratios)
+    return lin_valid_ && lin_x_ == x && lin_op_.slip == op.slip && braking(lin_op_.slip) == braking(op.slip) &&
+           lin_op_.load == op.load && lin_op_.speed == op.speed;
   }
   /// linearise<6> at (op, x), kept for the rest of the call: correct() checks the solution with it, and the
   /// branch point or the Result at that solution is made from it.
@@ -383,13 +400,14 @@ class Solver {
     return lin;
   }
 
-  /// Depth s0 + s_s of the rim's lowest point and its total derivative along the branch.
+  /// Depth s0 + s_s of the rim's lowest point and its total derivative along the branch (in its parameter
+  /// |slip|: `dir` = d slip / d|slip|).
   template <int N>
-  static void depth_along(const detail::Linearisation<N>& lin, detail::BranchPoint& p) noexcept {
+  static void depth_along(const detail::Linearisation<N>& lin, double dir, detail::BranchPoint& p) noexcept {
     const auto depth = lin.forces.s0 + lin.forces.slip_sinkage;
     p.depth = depth.v;
-    p.ddepth = depth.g[3];
-    for (int k = 0; k < 3; ++k) p.ddepth += depth.g[k] * lin.dxdp(k, 0);
+    p.ddepth = depth.g[3] * dir;
+    for (int k = 0; k < 3; ++k) p.ddepth += depth.g[k] * lin.dxdp(k, 0) * dir;
   }
 
   // ---- correctors ----------------------------------------------------------------------------------------------
@@ -465,7 +483,7 @@ class Solver {
   /// The rest state of the flow chart (i_d = 0, alpha = 0) at the branch's load and speed: theta_r from the exit
   /// condition for each theta_f, theta_f from the vertical balance, both by bracketed root finding.
   bool rest_state(Vec3& rest) noexcept {
-    const OperatingPoint op{0.0, branch_.load, branch_.speed};
+    const OperatingPoint op = op_at(0.0);
     constexpr double half_pi = 0.5 * M_PI, tiny = 1e-9;
     auto theta_r_for = [&](double theta_f) -> double {
       auto exit = [&](double tr) {
@@ -515,11 +533,11 @@ class Solver {
     }
     if (!(flo < 0.0) || !(fhi > 0.0)) {  // at theta_f -> pi/2 the soil still cannot carry the load, or no state
       if (fhi <= 0.0) {
-        branch_.start = Status::SinksPastRadius;
-        branch_.start_reason = "the wheel sinks to its axle at rest: the soil cannot carry the load";
+        half_->start = Status::SinksPastRadius;
+        half_->start_reason = "the wheel sinks to its axle at rest: the soil cannot carry the load";
       } else {
-        branch_.start = Status::NoRestState;
-        branch_.start_reason = no_exit ? no_exit_message : "no rest state (slip 0, alpha 0): the vertical balance "
+        half_->start = Status::NoRestState;
+        half_->start_reason = no_exit ? no_exit_message : "no rest state (slip 0, alpha 0): the vertical balance "
                                                            "has no root";
       }
       return false;
@@ -527,18 +545,41 @@ class Solver {
     const double tf = detail::illinois(vertical, lo, hi, flo, fhi, 1e-10);
     rest = {tf, theta_r_for(tf), 0.0};
     if (std::isfinite(rest[1])) return true;
-    branch_.start = Status::NoRestState;
-    branch_.start_reason = no_exit_message;
+    half_->start = Status::NoRestState;
+    half_->start_reason = no_exit_message;
     return false;
   }
 
-  /// Starts the branch at (load, speed): the rest state, then Newton from it at slip 0 (the rest state is only a
-  /// start: at slip 0 the equilibrium has alpha != 0).
-  void start_branch(double load, double speed) noexcept {
-    branch_ = detail::Branch{};
-    branch_.load = load;
-    branch_.speed = speed;
-    branch_.start_reason = "";
+  /// Starts both halves of the branch at (load, speed): the driving half from the rest state (start_driving), the
+  /// braking half at the same slip-0 state with the tangent of slip -> 0- (slip -0.0 takes the braked side's
+  /// kinematics, speed_ratios). Leaves the half of `dir` current.
+  void start_branch(double load, double speed, double dir) noexcept {
+    branches_ = detail::Branches{};
+    half_ = &branches_.half[0];
+    start_driving(load, speed);
+    detail::Branch& back = branches_.half[1];
+    back.load = load, back.speed = speed;
+    back.start = half_->start, back.start_reason = half_->start_reason, back.sign = half_->sign;
+    if (half_->start == Status::Converged) {
+      const Vec3 x = half_->points[0].x;
+      half_ = &back;
+      detail::BranchPoint p;
+      if (make_point(0.0, x, p)) {
+        push(p);
+      } else {
+        back.start = Status::SolverFailure;
+        back.start_reason = "the Jacobian is singular at slip 0";
+      }
+    }
+    half_ = &branches_.half[dir > 0.0 ? 0 : 1];
+  }
+
+  /// The driving half: the rest state, then Newton from it at slip 0 (the rest state is only a start: at slip 0
+  /// the equilibrium has alpha != 0).
+  void start_driving(double load, double speed) noexcept {
+    half_->load = load;
+    half_->speed = speed;
+    half_->start_reason = "";
     Vec3 rest{}, x{};
     if (!rest_state(rest)) return;
     if (!correct({0.0, load, speed}, rest, rest, 0.0, INFINITY, x, nullptr, pb_.numerics.max_iterations) &&
@@ -546,12 +587,12 @@ class Solver {
       return;
     detail::BranchPoint p;
     if (!make_point(0.0, x, p)) {
-      branch_.start = Status::SolverFailure;
-      branch_.start_reason = "the Jacobian is singular at slip 0";
+      half_->start = Status::SolverFailure;
+      half_->start_reason = "the Jacobian is singular at slip 0";
       return;
     }
-    branch_.sign = p.fx.determinant() > 0.0 ? 1.0 : -1.0;
-    branch_.start = Status::Converged;
+    half_->sign = p.fx.determinant() > 0.0 ? 1.0 : -1.0;
+    half_->start = Status::Converged;
     push(p);
   }
 
@@ -560,14 +601,14 @@ class Solver {
   /// with the exact Jacobian (at most numerics.max_iterations per step). Where the path leaves the domain there is no slip-0 equilibrium connected to rest
   /// (Status::NoRestState); where it stalls inside, a SolverFailure.
   bool rest_homotopy(const Vec3& rest, Vec3& x) noexcept {
-    ws_.op = {0.0, branch_.load, branch_.speed};
+    ws_.op = op_at(0.0);
     x = rest;
     bool boundary = false;  // a trial since the last accepted step left the domain
     double h = 0.0, dh = 0.125;
     while (h < 1.0) {
       if (out_of_work()) {
-        branch_.start = Status::WorkLimit;
-        branch_.start_reason = work_limit_message;
+        half_->start = Status::WorkLimit;
+        half_->start_reason = work_limit_message;
         return false;
       }
       const double to = std::min(1.0, h + dh);
@@ -604,8 +645,8 @@ class Solver {
       }
       dh *= 0.25;
       if (dh < 1e-6) {
-        branch_.start = boundary ? Status::NoRestState : Status::SolverFailure;
-        branch_.start_reason = boundary ? "no equilibrium at slip 0 connected to the rest state: raising Td from 0 "
+        half_->start = boundary ? Status::NoRestState : Status::SolverFailure;
+        half_->start_reason = boundary ? "no equilibrium at slip 0 connected to the rest state: raising Td from 0 "
                                          "to the model's, the state leaves the domain"
                                        : "no equilibrium at slip 0 near the rest state (KINSOL failed, and so "
                                          "did the homotopy from rest)";
@@ -617,24 +658,24 @@ class Solver {
 
   /// A branch point at a converged state: its tangent in slip and the depth.
   bool make_point(double slip, const Vec3& x, detail::BranchPoint& p) noexcept {
-    const detail::Linearisation<6>& lin = linearised({slip, branch_.load, branch_.speed}, x);
+    const detail::Linearisation<6>& lin = linearised(op_at(slip), x);
     if (!lin.ok) return false;
     p.slip = slip;
     p.x = x;
     p.fx = lin.fx;
-    for (int k = 0; k < 3; ++k) p.dx[k] = lin.dxdp(k, 0);
-    depth_along(lin, p);
+    for (int k = 0; k < 3; ++k) p.dx[k] = lin.dxdp(k, 0) * half_->dir;
+    depth_along(lin, half_->dir, p);
     return true;
   }
 
   void push(const detail::BranchPoint& p) noexcept {
-    if (branch_.count < detail::Branch::capacity) branch_.points[branch_.count++] = p;
+    if (half_->count < detail::Branch::capacity) half_->points[half_->count++] = p;
   }
 
   Status end_branch(Status end, double slip, const Vec3& x) noexcept {
-    branch_.end = end;
-    branch_.end_slip = slip;
-    branch_.end_state = {x[0], x[1], x[2] * branch_.load};
+    half_->end = end;
+    half_->end_slip = slip;
+    half_->end_state = {x[0], x[1], x[2] * half_->load};
     return end;
   }
 
@@ -684,10 +725,10 @@ class Solver {
     double step = -event_value(kind, p, upper) / event_slope(kind, p, upper);
     for (int it = 0; it < 60 && !out_of_work(); ++it) {
       if (!(step > 0.0) || !std::isfinite(step)) return false;
-      const double s = std::min(base.slip + step, 1.0 - 1e-12);
+      const double s = std::min(base.slip + step, reach_max());
       Vec3 xp, x;
       for (int k = 0; k < 3; ++k) xp[k] = base.x[k] + base.dx[k] * (s - base.slip);
-      if (!correct({s, branch_.load, branch_.speed}, xp, base.x, branch_.sign, (s - base.slip) / max_step, x,
+      if (!correct(op_at(s), xp, base.x, half_->sign, (s - base.slip) / max_step, x,
                    &base.fx) ||
           !make_point(s, x, trial)) {
         step *= 0.5;  // beyond the condition, or too far for the corrector
@@ -719,15 +760,15 @@ class Solver {
     for (int k = 0; k < 3; ++k) x[k] = p.x[k] + p.dx[k] * (slip - p.slip);
     const double scale = kind == Status::SinksPastRadius ? pb_.wheel.radius : 1.0;
     for (int it = 0; it < corrector_iterations && !out_of_work(); ++it) {
-      if (!(slip > p.slip && slip < 1.0)) return false;
-      const detail::Linearisation<6> lin = linearise<6>({slip, branch_.load, branch_.speed}, x);
+      if (!(slip > p.slip && in_reach(slip))) return false;
+      const detail::Linearisation<6> lin = linearise<6>(op_at(slip), x);
       if (lin.forces.domain != Domain::Inside) return false;
       Eigen::Matrix4d j = Eigen::Matrix4d::Zero();
       Eigen::Vector4d r;
       for (int i = 0; i < 3; ++i) {
         r[i] = lin.forces.residual[i].v;
         for (int c = 0; c < 3; ++c) j(i, c) = lin.fx(i, c);
-        j(i, 3) = lin.fp(i, 0);
+        j(i, 3) = lin.fp(i, 0) * half_->dir;
       }
       switch (kind) {  // g >= 0 inside, as event_value
         case Status::TractionLimit:
@@ -741,18 +782,18 @@ class Solver {
         default: {
           const auto depth = lin.forces.s0 + lin.forces.slip_sinkage;
           r[3] = pb_.wheel.radius * (1.0 - end_margin) - depth.v;
-          for (int c = 0; c < 4; ++c) j(3, c) = -depth.g[c];
+          for (int c = 0; c < 4; ++c) j(3, c) = -depth.g[c] * (c == 3 ? half_->dir : 1.0);
         }
       }
       if (r.head<3>().cwiseAbs().maxCoeff() <= pb_.numerics.tolerance && std::abs(r[3]) <= 1e-13 * scale) {
-        if (!lin.ok || !(lin.fx.determinant() * branch_.sign > 0.0) || !(x[0] >= min_entry_angle - 1e-13) ||
+        if (!lin.ok || !(lin.fx.determinant() * half_->sign > 0.0) || !(x[0] >= min_entry_angle - 1e-13) ||
             !(std::abs(lin.forces.ed.v) < pb_.wheel.radius))
           return false;
         at.slip = slip;
         at.x = x;
         at.fx = lin.fx;
-        for (int k = 0; k < 3; ++k) at.dx[k] = lin.dxdp(k, 0);
-        depth_along(lin, at);
+        for (int k = 0; k < 3; ++k) at.dx[k] = lin.dxdp(k, 0) * half_->dir;
+        depth_along(lin, half_->dir, at);
         return true;
       }
       const Eigen::Vector4d d = j.partialPivLu().solve(r);
@@ -766,8 +807,8 @@ class Solver {
   /// Follows the branch in slip from its last point to `target`, recording the points, and locates its end on the
   /// way. Returns Converged with x at target, or the end's status.
   Status follow(double target, Vec3& x) noexcept {
-    detail::BranchPoint cur = branch_.points[branch_.count - 1];
-    double h = branch_.step;
+    detail::BranchPoint cur = half_->points[half_->count - 1];
+    double h = half_->step;
     bool record = true;  // false after a restart from the first point: its points would not be in slip order
     while (true) {
       if (out_of_work()) return Status::WorkLimit;
@@ -801,12 +842,12 @@ class Solver {
       const int before = work_.iterations;
       detail::BranchPoint np;
       const double reach = singular_start ? 1.0 : (next - cur.slip) / max_step;
-      if (correct({next, branch_.load, branch_.speed}, xp, cur.x, branch_.sign, reach, xc, &cur.fx) &&
+      if (correct(op_at(next), xp, cur.x, half_->sign, reach, xc, &cur.fx) &&
           make_point(next, xc, np)) {
         const int used = work_.iterations - before;
         if (used <= 5) h = std::min(2.0 * h, max_step);
         cur = np;
-        if (record) push(np), branch_.step = h;
+        if (record) push(np), half_->step = h;
         if (next >= target) {
           x = xc;
           return Status::Converged;
@@ -817,9 +858,9 @@ class Solver {
       h = 0.25 * (next - cur.slip);
       if (h < 1e-4 && cur.slip > 0.0 && fold_ahead(cur)) return follow_fold(cur, target, x);
       if (h < min_step) {
-        if (record && branch_.count > 1) {  // the steps from this point stall: follow again from the start
+        if (record && half_->count > 1) {  // the steps from this point stall: follow again from the start
           record = false;
-          cur = branch_.points[0];
+          cur = half_->points[0];
           h = 0.02;
           continue;
         }
@@ -841,15 +882,15 @@ class Solver {
 
   /// Residuals of the arclength corrector: F(x, slip) = 0 and t . (y - y0) = ds, y = (x, slip).
   bool evaluate4(const double* y, double* f) noexcept {
-    if (!(y[3] >= 0.0 && y[3] < 1.0)) return false;
-    const detail::Linearisation<6> lin = linearise<6>({y[3], branch_.load, branch_.speed}, {y[0], y[1], y[2]});
+    if (!(y[3] >= 0.0 && in_reach(y[3]))) return false;
+    const detail::Linearisation<6> lin = linearise<6>(op_at(y[3]), {y[0], y[1], y[2]});
     if (lin.forces.domain != Domain::Inside) return false;
     double c = -ws_.ds;
     for (int k = 0; k < 4; ++k) c += ws_.tangent[k] * (y[k] - ws_.y0[k]);
     for (int i = 0; i < 3; ++i) {
       if (f) f[i] = lin.forces.residual[i].v;
       for (int j = 0; j < 3; ++j) ws_.jacobian4(i, j) = lin.fx(i, j);
-      ws_.jacobian4(i, 3) = lin.fp(i, 0);
+      ws_.jacobian4(i, 3) = lin.fp(i, 0) * half_->dir;
     }
     if (f) f[3] = c;
     for (int k = 0; k < 4; ++k) ws_.jacobian4(3, k) = ws_.tangent[k], ws_.jacobian4_at[k] = y[k];
@@ -878,11 +919,11 @@ class Solver {
   /// Unit tangent of the solution curve at y: [dF/dx dF/dslip; t0^T] t = (0, 0, 0, 1), normalised, oriented
   /// along t0. False where the state is outside the domain.
   bool arc_tangent(const Vec4& y, const Vec4& t0, Vec4& t, detail::BranchPoint& p) noexcept {
-    const detail::Linearisation<6> lin = linearise<6>({y[3], branch_.load, branch_.speed}, {y[0], y[1], y[2]});
+    const detail::Linearisation<6> lin = linearise<6>(op_at(y[3]), {y[0], y[1], y[2]});
     if (lin.forces.domain != Domain::Inside) return false;
     Eigen::Matrix4d a;
     a.topLeftCorner<3, 3>() = lin.fx;
-    a.topRightCorner<3, 1>() = lin.fp.col(0);
+    a.topRightCorner<3, 1>() = lin.fp.col(0) * half_->dir;
     for (int k = 0; k < 4; ++k) a(3, k) = t0[k];
     const Eigen::Vector4d z = a.fullPivLu().solve(Eigen::Vector4d(0.0, 0.0, 0.0, 1.0));
     const double n = z.norm();
@@ -891,10 +932,12 @@ class Solver {
     p.slip = y[3];
     p.x = {y[0], y[1], y[2]};
     p.fx = lin.fx;
-    for (int k = 0; k < 3; ++k) p.dx[k] = lin.dxdp(k, 0);
+    for (int k = 0; k < 3; ++k) p.dx[k] = lin.dxdp(k, 0) * half_->dir;
     const auto depth = lin.forces.s0 + lin.forces.slip_sinkage;
     p.depth = depth.v;
-    p.ddepth = t[3] != 0.0 ? (depth.g[0] * t[0] + depth.g[1] * t[1] + depth.g[2] * t[2]) / t[3] + depth.g[3] : NAN;
+    p.ddepth = t[3] != 0.0
+                   ? (depth.g[0] * t[0] + depth.g[1] * t[1] + depth.g[2] * t[2]) / t[3] + depth.g[3] * half_->dir
+                   : NAN;
     return true;
   }
 
@@ -934,8 +977,8 @@ class Solver {
           if (te[3] <= 0.0) {
             double sigma_fold;
             const Status end = locate_fold(y, t, sigma, sigma_fold);
-            if (branch_.end_slip < target) return end;
-            if (arc_to_target(y, t, sigma_fold, target, x)) return Status::Converged;
+            if (half_->end_slip < target) return end;
+            if (arc_to_target(y, t, sigma_fold, target, x) || fold_answers(target, x)) return Status::Converged;
             work_.reason = "the correctors failed just before a located fold of the branch";
             return Status::SolverFailure;
           }
@@ -943,7 +986,7 @@ class Solver {
           detail::BranchPoint at;
           const bool met = locate_event(p, e.kind, at);
           const Status end = met ? end_branch(e.kind, at.slip, at.x) : end_branch(e.kind, ye[3], {ye[0], ye[1], ye[2]});
-          if (branch_.end_slip < target) return end;
+          if (half_->end_slip < target) return end;
           // the end lies at or beyond the target
           if (arc_to_target(y, t, sigma, target, x) || (met && from_point(at, target, x))) return Status::Converged;
           work_.reason = "the correctors failed just before a located end of the branch";
@@ -964,21 +1007,21 @@ class Solver {
       if (tc[3] <= 0.0) {  // the slip turned back between y and yc
         double sigma_fold;
         const Status end = locate_fold(y, t, ds, sigma_fold);
-        if (branch_.end_slip < target) return end;
-        if (arc_to_target(y, t, sigma_fold, target, x)) return Status::Converged;  // just before the fold
+        if (half_->end_slip < target) return end;
+        if (arc_to_target(y, t, sigma_fold, target, x) || fold_answers(target, x)) return Status::Converged;
         work_.reason = "the correctors failed just before a located fold of the branch";
         return Status::SolverFailure;
       }
       if (yc[3] >= target) {  // passed the target going forward: the corrector in slip from the arc point below
         Vec3 xp;
         for (int k = 0; k < 3; ++k) xp[k] = y[k] + t[k] / t[3] * (target - y[3]);
-        if (correct({target, branch_.load, branch_.speed}, xp, {y[0], y[1], y[2]}, branch_.sign,
+        if (correct(op_at(target), xp, {y[0], y[1], y[2]}, half_->sign,
                     (target - y[3]) / max_step, x, &p.fx))
           return Status::Converged;
         ds *= 0.5;
         continue;
       }
-      if (yc[3] > branch_.points[branch_.count - 1].slip + 1e-6) push(pc);
+      if (yc[3] > half_->points[half_->count - 1].slip + 1e-6) push(pc);
       y = yc, t = tc, p = pc;
       ds = std::min(2.0 * ds, 0.05);
     }
@@ -1041,7 +1084,75 @@ class Solver {
       detail::illinois([&](double s) { const double v = component(s); return std::isfinite(v) ? v : -1.0; }, a, b,
                        fa, fb, 1e-5 * ds, 30);
     }
+    polish_fold(best);
     return end_branch(Status::Fold, best[3], {best[0], best[1], best[2]});
+  }
+
+  /// The fold near y = (x, |slip|) exactly, whatever the arc it was bracketed on: Newton on the fold system
+  /// F(x, s) = 0, F_x phi = 0, phi0 . phi = 1 (phi the null vector of dF/dx), with the derivatives of F_x phi taken
+  /// as central differences of the exact F_x and F_s along phi (d/de F_x(x + e phi) = F_xx phi, by the symmetry of
+  /// second derivatives). The slip of the fold then agrees to rounding between calls that bracketed it on
+  /// different arcs, so a cold call just past it answers Fold. Keeps y where Newton does not converge nearby.
+  void polish_fold(Vec4& y) noexcept {
+    using Vec7 = Eigen::Matrix<double, 7, 1>;
+    auto jacobians = [&](const Eigen::Vector3d& x, double s, Eigen::Matrix3d& fx, Eigen::Vector3d& fs,
+                         Eigen::Vector3d* f) {
+      const detail::Linearisation<6> lin = linearise<6>(op_at(s), {x[0], x[1], x[2]});
+      if (lin.forces.domain != Domain::Inside) return false;
+      fx = lin.fx;
+      fs = lin.fp.col(0) * half_->dir;
+      if (f)
+        for (int i = 0; i < 3; ++i) (*f)[i] = lin.forces.residual[i].v;
+      return true;
+    };
+    Eigen::Vector3d x(y[0], y[1], y[2]), f, fs;
+    double s = y[3];
+    Eigen::Matrix3d fx;
+    if (!jacobians(x, s, fx, fs, &f)) return;
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(fx, Eigen::ComputeFullV);
+    Eigen::Vector3d phi = svd.matrixV().col(2);
+    const Eigen::Vector3d l = phi;
+    constexpr double h = 1e-6;
+    for (int it = 0; it < 8 && !out_of_work(); ++it) {
+      Eigen::Matrix3d fx_p, fx_m;
+      Eigen::Vector3d fs_p, fs_m;
+      if (!jacobians(x + h * phi, s, fx_p, fs_p, nullptr) || !jacobians(x - h * phi, s, fx_m, fs_m, nullptr)) return;
+      Eigen::Matrix<double, 7, 7> j = Eigen::Matrix<double, 7, 7>::Zero();
+      Vec7 g;
+      g << f, fx * phi, l.dot(phi) - 1.0;
+      j.block<3, 3>(0, 0) = fx;
+      j.block<3, 1>(0, 3) = fs;
+      j.block<3, 3>(3, 0) = (fx_p - fx_m) / (2.0 * h);
+      j.block<3, 1>(3, 3) = (fs_p - fs_m) / (2.0 * h);
+      j.block<3, 3>(3, 4) = fx;
+      j.block<1, 3>(6, 4) = l.transpose();
+      const Vec7 d = j.fullPivLu().solve(g);
+      if (!d.allFinite()) return;
+      x -= d.head<3>();
+      s -= d[3];
+      phi -= d.tail<3>();
+      if (!(std::abs(s - y[3]) <= 1e-8) || !((x - Eigen::Vector3d(y[0], y[1], y[2])).cwiseAbs().maxCoeff() <= 1e-3) ||
+          !(s >= 0.0 && in_reach(s)) || !jacobians(x, s, fx, fs, &f))
+        return;
+      if (std::abs(d[3]) <= 1e-15 * (1.0 + s) && f.cwiseAbs().maxCoeff() <= pb_.numerics.tolerance) {
+        y = {x[0], x[1], x[2], s};
+        return;
+      }
+    }
+  }
+
+  /// Where the correctors cannot reach a target within the fold's rounding of it (the branch is flat in slip
+  /// there), the fold's state answers it if it meets the tolerance at the target.
+  bool fold_answers(double target, Vec3& x) noexcept {
+    if (!(target <= half_->end_slip && target >= half_->end_slip - 1e-9)) return false;
+    double f[3];
+    const Vec3 xf{half_->end_state[0], half_->end_state[1], half_->end_state[2] / half_->load};
+    ws_.op = op_at(target);
+    if (!evaluate3(xf.data(), f) || !(std::max({std::abs(f[0]), std::abs(f[1]), std::abs(f[2])}) <=
+                                      pb_.numerics.tolerance))
+      return false;
+    x = xf;
+    return true;
   }
 
   /// The state at `target` on the arc from y along t, where y[3] <= target <= slip(hi) and the slip grows along
@@ -1060,46 +1171,46 @@ class Solver {
       detail::illinois([&](double sg) { const double v = gap(sg); return std::isfinite(v) ? v : 1.0; }, 0.0, hi, fa,
                        fb, 1e-15 * (1.0 + hi), 60);
     const Vec3 xp{best[0], best[1], best[2]};
-    return correct({target, branch_.load, branch_.speed}, xp, xp, branch_.sign, 1e-3, x, nullptr);
+    return correct(op_at(target), xp, xp, half_->sign, 1e-3, x, nullptr);
   }
 
   /// The state at `slip` by the corrector from the branch point p and its tangent (either side of p).
   bool from_point(const detail::BranchPoint& p, double slip, Vec3& x) noexcept {
     Vec3 xp;
     for (int k = 0; k < 3; ++k) xp[k] = p.x[k] + p.dx[k] * (slip - p.slip);
-    return correct({slip, branch_.load, branch_.speed}, xp, p.x, branch_.sign, std::abs(slip - p.slip) / max_step, x,
+    return correct(op_at(slip), xp, p.x, half_->sign, std::abs(slip - p.slip) / max_step, x,
                    &p.fx);
   }
 
   /// The state of the branch at `slip` (the branch of (load, speed) is current).
   Status on_branch(double slip, Vec3& x) noexcept {
-    if (slip > branch_.end_slip) return branch_.end;
-    int k = branch_.count - 1;
-    while (k > 0 && branch_.points[k].slip > slip) --k;
-    const detail::BranchPoint& p = branch_.points[k];
+    if (slip > half_->end_slip) return half_->end;
+    int k = half_->count - 1;
+    while (k > 0 && half_->points[k].slip > slip) --k;
+    const detail::BranchPoint& p = half_->points[k];
     if (slip == p.slip) {
       x = p.x;
       return Status::Converged;
     }
-    if (k + 1 < branch_.count || slip <= p.slip) {  // within the followed range: one corrector from the point below
+    if (k + 1 < half_->count || slip <= p.slip) {  // within the followed range: one corrector from the point below
       Vec3 xp, xt;
       Eigen::Matrix3d seed = p.fx;
-      const detail::BranchPoint* q = k + 1 < branch_.count ? &branch_.points[k + 1] : nullptr;
+      const detail::BranchPoint* q = k + 1 < half_->count ? &half_->points[k + 1] : nullptr;
       if (q && q->slip > slip && !steep(p) && !steep(*q))
         detail::predict(p, *q, p, slip, xp, xt, seed);  // between the points below and above
       else
         for (int i = 0; i < 3; ++i) xp[i] = xt[i] = p.x[i] + p.dx[i] * (slip - p.slip);
-      if (correct({slip, branch_.load, branch_.speed}, xp, p.x, branch_.sign, (slip - p.slip) / max_step, x, &seed,
+      if (correct(op_at(slip), xp, p.x, half_->sign, (slip - p.slip) / max_step, x, &seed,
                   corrector_iterations, &xt))
         return Status::Converged;
       // rare (near a fold): small steps from the point below, not recorded
-      detail::Branch saved = branch_;
-      branch_.count = k + 1;
-      branch_.step = std::min(branch_.step, 0.25 * (slip - p.slip));
-      branch_.end = Status::Converged;
-      branch_.end_slip = INFINITY;
+      const detail::Branch saved = *half_;
+      half_->count = k + 1;
+      half_->step = std::min(half_->step, 0.25 * (slip - p.slip));
+      half_->end = Status::Converged;
+      half_->end_slip = INFINITY;
       const Status s = follow(slip, x);
-      branch_ = saved;
+      *half_ = saved;
       return s;
     }
     return follow(slip, x);
@@ -1120,10 +1231,13 @@ class Solver {
     Vec3 x{};
     Status status = Status::SolverFailure;
     bool done = false;
-    const bool same = branch_.at(op.load, op.speed);
-    if (same && (branch_.start != Status::Converged || op.slip > branch_.end_slip)) {
+    // the half of the branch: driving for slip >= +0, braking for slip <= -0 (std::signbit, as speed_ratios)
+    const double dir = std::signbit(op.slip) ? -1.0 : 1.0, sigma = std::abs(op.slip);
+    half_ = &branches_.half[dir > 0.0 ? 0 : 1];
+    const bool same = half_->at(op.load, op.speed);
+    if (same && (half_->start != Status::Converged || sigma > half_->end_slip)) {
       done = true;  // answered at once by the known start or end of this branch
-      status = branch_.start != Status::Converged ? branch_.start : branch_.end;
+      status = half_->start != Status::Converged ? half_->start : half_->end;
     }
     if (!done && use_warm && warm_.valid && near(warm_.op, op)) {
       Vec3 xp = warm_.x, xt = warm_.x;
@@ -1145,9 +1259,9 @@ class Solver {
         status = Status::Converged, done = true;
     }
     if (!done) {
-      if (!same) start_branch(op.load, op.speed);
-      if (branch_.start != Status::Converged) status = branch_.start;
-      else status = on_branch(op.slip, x);
+      if (!same) start_branch(op.load, op.speed, dir);
+      if (half_->start != Status::Converged) status = half_->start;
+      else status = on_branch(sigma, x);
     }
     out.iterations = work_.iterations;
     out.evaluations = work_.evaluations;
@@ -1166,9 +1280,9 @@ class Solver {
     }
     out.status = status;
     out.reason = reason_of(status);
-    if (branch_.at(op.load, op.speed) && status == branch_.end) {
-      out.last_solved_slip = branch_.end_slip;
-      out.end_state = branch_.end_state;
+    if (half_->at(op.load, op.speed) && status == half_->end) {
+      out.last_solved_slip = half_->dir * half_->end_slip;
+      out.end_state = half_->end_state;
     }
     return out;
   }
@@ -1180,10 +1294,10 @@ class Solver {
       case Status::ContactVanishes: return "past where the entry angle falls to zero (the contact vanishes)";
       case Status::SinksPastRadius:
       case Status::NoRestState:
-        return branch_.start != Status::Converged ? branch_.start_reason
+        return half_->start != Status::Converged ? half_->start_reason
                                                   : "past where the wheel sinks to its axle (s0 + s_s reaches R)";
       case Status::WorkLimit: return work_limit_message;
-      case Status::SolverFailure: return *work_.reason ? work_.reason : branch_.start_reason;
+      case Status::SolverFailure: return *work_.reason ? work_.reason : half_->start_reason;
       default: return "";
     }
   }
@@ -1192,6 +1306,15 @@ class Solver {
     return std::abs(a.slip - b.slip) <= warm_slip_reach &&
            std::abs(a.load - b.load) <= warm_relative_reach * a.load &&
            std::abs(a.speed - b.speed) <= warm_relative_reach * a.speed;
+  }
+
+  /// Where the power of a state comes from: the axle (Qd > 0, eq. 43), the vehicle (braking, Qd <= 0 and Td < 0,
+  /// with BrakingEfficiency::AxleOverDrawbar), or nowhere (Warning::NoInputPower).
+  enum class Input { Axle, Vehicle, None };
+  Input input_of(double qd, double td) const noexcept {
+    if (qd > 0.0) return Input::Axle;
+    const bool vehicle = td < 0.0 && pb_.options.braking_efficiency == BrakingEfficiency::AxleOverDrawbar;
+    return vehicle ? Input::Vehicle : Input::None;
   }
 
   /// Every output of Result at a converged state, the warm start of the next call, and the sensitivities if asked.
@@ -1241,18 +1364,21 @@ class Solver {
     out.theta_ed = f.theta_ed.v;
     out.contact_length = c.contact_length();
     for (int i = 0; i < 3; ++i) out.residual[i] = f.residual[i].v;
-    const double omega = op.speed / R;
-    out.speed = op.speed * (1.0 - op.slip);           // eq. 2
+    const SpeedRatios<double> ratio = speed_ratios(op.slip);
+    const double omega = op.speed * ratio.rim / R;
+    out.speed = op.speed * ratio.travel;              // eq. 2 (braking: V = u)
     out.e1 = out.qd * omega;                          // eq. 39
     out.e2 = out.lcd * out.speed;                     // eq. 40
-    out.e3 = out.qd * omega * op.slip;                // eq. 41
+    out.e3 = out.qd * (op.speed / R) * op.slip;       // eq. 41: (Qd/R)(R omega - V), R omega - V = u i
     out.e4 = td * out.speed;                          // eq. 42
     out.energy_residual = out.e1 - out.e2 - out.e3 - out.e4;
-    const bool input = out.qd > 0.0;
-    out.efficiency = input ? td * R * (1.0 - op.slip) / out.qd : 0.0;  // eq. 43
+    const Input input = input_of(out.qd, td);
+    out.efficiency = input == Input::Axle      ? td * R * ratio.travel / (ratio.rim * out.qd)  // eq. 43: E4/E1
+                     : input == Input::Vehicle ? out.qd * ratio.rim / (td * R * ratio.travel)  // A10: E1/E4
+                                               : 0.0;
     out.max_loading_speed = c.kinematics().loading_speed(x[0]);
     out.warnings = 0;
-    if (!input) out.warnings |= Warning::NoInputPower;
+    if (input == Input::None) out.warnings |= Warning::NoInputPower;
     if (!(out.lcd > 0.0)) out.warnings |= Warning::NoCompaction;
     if (out.max_loading_speed > pb_.terrain.rate_speed_max) out.warnings |= Warning::RateLawExtrapolated;
     // largest normal stress: the best of a uniform scan, refined by Brent's method between its neighbours
@@ -1275,8 +1401,11 @@ class Solver {
     // outputs as duals of (x, p); total derivatives d y / d p = dy/dp + dy/dx dx/dp
     const D slip_d = D::variable(op.slip, 3), speed_d = D::variable(op.speed, 5);
     const D theta_f = D::variable(x[0], 0), theta_r = D::variable(x[1], 1);
-    const D e4 = lin.td * speed_d * (1.0 - slip_d);
-    const D eff = input ? lin.td * R * (1.0 - slip_d) / f.torque : D(0.0);
+    const SpeedRatios<D> ratio_d = speed_ratios(slip_d);
+    const D e4 = lin.td * speed_d * ratio_d.travel;
+    const D eff = input == Input::Axle      ? lin.td * R * ratio_d.travel / (ratio_d.rim * f.torque)
+                  : input == Input::Vehicle ? f.torque * ratio_d.rim / (lin.td * R * ratio_d.travel)
+                                            : D(0.0);
     const std::array<const D*, output_count> ys{{&lin.td, &f.torque, nullptr, &f.compaction, &theta_f, &theta_r,
                                                  &f.sinkage, &f.slip_sinkage, &e4, &eff}};
     for (int i = 0; i < output_count; ++i) {
@@ -1332,7 +1461,15 @@ class Solver {
   Vec3 lin_x_{};
   bool lin_valid_ = false;
   detail::WarmStart warm_;
-  detail::Branch branch_;
+  detail::Branches branches_;
+  detail::Branch* half_ = &branches_.half[0];  ///< the half of the current call
+
+  /// The operating point at |slip| = sigma on the current half (at sigma = 0 of the braking half, slip -0.0).
+  OperatingPoint op_at(double sigma) const noexcept { return {half_->dir * sigma, half_->load, half_->speed}; }
+  /// The largest |slip| of the current half: below 1 when driving; the locked wheel, 1, when braking.
+  double reach_max() const noexcept { return half_->dir > 0.0 ? 1.0 - 1e-12 : 1.0; }
+  /// |slip| = sigma is a valid slip of the current half: below 1 driving, up to 1 braking.
+  bool in_reach(double sigma) const noexcept { return half_->dir > 0.0 ? sigma < 1.0 : sigma <= 1.0; }
 };
 
 /// Throws the error that matches a failed Result: std::invalid_argument for bad input, NoEquilibriumError past
@@ -1342,7 +1479,7 @@ inline void throw_if_failed(const Result& r) {
   switch (r.status) {
     case Status::Converged: return;
     case Status::InvalidInput:
-      detail::require(r.slip >= 0.0 && r.slip < 1.0, "slip", r.slip, "in [0, 1)");
+      detail::require(r.slip >= -1.0 && r.slip < 1.0, "slip", r.slip, "in [-1, 1)");
       detail::require_positive("load", r.load);
       detail::require_positive("peripheral_speed", r.peripheral_speed);
       throw std::invalid_argument(r.reason);
@@ -1374,7 +1511,7 @@ inline void throw_if_failed(const Result& r) {
 }
 
 inline Result Solver::solve(const OperatingPoint& op, Sensitivities want) {
-  detail::require(op.slip >= 0.0 && op.slip < 1.0, "slip", op.slip, "in [0, 1)");
+  detail::require(op.slip >= -1.0 && op.slip < 1.0, "slip", op.slip, "in [-1, 1)");
   detail::require_positive("load", op.load);
   detail::require_positive("peripheral_speed", op.speed);
   Result r = try_solve(op, want);

@@ -129,7 +129,7 @@ class BasicContactStress {
   /// its sign changes are kinks of every integrand (breakpoints of the quadrature).
   double sigma_numerator(double theta) const noexcept {
     const BasicStressPoint<T> s = stresses(T(theta));
-    const double g = 1.0 - std::exp(-detail::value(t_.a) * detail::value(s.jd));
+    const double g = laws::shear_fraction(detail::value(s.jd), detail::value(t_.a));
     return detail::value(s.q) - detail::value(t_.ca) * g * std::sin(theta + detail::value(kin_.alpha()));
   }
 
@@ -144,12 +144,12 @@ class BasicContactStress {
     return velocity_factor(k.vp) * k1_ * detail::cpow(k.d, t_.n1);
   }
 
-  /// d/dtheta of the loading stress over k1: F'(Vp) Vp' d^n1 + F n1 d^(n1 - 1) d', with d' = -Vp/omega (eq. 16)
-  /// and Vp' = R omega cos(theta + alpha).
+  /// d/dtheta of the loading stress over k1: F'(Vp) Vp' d^n1 + F n1 d^(n1 - 1) d', with d' = -Vp R / u (eq. 16)
+  /// and Vp' from the kinematics (driving: R omega cos(theta + alpha)).
   T loading_slope(const T& theta) const noexcept {
     const BasicRimPoint<T> k = kin_.point(theta);
     const T dd = -k.vp * (kin_.radius() / op_.speed);
-    const T dvp = op_.speed * (k.cos_t * kin_.cos_alpha() - k.sin_t * kin_.sin_alpha());
+    const T dvp = kin_.loading_speed_slope(k);
     const T df = k.vp > 0.0 ? t_.lam * t_.kappa * detail::cpow(k.vp, t_.kappa - 1.0) * inv_static_ * dvp : T(0.0);
     return df * detail::cpow(k.d, t_.n1) + velocity_factor(k.vp) * t_.n1 * detail::cpow(k.d, t_.n1 - 1.0) * dd;
   }
@@ -174,7 +174,6 @@ class BasicContactStress {
 
   /// As at(), without p and delta (which the integrals do not need).
   TERRAWHEEL_HOT BasicStressPoint<T> stresses(const T& theta) const noexcept {
-    using std::exp;
     BasicStressPoint<T> s;
     const BasicRimPoint<T> k = kin_.point(theta);
     s.theta = theta;
@@ -182,12 +181,13 @@ class BasicContactStress {
     s.cos_t = k.cos_t;
     s.d = k.d;
     s.vp = k.vp;
-    s.jd = std::max(k.jd, T(0.0));
+    // j >= 0 when driving (the clamp takes the rounding residue near the entry); signed when braking
+    s.jd = braking(op_.slip) ? k.jd : std::max(k.jd, T(0.0));
     if (theta >= theta_s_)
       s.q = velocity_factor(s.vp) * k1_ * detail::cpow(s.d, t_.n1);
     else
       s.q = std::max(q_s_ - unloading_factor(theta) * k2_ * detail::cpow(d_s_ - s.d, t_.n2), T(0.0));
-    const T g = 1.0 - exp(-t_.a * s.jd);  // eq. 19
+    const T g = laws::shear_fraction(s.jd, t_.a);  // eq. 19, the sign of j
     const T& ca = kin_.cos_alpha();
     const T& sa = kin_.sin_alpha();
     const T c = s.cos_t * ca - s.sin_t * sa, sn = s.sin_t * ca + s.cos_t * sa;  // of alpha + theta

@@ -82,27 +82,34 @@ void for_blocks(const Problem& pb, std::size_t n, int threads, Work&& work) {
       [&](std::unique_ptr<Solver>& solver, std::size_t begin, std::size_t end) { work(*solver, begin, end); });
 }
 
-/// solve_points on `lead`, a Solver of pb: it follows the branch once up to the largest slip (or to its end), then
-/// every point is solved from that branch. Where that continuation fails (SolverFailure, WorkLimit) every point is
-/// solved as a new Solver solves it: where a stalled continuation stops depends on the slip it was asked for, so
-/// the followed part of the branch answers only for itself.
+/// solve_points on `lead`, a Solver of pb: it follows the branch once up to the largest slip and down to the
+/// smallest (or to their ends), then every point is solved from that branch. Where that continuation fails
+/// (SolverFailure, WorkLimit) every point is solved as a new Solver solves it: where a stalled continuation stops
+/// depends on the slip it was asked for, so the followed part of the branch answers only for itself.
 inline std::vector<Result> solve_points_with(Solver& lead, const std::vector<double>& slips, int threads,
                                              Sensitivities want) {
   const Problem& pb = lead.problem();
   std::vector<OperatingPoint> ops(slips.size());
-  double top = -1.0;
+  double top = NAN, bottom = NAN;  // the largest slip >= +0 and the smallest <= -0 (the two halves of the branch)
   for (std::size_t k = 0; k < slips.size(); ++k) {
     ops[k] = {slips[k], pb.wheel.load, pb.wheel.peripheral_speed};
-    if (slips[k] >= 0.0 && slips[k] < 1.0) top = std::max(top, slips[k]);
+    if (!(slips[k] >= -1.0 && slips[k] < 1.0)) continue;
+    if (std::signbit(slips[k])) bottom = std::isnan(bottom) ? slips[k] : std::min(bottom, slips[k]);
+    else top = std::isnan(top) ? slips[k] : std::max(top, slips[k]);
   }
   std::vector<Result> out(slips.size());
-  if (top < 0.0) {  // no valid slip: every point is invalid input
+  if (std::isnan(top) && std::isnan(bottom)) {  // no valid slip: every point is invalid input
     for (std::size_t k = 0; k < ops.size(); ++k) out[k] = lead.try_solve(ops[k]);
     return out;
   }
-  const Status reached = lead.try_solve(top).status;  // follows the branch to the largest slip, or to its end
-  const bool followed = reached != Status::SolverFailure && reached != Status::WorkLimit;
-  const Branch branch = lead.branch();
+  // follows the branch to the largest and the smallest slip, or to their ends
+  bool followed = true;
+  for (double extreme : {top, bottom}) {
+    if (std::isnan(extreme)) continue;
+    const Status reached = lead.try_solve(extreme).status;
+    followed = followed && reached != Status::SolverFailure && reached != Status::WorkLimit;
+  }
+  const Branches branch = lead.branch();
   for_blocks(pb, ops.size(), threads, [&](Solver& solver, std::size_t begin, std::size_t end) {
     if (!followed) {
       for (std::size_t k = begin; k < end; ++k) {
