@@ -82,9 +82,12 @@ def test_past_the_end_the_status_names_it_and_says_where(table, paper):
 def test_outside_the_box_is_invalid_input_not_an_extrapolation(table, paper):
     wheel = paper[0]
     W, V = wheel.load, wheel.peripheral_speed
-    got = table.evaluate([0.1, 0.1, -0.1, math.nan, 0.7], [0.5 * W, W, W, W, W], [V, 3 * V, V, V, V])
+    got = table.evaluate([0.1, 0.1, -0.1, math.nan], [0.5 * W, W, W, W], [V, 3 * V, V, V])
     assert (got.status == tw.Status.INVALID_INPUT).all()
     assert np.isnan(got.td).all() and np.isnan(got.dqd).all()
+    # above slip_max where the branch has ended inside the box: the end, with where it is
+    above = table.evaluate([0.7], W, V)
+    assert above.status.tolist() == [table.end] and math.isfinite(above.last_solved_slip[0])
 
 
 def test_saved_and_loaded_bit_for_bit(table, paper, tmp_path):
