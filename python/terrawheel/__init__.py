@@ -13,6 +13,7 @@ Every quantity is SI (N, m, s, Pa, rad); `terrawheel.units` converts the paper's
 from . import _core, laws, plot, presets, units
 from ._core import (
     BekkerSoil,
+    BrakingEfficiency,
     ReeceSoil,
     SkidTransition,
     WongReeceOptions,
@@ -30,6 +31,7 @@ from ._core import (
     ResultField,
     ResultantAngle,
     RutPlate,
+    SkidSinkage,
     SlipSinkage,
     Sensitivities,
     SolverError,
@@ -63,6 +65,7 @@ __version__ = _core.__version__
 
 __all__ = [
     "BekkerSoil",
+    "BrakingEfficiency",
     "ReeceSoil",
     "SkidTransition",
     "WongReece",
@@ -85,6 +88,7 @@ __all__ = [
     "Result",
     "ResultantAngle",
     "RutPlate",
+    "SkidSinkage",
     "SlipSinkage",
     "Solver",
     "Sensitivities",
