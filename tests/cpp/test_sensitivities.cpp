@@ -52,11 +52,12 @@ struct Check {
 };
 
 /// Compares every output's derivative with respect to parameter j with Richardson-extrapolated differences of
-/// solves of `solve_at(value)` around `value` (one-sided where value - 2h < 0).
+/// solves of `solve_at(value)` around `value` (one-sided where value - 2h < lower: below the valid range, or across
+/// slip 0 where the slip derivatives step).
 void compare(const Problem& p, const Result& r, int j, double value, double scale,
-             const std::function<Result(double)>& solve_at, Check& check, const char* what) {
+             const std::function<Result(double)>& solve_at, Check& check, const char* what, double lower = 0.0) {
   const double h = 1e-3 * (value != 0.0 ? std::abs(value) : scale);
-  const bool central = value - 2 * h >= 0.0;
+  const bool central = value - 2 * h >= lower && !(value > 0.0 && value - 2 * h < 0.0);
   Result rp[2], rm[2];
   for (int k = 0; k < 2; ++k) {
     const double hk = h / (1 << k);
@@ -91,7 +92,8 @@ bool check_case(const Problem& base, double slip, Check& check, const char* what
   const Result r = solver.try_solve(slip, Sensitivities::All);
   if (!r.converged()) return false;
   const double W = p.wheel.load, V = p.wheel.peripheral_speed;
-  compare(p, r, 0, slip, 1.0, [&](double s) { return Solver(p).try_solve(s, W, V); }, check, what);
+  compare(p, r, 0, slip, 1.0, [&](double s) { return Solver(p).try_solve(s, W, V); }, check, what,
+          slip < 0.0 ? -1.0 : 0.0);
   compare(p, r, 1, W, W, [&](double w) { return Solver(p).try_solve(slip, w, V); }, check, what);
   compare(p, r, 2, V, V, [&](double v) { return Solver(p).try_solve(slip, W, v); }, check, what);
   for (int k = 0; k < terrain_constant_count; ++k) {
@@ -158,7 +160,8 @@ TEST_CASE("sensitivities on braked states (paper case): skid, strong skid and th
   const Problem paper{presets::muro1993_wheel(), presets::muro1993_terrain(), {}, {}};
   Check check;
   // differences in slip are one-sided (forward) below 0; at -1 only forward differences stay in [-1, 1)
-  for (double slip : {-0.05, -0.3, -1.0}) REQUIRE(check_case(paper, slip, check, "braked"));
+  for (double slip : {-0.05, -0.3, -1.0})
+    REQUIRE(check_case(paper, slip, check, ("braked, slip " + std::to_string(slip)).c_str()));
   std::printf("braked states: %d derivatives compared, worst |exact - FD| / (|FD| + scale) = %.2g\n", check.compared,
               check.worst);
   CHECK(check.failed == 0);

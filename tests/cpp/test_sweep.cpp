@@ -166,14 +166,14 @@ TEST_CASE("sweep optimum does not depend on the order of the slips") {
 
 TEST_CASE("sweep: failed points are marked, the others converge") {
   const double nan = std::nan("");
-  const std::vector<double> slips{0.0, 0.05, 0.6, 0.1, -1.0, 0.15, nan, 0.2, 0.25, 0.9, 0.3};
+  const std::vector<double> slips{0.0, 0.05, 0.6, 0.1, -1.5, 0.15, nan, 0.2, 0.25, 0.9, 0.3};
   const SweepResult s = sweep(paper, slips, 2);
   REQUIRE(s.points.size() == slips.size());
   Solver reference(paper.wheel, paper.terrain);
   for (std::size_t k = 0; k < slips.size(); ++k) {
     const Result& r = s.points[k];
     INFO("slip " << slips[k] << ": " << std::string(to_string(r.status)));
-    if (std::isnan(slips[k]) || slips[k] < 0.0) {
+    if (std::isnan(slips[k]) || slips[k] < -1.0) {
       CHECK(r.status == Status::InvalidInput);
     } else if (slips[k] >= 0.6) {
       CHECK(r.status == Status::TractionLimit);
