@@ -62,7 +62,9 @@ def assert_clean(result, solver):
     for name in FIELDS:
         assert math.isfinite(getattr(result, name)), name
     # Ed = E4/E1 (eq. 43) and ld = W ed/Lcd (eq. 37) are undefined at Qd <= 0 and Lcd = 0: 0 and a warning
-    no_power, no_compaction = result.qd <= 0.0, result.lcd == 0.0
+    # Ed = E1/E4 where the vehicle pushes (Qd <= 0, Td < 0: braking_efficiency AXLE_OVER_DRAWBAR, the default, A10)
+    no_power = result.qd <= 0.0 and not result.td < 0.0
+    no_compaction = result.lcd == 0.0
     assert bool(result.warnings & tw.Warning.NO_INPUT_POWER) == no_power
     assert bool(result.warnings & tw.Warning.NO_COMPACTION) == no_compaction
     assert not no_power or result.efficiency == 0.0
