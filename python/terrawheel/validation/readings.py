@@ -25,6 +25,9 @@ from .cases import peripheral_speed_of
 SPEEDS = {"printed": PaperSpeed.PRINTED, "energy-consistent": PaperSpeed.ENERGY_CONSISTENT}
 #: N of the literal sum of eq. 29 (A4) in the readings.
 LITERAL_SUM_STEPS = (10, 100, 1000)
+#: Options of the braked wheel (docs/model.md, "Braking", A9-A10): the paper's results are of driving action, on
+#: which they have no effect, so they are no alternative readings of the paper.
+BRAKING_OPTIONS = ("skid_sinkage", "braking_efficiency")
 
 
 def options_with(options, **overrides):
@@ -112,7 +115,7 @@ def alternative_readings(options=None, peripheral_speed=PaperSpeed.PRINTED):
 
     for name in ModelOptions.fields:
         current = getattr(options, name)
-        if name in ("slip_sinkage_steps", "compaction_factor"):
+        if name in ("slip_sinkage_steps", "compaction_factor") or name in BRAKING_OPTIONS:
             continue
         if name == "compaction_speed":
             factor = None if current == CompactionSpeed.NONE else options.compaction_factor
