@@ -117,7 +117,7 @@ fmi2Status fmi2EnterInitializationMode(fmi2Component component) {
   if (c.phase != Phase::Instantiated) return fail(c, "fmi2EnterInitializationMode: not after fmi2Instantiate");
   try {
     terrawheel::validate(c.model.problem);
-    terrawheel::detail::require_positive("slip_speed", c.model.slip_speed);
+    terrawheel::detail::require_positive("low_speed", c.model.low_speed);
   } catch (const std::exception& e) {
     return fail(c, std::string("invalid parameter: ") + e.what(), true);
   }

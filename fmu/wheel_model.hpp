@@ -29,7 +29,7 @@ struct WheelModel {
   double rut_depth = 0.0;      ///< depth of the rut left behind [m]
   double slip = 0.0;           ///< slip ratio [-]
   int status = 0;              ///< terrawheel::Status of the last solve (0: converged)
-  double slip_speed = default_slip_speed;  ///< v_eps of slip_ratio() [m/s]
+  double low_speed = default_low_speed;  ///< v_eps of Solver::try_solve_motion [m/s]
 };
 
 enum class Causality { Parameter, Input, Output };
@@ -136,9 +136,9 @@ inline constexpr std::array<RealVariable, 10> io_and_wheel{{
 }};
 
 inline constexpr std::array<RealVariable, 2> numerical_reals{{
-    {"slip_speed", Causality::Parameter, "m/s",
-     "regularisation speed of the slip ratio near rest (terrawheel::slip_ratio)",
-     [](WheelModel& m) -> double& { return m.slip_speed; }},
+    {"low_speed", Causality::Parameter, "m/s",
+     "below this reference speed the state is blended with the static state at rest (Solver::try_solve_motion)",
+     [](WheelModel& m) -> double& { return m.low_speed; }},
     {"tolerance", Causality::Parameter, "", "solver tolerance: max-norm of the scaled residuals",
      [](WheelModel& m) -> double& { return m.problem.numerics.tolerance; }},
 }};
@@ -197,21 +197,14 @@ inline std::string guid() {
   return text;
 }
 
-/// One communication point: the outputs at the inputs (the one terrawheel call of the FMU). A failed solve keeps
-/// the previous outputs, sets status and returns the reason; "" when converged.
+/// One communication point: the outputs at the inputs (the one terrawheel call of the FMU): driving, braking and
+/// through rest. A failed solve keeps the previous outputs, sets status and returns the reason; "" when converged.
 inline const char* evaluate(Solver& solver, WheelModel& m) noexcept {
-  const double r = m.problem.wheel.radius;
-  double slip = 0.0;
-  try {
-    slip = slip_ratio(m.travel_speed, r * m.angular_velocity, m.slip_speed);
-  } catch (const std::exception&) {
-    m.status = static_cast<int>(Status::InvalidInput);
-    return "travel_speed and angular_velocity must be finite";
-  }
-  const Result res = solver.try_solve(slip, m.load, r * m.angular_velocity);
+  const Result res = solver.try_solve_motion(m.travel_speed, m.angular_velocity, m.load, Sensitivities::None,
+                                             m.low_speed);
   m.status = static_cast<int>(res.status);
   if (!res.converged()) return res.reason;
-  m.slip = slip;
+  m.slip = res.slip;
   m.fx = res.td;
   m.torque = res.qd;
   m.wheel_sinkage = res.s0 + res.ss;

@@ -42,8 +42,15 @@ MODEL = os.path.join(os.path.dirname(os.path.abspath(__file__)), "rover.xml")
 WHEELS = ("fl", "fr", "rl", "rr")
 RADIUS, WIDTH = 0.15, 0.12  # [m], as in rover.xml
 T_STALL, NO_LOAD_RIM_SPEED, RAMP = 50.0, 0.06, 2.0  # [N m], [m/s], [s]
-SLIP_SPEED = tw.default_slip_speed  # v_eps of tw.slip_ratio [m/s]
-MAX_SLIP = tw.slip_ratio(0.0, 1.0)
+SLIP_SPEED = 0.01  # v_eps of the driven wheel's slip ratio near rest [m/s]
+MAX_SLIP = 1.0 - 1e-9  # the largest slip ratio of a driven wheel
+
+
+def slip_ratio(travel_speed, rim):
+    """The driven wheel's slip ratio: eq. 2, 0 where R omega <= V, (R omega - V)/v_eps below v_eps, at most MAX_SLIP."""
+    if not rim > travel_speed:
+        return 0.0
+    return min((rim - travel_speed) / max(rim, SLIP_SPEED), MAX_SLIP)
 
 
 class Ground:
@@ -70,7 +77,7 @@ class Contact:
 
 
 def slip_partials(travel_speed, rim, radius):
-    """d(slip)/dV and d(slip)/d(omega) of tw.slip_ratio(V, R omega) (wheel_slip.hpp) [s/m], [s]."""
+    """d(slip)/dV and d(slip)/d(omega) of slip_ratio(V, R omega) [s/m], [s]."""
     if not rim > travel_speed:
         return 0.0, 0.0
     if rim >= SLIP_SPEED:
@@ -106,7 +113,7 @@ class SoilWheel:
     def solve(self, travel_speed, angular_velocity, load):
         """The one terrawheel call: Solved at (V, omega, W), or None past the end of the branch."""
         rim = self.radius * angular_velocity
-        slip = tw.slip_ratio(travel_speed, rim, SLIP_SPEED)
+        slip = slip_ratio(travel_speed, rim)
         speed = max(rim, SLIP_SPEED)  # today's Solver takes a positive peripheral speed
         r = self.solver.try_solve(slip, load, speed, sensitivities=tw.Sensitivities.OPERATING_POINT)
         if not r.converged:

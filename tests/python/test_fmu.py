@@ -63,23 +63,25 @@ def test_variables_come_from_the_engine_tables(description):
 
 
 def reference(wheel, terrain, travel_speed, angular_velocity, load):
-    rim = wheel.radius * angular_velocity
-    r = tw.Solver(wheel, terrain).try_solve(tw.slip_ratio(travel_speed, rim), load, rim)
+    r = tw.Solver(wheel, terrain).try_solve_motion(travel_speed, angular_velocity, load)
     assert r.converged
     return {"fx": r.td, "torque": r.qd, "wheel_sinkage": r.s0 + r.ss, "rut_depth": r.s}
 
 
-@pytest.mark.parametrize("slip", [0.05, 0.3])
-def test_constant_inputs_give_the_python_solve(fmu_path, slip):
+@pytest.mark.parametrize("travel_speed, angular_velocity", [
+    (0.057, 0.375),  # driving, slip 0.05
+    (0.042, 0.375),  # driving, slip 0.3
+    (0.0, 0.0),  # at rest: the static state
+])
+def test_constant_inputs_give_the_python_solve(fmu_path, travel_speed, angular_velocity):
     wheel, terrain = tw.presets.muro1993()
-    omega = 0.06 / wheel.radius
-    inputs = {"travel_speed": (1.0 - slip) * 0.06, "angular_velocity": omega, "load": 1200.0}
+    inputs = {"travel_speed": travel_speed, "angular_velocity": angular_velocity, "load": 1200.0}
     result = fmpy.simulate_fmu(fmu_path, stop_time=0.2, step_size=0.1, start_values=inputs,
                                output=["fx", "torque", "wheel_sinkage", "rut_depth", "status"])
     expected = reference(wheel, terrain, **inputs)
     assert np.all(result["status"] == 0)
     for name, value in expected.items():
-        assert np.all(np.abs(result[name] - value) <= 1e-9 * abs(value)), (name, result[name], value)
+        assert np.all(np.abs(result[name] - value) <= 1e-9 * abs(value) + 1e-300), (name, result[name], value)
 
 
 def test_parameters_set_after_instantiate_are_used(fmu_path):
@@ -121,7 +123,7 @@ class Instance:
     ("tan_phi", math.nan, "terrain.tan_phi"),
     ("switch_point", 7, "options.switch_point"),
     ("quadrature_nodes", 1, "numerics.quadrature_nodes"),
-    ("slip_speed", -1.0, "slip_speed"),
+    ("low_speed", -1.0, "low_speed"),
 ])
 def test_bad_parameters_fail_initialization_with_a_message(fmu_path, description, name, value, words):
     fmu = Instance(fmu_path, description)

@@ -53,7 +53,7 @@ def test_steady_state_on_flat_ground_is_the_single_wheel_solve(flat_run):
         c = rover.contacts[k]
         # an independent solve at the wheel's load, rim speed and slip from the simulated speeds
         rim = rover_module.RADIUS * omega
-        slip = tw.slip_ratio(speed, rim)
+        slip = rover_module.slip_ratio(speed, rim)
         r = tw.Solver(tw.Wheel(load=c.load, radius=rover_module.RADIUS, width=rover_module.WIDTH,
                                peripheral_speed=rim), tw.presets.muro1993()[1]).try_solve(slip)
         assert r.converged
