@@ -12,6 +12,7 @@ Every quantity is SI (N, m, s, Pa, rad); `terrawheel.units` converts the paper's
 
 from . import _core, laws, plot, presets, units
 from ._core import (
+    BrakingEfficiency,
     CompactionFactor,
     CompactionSpeed,
     CorrectedEntry,
@@ -25,6 +26,7 @@ from ._core import (
     ResultField,
     ResultantAngle,
     RutPlate,
+    SkidSinkage,
     SlipSinkage,
     Sensitivities,
     SolverError,
@@ -55,6 +57,7 @@ from .tabulated import TabulatedValues, TabulatedWheel
 __version__ = _core.__version__
 
 __all__ = [
+    "BrakingEfficiency",
     "CompactionFactor",
     "CompactionSpeed",
     "CorrectedEntry",
@@ -70,6 +73,7 @@ __all__ = [
     "Result",
     "ResultantAngle",
     "RutPlate",
+    "SkidSinkage",
     "SlipSinkage",
     "Solver",
     "Sensitivities",
