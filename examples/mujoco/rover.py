@@ -13,15 +13,22 @@ dynamics with its own contacts disabled; every step terrawheel gives each wheel 
    W + c dd/dt along the normal, with c = 2 sqrt(k m/4) and k = dW/dd: the sinkage law as a critically damped
    spring, so the support does not ring;
 4. applied at the wheel's centre through mjData.xfrc_applied, between mj_step1 and mj_step2 (the forces at the
-   state MuJoCo integrates from).
+   state MuJoCo integrates from), linearly implicit in the velocities (Rover.step).
+
+The one terrawheel call is SoilWheel.solve, Solver.try_solve_motion(V, omega, W) with its exact derivatives in V,
+omega and W: driving, braking (signed slip), rest (the static state at V = omega = 0) and the low-speed blend below
+v_eps = 1 mm/s are the library's (docs/model.md, "The wheel in motion").
 
 Each wheel has a geared DC motor, T = T_stall (u - omega_rel / omega_0) (T_stall = 50 N m, no-load rim speed
-6 cm/s), its voltage fraction u ramped from 0 to 1 over 2 s. The ground is flat up to --slope-start and then rises
-smoothly to a grade of --slope degrees over about 0.2 m.
+6 cm/s). The drive cycle (Cycle): the voltage fraction u ramps from 0 to 1 over 2 s and is held; from --brake-at
+the motor becomes a stiff speed servo that ramps each wheel's speed to 0 over 1 s and then holds it (the rover is
+braked by the motors' torque, and stands). The ground is flat up to --slope-start, rises at a grade of --slope
+degrees and levels off at --slope-end onto a plateau (smooth edges 2 cm wide). The rover stops on level ground:
+on the slope itself the stateless low-speed treatment holds a braked wheel only by creeping, and on these slopes the
+creep leaves the low-speed band (docs/embedding.md, "MuJoCo").
 
-The one terrawheel call is SoilWheel.solve (the slip ratio, load and rim speed of today's Solver.try_solve).
-
-Usage: python examples/mujoco/rover.py [--seconds 10] [--slope 15] [--plot rover.png] [--csv rover.csv]
+Usage: python examples/mujoco/rover.py [--seconds 12] [--slope 15] [--slope-end 0.6] [--brake-at 8] [--plot rover.png]
+       [--csv rover.csv]
 """
 
 from __future__ import annotations
@@ -41,30 +48,48 @@ import terrawheel as tw
 MODEL = os.path.join(os.path.dirname(os.path.abspath(__file__)), "rover.xml")
 WHEELS = ("fl", "fr", "rl", "rr")
 RADIUS, WIDTH = 0.15, 0.12  # [m], as in rover.xml
-T_STALL, NO_LOAD_RIM_SPEED, RAMP = 50.0, 0.06, 2.0  # [N m], [m/s], [s]
-SLIP_SPEED = 0.01  # v_eps of the driven wheel's slip ratio near rest [m/s]
-MAX_SLIP = 1.0 - 1e-9  # the largest slip ratio of a driven wheel
+T_STALL, NO_LOAD_RIM_SPEED = 50.0, 0.06  # [N m], [m/s]
+NEWTON_STEPS = 8  # at most, per step (Rover.step)
+SERVO = 1e5  # gain of the braking speed servo [N m s]: holds a wheel to |R omega| ~ 1e-2 of v_eps
 
 
-def slip_ratio(travel_speed, rim):
-    """The driven wheel's slip ratio: eq. 2, 0 where R omega <= V, (R omega - V)/v_eps below v_eps, at most MAX_SLIP."""
-    if not rim > travel_speed:
-        return 0.0
-    return min((rim - travel_speed) / max(rim, SLIP_SPEED), MAX_SLIP)
+class Cycle:
+    """The drive cycle. The DC motor's voltage fraction u ramps from 0 to 1 over `ramp` and is held; from
+    `brake_at` the motor becomes a stiff speed servo, T = SERVO (omega_ref - omega_rel), taking over from the DC
+    law over `engage` (weight b from 0 to 1), with omega_ref ramped from the wheel's speed then to 0 over `stop`:
+    the wheels, and with them the rover, are braked to rest by the motors' torque (negative power) and then held."""
+
+    def __init__(self, brake_at=math.inf, ramp=2.0, engage=0.1, stop=1.0):
+        self.brake_at, self.ramp, self.engage, self.stop = brake_at, ramp, engage, stop
+
+    def voltage(self, t):
+        return min(t / self.ramp, 1.0)
+
+    def servo(self, t):
+        """The servo's weight b and the fraction of the wheel's speed at brake_at it commands."""
+        if t < self.brake_at:
+            return 0.0, 1.0
+        return min((t - self.brake_at) / self.engage, 1.0), max(1.0 - (t - self.brake_at) / self.stop, 0.0)
 
 
 class Ground:
-    """The soil surface z = h(x): flat, then a smooth rise to the grade tan(slope) (a softplus of width `blend`)."""
+    """The soil surface z = h(x): flat, a smooth rise to the grade tan(slope) from `start` (a softplus of width
+    `blend`), and, if `end` is given, a smooth return to level ground there (a plateau)."""
 
-    def __init__(self, slope_deg=15.0, start=0.5, blend=0.05):
-        self.grade, self.start, self.blend = math.tan(math.radians(slope_deg)), start, blend
+    def __init__(self, slope_deg=15.0, start=0.5, blend=0.05, end=math.inf):
+        self.grade, self.start, self.blend, self.end = math.tan(math.radians(slope_deg)), start, blend, end
 
     def height(self, x):
-        return self.grade * self.blend * np.logaddexp(0.0, (x - self.start) / self.blend)
+        rise = np.logaddexp(0.0, (x - self.start) / self.blend)
+        if math.isfinite(self.end):
+            rise -= np.logaddexp(0.0, (x - self.end) / self.blend)
+        return self.grade * self.blend * rise
 
     def angle(self, x):
         """The surface's inclination at x [rad]."""
-        return math.atan(self.grade / (1.0 + math.exp(-(x - self.start) / self.blend)))
+        def step(edge):
+            return 0.5 * (1.0 + math.tanh(0.5 * (x - edge) / self.blend)) if math.isfinite(edge) else 0.0
+        return math.atan(self.grade * (step(self.start) - step(self.end)))
 
 
 class Contact:
@@ -74,22 +99,12 @@ class Contact:
         self.fx, self.torque, self.support, self.load = fx, torque, support, load
         self.slip, self.sinkage, self.converged = slip, sinkage, converged
         self.dtd = self.dqd = (0.0, 0.0)  # (d/dV, d/d omega) of fx and torque
-
-
-def slip_partials(travel_speed, rim, radius):
-    """d(slip)/dV and d(slip)/d(omega) of slip_ratio(V, R omega) [s/m], [s]."""
-    if not rim > travel_speed:
-        return 0.0, 0.0
-    if rim >= SLIP_SPEED:
-        if 1.0 - travel_speed / rim >= MAX_SLIP:
-            return 0.0, 0.0
-        return -1.0 / rim, radius * travel_speed / rim**2
-    return -1.0 / SLIP_SPEED, radius / SLIP_SPEED
+        self.dsupport = 0.0  # d(support)/d(sink rate) [N s/m]
 
 
 class Solved(NamedTuple):
-    """One solve: Td [N], Qd [N m], the wheel sinkage s0 + s_s [m] and its derivative in W [m/N], the slip, and the
-    derivatives (d/dV, d/d omega) of Td [N s/m, N s] and of Qd [N s, N m s]."""
+    """One solve: Td [N], Qd [N m], the wheel sinkage s0 + s_s [m] and its derivative in W [m/N], the signed slip
+    (below v_eps the regularised (R omega - V) / v_eps of the blend), and the derivatives (d/dV, d/d omega) of Td [N s/m, N s] and of Qd [N s, N m s]."""
 
     td: float
     qd: float
@@ -109,25 +124,22 @@ class SoilWheel:
         self.share_mass = share_mass  # the part of the rover's mass the wheel carries [kg] (damping)
         self.load = load
         self.last = None  # the last converged Contact
+        self.reason = ""  # why the last solve failed
 
     def solve(self, travel_speed, angular_velocity, load):
-        """The one terrawheel call: Solved at (V, omega, W), or None past the end of the branch."""
-        rim = self.radius * angular_velocity
-        slip = slip_ratio(travel_speed, rim)
-        speed = max(rim, SLIP_SPEED)  # today's Solver takes a positive peripheral speed
-        r = self.solver.try_solve(slip, load, speed, sensitivities=tw.Sensitivities.OPERATING_POINT)
+        """The one terrawheel call: Solved at (V, omega, W), or None (the reason in self.reason)."""
+        r = self.solver.try_solve_motion(travel_speed, angular_velocity, load,
+                                         sensitivities=tw.Sensitivities.OPERATING_POINT)
         if not r.converged:
+            self.reason = r.reason
             return None
-        di_dv, di_dw = slip_partials(travel_speed, rim, self.radius)
-        dspeed_dw = self.radius if rim > SLIP_SPEED else 0.0
 
         def partials(name):
-            d_slip, d_speed = r.derivative(name, "slip"), r.derivative(name, "peripheral_speed")
-            return d_slip * di_dv, d_slip * di_dw + d_speed * dspeed_dw
+            return r.derivative(name, "travel_speed"), r.derivative(name, "angular_velocity")
 
         sinkage = r.s0 + r.ss  # s0 = R (1 - cos theta_f), eq. 12
         dsinkage = self.radius * math.sin(r.theta_f) * r.derivative("theta_f", "load") + r.derivative("ss", "load")
-        return Solved(r.td, r.qd, sinkage, dsinkage, slip, partials("td"), partials("qd"))
+        return Solved(r.td, r.qd, sinkage, dsinkage, r.slip, partials("td"), partials("qd"))
 
     def contact(self, travel_speed, angular_velocity, depth, sink_rate):
         """The forces at this depth below the surface [m] and its rate of increase [m/s]."""
@@ -148,19 +160,21 @@ class SoilWheel:
         self.load = load
         stiffness = 1.0 / solved.dsinkage  # dW/dd [N/m]
         damping = 2.0 * math.sqrt(stiffness * self.share_mass)
-        support = max(load + damping * sink_rate, 0.0)
-        self.last = Contact(solved.td, solved.qd, support, load, solved.slip, solved.sinkage)
+        support = load + damping * sink_rate
+        self.last = Contact(solved.td, solved.qd, max(support, 0.0), load, solved.slip, solved.sinkage)
         self.last.dtd, self.last.dqd = solved.dtd, solved.dqd
+        self.last.dsupport = damping if support > 0.0 else 0.0
         return self.last
 
 
 class Rover:
-    """The MuJoCo model and data, the four soil wheels, and the energy bookkeeping."""
+    """The MuJoCo model and data, the four soil wheels, the drive cycle and the energy bookkeeping."""
 
-    def __init__(self, ground=None, terrain=None, drawbar=0.0):
+    def __init__(self, ground=None, terrain=None, drawbar=0.0, cycle=None):
         self.model = mujoco.MjModel.from_xml_path(MODEL)
         self.data = mujoco.MjData(self.model)
         self.ground = ground or Ground()
+        self.cycle = cycle or Cycle()
         m = self.model
         self.mass = float(sum(m.body_mass))
         self.weight = self.mass * -m.opt.gravity[2]
@@ -171,73 +185,109 @@ class Rover:
         share = self.weight / len(WHEELS)
         wheel = tw.Wheel(load=share, radius=RADIUS, width=WIDTH, peripheral_speed=NO_LOAD_RIM_SPEED)
         self.wheels = [SoilWheel(wheel, terrain, self.mass / len(WHEELS), share) for _ in WHEELS]
-        # start at rest, each axle sunk to the depth that carries its share of the weight, the chassis pitched to
-        # the ground under its axles
+        # start at rest, each axle sunk to the depth that carries its share of the weight (the static state), the
+        # chassis pitched to the ground under its axles
         sinkage = self.wheels[0].solve(0.0, 0.0, share).sinkage
         axle_height = m.body_pos[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "chassis")][2]
         front, rear = (float(m.body_pos[self.wheel_bodies[k]][0]) for k in (0, 2))
-        zf, zr = (self.ground.height(x) + RADIUS - sinkage for x in (front, rear))
+        zf, zr = (self.ground.height(x) + (RADIUS - sinkage) / math.cos(self.ground.angle(x)) for x in (front, rear))
         self.data.qpos[2] = -math.asin((zf - zr) / (front - rear))  # pitch: positive turns the front down
         self.data.qpos[1] = 0.5 * (zf + zr) - axle_height
         self.time = 0.0
         self.drawbar = drawbar  # a horizontal pull back on the chassis, as in a drawbar test [N]
-        # work of the motors, of the soil's forces and of the drawbar pull [J]
+        # work of the wheel torques (motors and brakes), of the soil's forces and of the drawbar pull [J]
         self.motor_energy = self.soil_energy = self.drawbar_energy = 0.0
         mujoco.mj_forward(self.model, self.data)
         self.start = self.data.qpos.copy()
         self.initial_energy = float(self.data.energy[0] + self.data.energy[1])
         self.contacts = [Contact() for _ in WHEELS]
-        self.voltage = lambda t: min(t / RAMP, 1.0)
+        self.braked_from = None
+        self.inertia = np.zeros((m.nv, m.nv))
+        self.jacp, self.jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
 
-    def wheel_state(self, k):
-        """Travel speed along the surface, angular velocity, depth below it and its rate for wheel k."""
+    def wheel_state(self, k, velocity=None):
+        """Travel speed along the surface, angular velocity, depth below it and its rate for wheel k (at qvel, or
+        at the generalised velocity given), with the surface's tangent and normal and the rows of the wheel
+        centre's velocity Jacobian that give V, omega and the sink rate from the generalised velocity."""
         m, d = self.model, self.data
         body = self.wheel_bodies[k]
-        velocity = np.zeros(6)
-        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, body, velocity, 0)  # [angular; linear], world
+        mujoco.mj_jacBody(m, d, self.jacp, self.jacr, body)
         x, _, z = d.xpos[body]
         beta = self.ground.angle(x)
         tangent, normal = np.array([math.cos(beta), 0.0, math.sin(beta)]), np.array([-math.sin(beta), 0.0,
                                                                                    math.cos(beta)])
         depth = RADIUS - (z - self.ground.height(x)) * math.cos(beta)  # along the normal, the surface plane at x
-        sink_rate = float(-(velocity[3:] @ normal))
-        return float(velocity[3:] @ tangent), float(velocity[1]), depth, sink_rate, tangent, normal
+        rows = tangent @ self.jacp, self.jacr[1].copy(), -(normal @ self.jacp)  # V, omega, sink rate
+        v, omega, sink_rate = (float(r @ (d.qvel if velocity is None else velocity)) for r in rows)
+        return v, omega, depth, sink_rate, tangent, normal, rows
 
-    def step(self):
-        """One step of MuJoCo's Euler integrator with the soil's forces of its start state. Their slopes in the
-        chassis speed and in each wheel's spin, which make the coupling stiff at low rim speeds, go in as joint
-        damping, which MuJoCo's Euler integrates implicitly: the applied force is F(v_n) + dF/dv (v_{n+1} - v_n), a
-        linearly implicit step (unconditionally stable for forces that depend on the slip alone)."""
-        m, d = self.model, self.data
-        mujoco.mj_step1(m, d)
-        soil = np.zeros(m.nv)
-        d.xfrc_applied[:] = 0.0
-        damping = np.zeros(m.nv)
+    def soil(self, velocity):
+        """The soil's generalised force at the step's positions and the given generalised velocity, and its
+        Jacobian in the velocity from the exact derivatives of try_solve_motion (every wheel's V and omega
+        coupled, and the support's damping)."""
+        nv = self.model.nv
+        force, jac = np.zeros(nv), np.zeros((nv, nv))
         for k, wheel in enumerate(self.wheels):
-            speed, omega, depth, sink_rate, tangent, normal = self.wheel_state(k)
+            speed, omega, depth, sink_rate, tangent, normal, (jv, jw, js) = self.wheel_state(k, velocity)
             c = wheel.contact(speed, omega, depth, sink_rate)
             self.contacts[k] = c
-            force = c.fx * tangent + c.support * normal
-            torque = np.array([0.0, -c.torque, 0.0])  # the soil's torque against the wheel's rotation
-            d.xfrc_applied[self.wheel_bodies[k], :3] = force
-            d.xfrc_applied[self.wheel_bodies[k], 3:] = torque
-            mujoco.mj_applyFT(m, d, force, torque, d.xipos[self.wheel_bodies[k]], self.wheel_bodies[k], soil)
-            damping[0] -= tangent[0] ** 2 * c.dtd[0]  # -dTd/dV along x
-            damping[self.wheel_dofs[k]] = max(c.dqd[1], 0.0)  # dQd/d omega
-            relative = d.qvel[self.wheel_dofs[k]]
-            d.ctrl[k] = T_STALL * (self.voltage(self.time) - relative * RADIUS / NO_LOAD_RIM_SPEED)
-        damping[0] = max(damping[0], 0.0)
-        d.qfrc_applied[0] = -self.drawbar * self.voltage(self.time)  # taken up as the motors ramp up
-        m.dof_damping[:] = damping
-        d.qfrc_passive[:] = 0.0  # the damping acts only on the step's change of velocity
-        before = d.qvel.copy()
+            force += jv * c.fx - jw * c.torque - js * c.support  # Td along the surface, -Qd about the axle
+            if c.converged:  # held forces (past the end) are not differentiated
+                jac += np.outer(jv, c.dtd[0] * jv + c.dtd[1] * jw)
+                jac -= np.outer(jw, c.dqd[0] * jv + c.dqd[1] * jw)
+                jac -= np.outer(js, c.dsupport * js)
+        return force, jac
+
+    def step(self):
+        """One step of MuJoCo's Euler integrator, implicit in the soil's forces and the wheel torques.
+
+        The soil's forces are stiff and strongly nonlinear in the speeds near rest: below v_eps their slopes are
+        up to |y_roll - y_static| / v_eps, and at V = omega = 0 the slope in V is 0 (the kink of the reference
+        speed), so a step that starts from rest under load would leave the low-speed band. The step is backward
+        Euler in the velocities at the step's positions: M (v' - v) = dt (f(v) + F_soil(v') + J_motor (v' - v)),
+        with f MuJoCo's own generalised force (gravity, bias, the motors' torques at v), solved by Newton's
+        method with the exact Jacobian (one iteration, the linearly implicit step, once every wheel's reference
+        speed is above 10 v_eps); the result is applied as a generalised force in mjData.qfrc_applied, so that
+        MuJoCo's own Euler step (mj_step2) takes exactly v'."""
+        m, d = self.model, self.data
+        dt = m.opt.timestep
+        mujoco.mj_step1(m, d)
+        jac_motor = np.zeros((m.nv, m.nv))
+        u, (b, fraction) = self.cycle.voltage(self.time), self.cycle.servo(self.time)
+        if b > 0.0 and self.braked_from is None:  # the wheels' speeds the servo ramps down from
+            self.braked_from = d.qvel[self.wheel_dofs].copy()
+        motor_slope = -((1.0 - b) * T_STALL * RADIUS / NO_LOAD_RIM_SPEED + b * SERVO)  # dT/d omega_rel [N m s]
+        for k, dof in enumerate(self.wheel_dofs):
+            d.ctrl[k] = (1.0 - b) * T_STALL * (u - d.qvel[dof] * RADIUS / NO_LOAD_RIM_SPEED)
+            if b > 0.0:
+                d.ctrl[k] += b * SERVO * (fraction * self.braked_from[k] - d.qvel[dof])
+            jac_motor[dof, dof] = motor_slope
+        drawbar = -self.drawbar * u  # taken up as the motors ramp up
+        d.xfrc_applied[:] = 0.0
+        d.qfrc_applied[:] = 0.0
+        d.qfrc_applied[0] = drawbar
+        mujoco.mj_fwdActuation(m, d)
+        mujoco.mj_fwdAcceleration(m, d)
+        mujoco.mj_fullM(m, d, self.inertia)
+        explicit, before = d.qfrc_smooth.copy(), d.qvel.copy()
+        velocity = before.copy()
+        for _ in range(NEWTON_STEPS):
+            soil, jac = self.soil(velocity)
+            change = velocity - before
+            residual = self.inertia @ change - dt * (explicit + soil + jac_motor @ change)
+            velocity -= np.linalg.solve(self.inertia - dt * (jac + jac_motor), residual)
+            slow = any(max(abs(s), abs(RADIUS * w)) < 10.0 * tw.default_low_speed
+                       for s, w, *_ in (self.wheel_state(k, velocity) for k in range(len(WHEELS))))
+            if not slow or np.abs(velocity - before - change).max() <= 1e-9:
+                break
+        change = velocity - before
+        d.qfrc_applied[:] += self.inertia @ change / dt - explicit
         mujoco.mj_step2(m, d)
         mean = 0.5 * (before + d.qvel)  # the mean velocity of the step: the work of its constant forces
-        dt = m.opt.timestep
-        soil -= damping * (d.qvel - before)  # the linearly implicit part of the soil's forces
-        self.motor_energy += float(d.qfrc_actuator @ mean) * dt
-        self.soil_energy += float(soil @ mean) * dt
-        self.drawbar_energy += float(d.qfrc_applied[0] * mean[0]) * dt
+        motor = d.qfrc_actuator + jac_motor @ change
+        self.motor_energy += float(motor @ mean) * dt
+        self.soil_energy += float((self.inertia @ change / dt - explicit - jac_motor @ change) @ mean) * dt
+        self.drawbar_energy += drawbar * float(mean[0]) * dt
         self.time += dt
 
     def mechanical_energy(self):
@@ -246,16 +296,17 @@ class Rover:
         return float(self.data.energy[0] + self.data.energy[1]) - self.initial_energy
 
     def record(self):
-        """speed [m/s], x [m], and per wheel slip, sinkage [m], load [N], Td [N], Qd [N m], converged."""
+        """speed [m/s], x [m], per wheel slip, sinkage [m], load [N], Td [N], Qd [N m], converged, and the work of
+        the wheel torques so far [J]."""
         c = self.contacts
         return (self.time, float(self.data.qvel[0]), float(self.data.qpos[0]), [w.slip for w in c],
                 [w.sinkage for w in c], [w.load for w in c], [w.fx for w in c], [w.torque for w in c],
-                [w.converged for w in c])
+                [w.converged for w in c], self.motor_energy)
 
 
-def run(seconds, ground=None, every=10, drawbar=0.0):
+def run(seconds, ground=None, every=10, drawbar=0.0, cycle=None):
     """Runs the rover for `seconds`; returns it and its record every `every` steps."""
-    rover = Rover(ground, drawbar=drawbar)
+    rover = Rover(ground, drawbar=drawbar, cycle=cycle)
     rows = []
     steps = int(round(seconds / rover.model.opt.timestep))
     for n in range(steps):
@@ -288,25 +339,34 @@ def plot(rows, path):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--seconds", type=float, default=20.0, help="simulated time [s] (default 20)")
+    parser.add_argument("--seconds", type=float, default=12.0, help="simulated time [s] (default 12)")
     parser.add_argument("--slope", type=float, default=15.0, help="grade of the slope [degrees] (default 15)")
     parser.add_argument("--slope-start", type=float, default=0.5,
                         help="where the slope begins [m]; the front axle starts at 0.4 m (default 0.5)")
+    parser.add_argument("--slope-end", type=float, default=0.6,
+                        help="where the slope levels off onto a plateau [m] (default 0.6; inf: no plateau)")
+    parser.add_argument("--brake-at", type=float, default=8.0,
+                        help="when the motors start braking to rest, over 1 s [s] (default 8)")
     parser.add_argument("--plot", metavar="FILE", help="speed, slip and sinkage against time (PNG)")
     parser.add_argument("--csv", metavar="FILE", help="the record, every 10 ms")
     args = parser.parse_args(argv)
     if not args.seconds > 0.0:
         parser.error(f"--seconds must be > 0, got {args.seconds}")
+    if not args.brake_at >= 0.0:
+        parser.error(f"--brake-at must be >= 0, got {args.brake_at}")
     start = time.process_time()
-    rover, rows = run(args.seconds, Ground(args.slope, args.slope_start))
+    ground = Ground(args.slope, args.slope_start, blend=0.02, end=args.slope_end)
+    rover, rows = run(args.seconds, ground, cycle=Cycle(args.brake_at))
     cost = (time.process_time() - start) / len(range(int(round(args.seconds / rover.model.opt.timestep))))
-    t, speed, x, slips, sinkages, loads, fx, torque, converged = rows[-1]
-    print(f"after {t:.2f} s: x = {x:.3f} m, speed {100 * speed:.2f} cm/s, slips "
+    t, speed, x, slips = rows[-1][:4]
+    print(f"after {t:.2f} s: x = {x:.3f} m, speed {100 * speed:.4f} cm/s, slips "
           + ", ".join(f"{n} {s:.3f}" for n, s in zip(WHEELS, slips)))
     balance = rover.motor_energy + rover.soil_energy - rover.mechanical_energy()
     print(f"CPU per step: {1e6 * cost:.0f} us (MuJoCo, Python and four terrawheel solves)")
-    print(f"energy: motors {rover.motor_energy:.3f} J, soil {rover.soil_energy:.3f} J, balance residual "
+    print(f"energy: motors and brakes {rover.motor_energy:.3f} J, soil {rover.soil_energy:.3f} J, balance residual "
           f"{balance:.2e} J")
+    if not all(all(r[8]) for r in rows):
+        print("past the end of the branch at some steps: " + "; ".join(sorted({w.reason for w in rover.wheels})))
     if args.csv:
         with open(args.csv, "w") as out:
             out.write("t,speed,x," + ",".join(f"{q}_{n}" for q in ("slip", "sinkage", "load", "fx", "torque")

@@ -49,11 +49,11 @@ def test_steady_state_on_flat_ground_is_the_single_wheel_solve(flat_run):
     m, d = rover.model, rover.data
     total_td = 0.0
     for k, wheel in enumerate(rover.wheels):
-        speed, omega, depth, _, _, _ = rover.wheel_state(k)
+        speed, omega, depth = rover.wheel_state(k)[:3]
         c = rover.contacts[k]
         # an independent solve at the wheel's load, rim speed and slip from the simulated speeds
         rim = rover_module.RADIUS * omega
-        slip = rover_module.slip_ratio(speed, rim)
+        slip = tw.slip_ratio(speed, rim)
         r = tw.Solver(tw.Wheel(load=c.load, radius=rover_module.RADIUS, width=rover_module.WIDTH,
                                peripheral_speed=rim), tw.presets.muro1993()[1]).try_solve(slip)
         assert r.converged
@@ -79,6 +79,52 @@ def test_motor_energy_is_soil_work_plus_kinetic_and_potential_energy():
     balance = rover.motor_energy + rover.soil_energy - gained
     print(f"motors {rover.motor_energy:.4f} J, soil {rover.soil_energy:.4f} J, kinetic + potential {gained:.4f} J, "
           f"residual {balance:.2e} J")
+    assert abs(balance) <= 1e-2 * rover.motor_energy
+
+
+@pytest.fixture(scope="module")
+def cycle_run():
+    """The drive cycle: from rest the front axle climbs a 15 degree ramp (5 cm long, 1.3 cm high) onto a plateau,
+    the motors brake from 3.5 s (a speed servo ramping the wheels to rest over 1 s), and the rover stands to 5.5 s.
+    Recorded every step."""
+    ground = rover_module.Ground(slope_deg=15.0, start=0.42, blend=0.02, end=0.47)
+    return rover_module.run(5.5, ground, every=1, cycle=rover_module.Cycle(brake_at=3.5))
+
+
+def test_the_rover_brakes_to_a_stop_and_stands_still(cycle_run):
+    rover, rows = cycle_run
+    t = np.array([r[0] for r in rows])
+    speed = np.array([r[1] for r in rows])
+    fx, torque = np.array([r[6] for r in rows]), np.array([r[7] for r in rows])
+    assert np.all(np.array([r[8] for r in rows]))  # every wheel on its branch at every step
+    assert speed[t < 3.5].max() > 0.04  # it drove off
+    front = rover.data.xpos[rover.wheel_bodies[0]]
+    assert front[0] > 0.5 and rover.data.qpos[1] - rover.start[1] > 5e-3  # the front axle climbed the ramp
+    standing = t > 4.5
+    print(f"standing: |speed| <= {np.abs(speed[standing]).max():.2e} m/s; per step |dTd| <= "
+          f"{np.abs(np.diff(fx, axis=0)).max():.3f} N, |dQd| <= {np.abs(np.diff(torque, axis=0)).max():.3f} N m")
+    assert np.all(np.abs(speed[standing]) < tw.default_low_speed)  # below v_eps = 1 mm/s: stopped
+    # the forces are continuous through the whole cycle (start from rest, ramp, braking, stopping): per 1 ms step
+    # no wheel's Td changes by more than 5 % of its share of the weight, nor its Qd by more than 5 % of that times R
+    share = rover.weight / 4
+    assert np.abs(np.diff(fx, axis=0)).max() < 0.05 * share
+    assert np.abs(np.diff(torque, axis=0)).max() < 0.05 * share * rover_module.RADIUS
+    # standing: the soil's forces carry the weight, and each wheel's motor torque balances the soil's on it
+    total = sum(c.fx * t_ + c.support * n_ for c, (*_, t_, n_, _) in
+                zip(rover.contacts, (rover.wheel_state(k) for k in range(4))))
+    assert total[2] == pytest.approx(rover.weight, rel=1e-3) and abs(total[0]) < 1e-3 * rover.weight
+    for k, c in enumerate(rover.contacts):
+        assert rover.data.actuator_force[k] == pytest.approx(c.torque, abs=1e-3)
+
+
+def test_energy_ledger_closes_over_the_drive_cycle(cycle_run):
+    rover, rows = cycle_run
+    gained = rover.mechanical_energy()
+    # the work of the motors' torques (driving, then the braking servo) over the whole cycle
+    balance = rover.motor_energy + rover.soil_energy - gained
+    print(f"cycle: motors and brakes {rover.motor_energy:.4f} J, soil {rover.soil_energy:.4f} J, "
+          f"kinetic + potential {gained:.4f} J, residual {balance:.2e} J")
+    assert gained > 0.0 and rover.soil_energy < 0.0
     assert abs(balance) <= 1e-2 * rover.motor_energy
 
 
