@@ -12,8 +12,8 @@ dynamics with its own contacts disabled; every step terrawheel gives each wheel 
 3. the longitudinal force Td along the surface, the torque Qd against the rotation, and the vertical support
    W + c dd/dt along the normal, with c = 2 sqrt(k m/4) and k = dW/dd: the sinkage law as a critically damped
    spring, so the support does not ring;
-4. applied at the wheel's centre through mjData.xfrc_applied, between mj_step1 and mj_step2 (the forces at the
-   state MuJoCo integrates from), linearly implicit in the velocities (Rover.step).
+4. applied at the wheel's centre as generalised forces through mjData.qfrc_applied, between mj_step1 and mj_step2,
+   implicit in the velocities (Rover.step).
 
 The one terrawheel call is SoilWheel.solve, Solver.try_solve_motion(V, omega, W) with its exact derivatives in V,
 omega and W: driving, braking (signed slip), rest (the static state at V = omega = 0) and the low-speed blend below
@@ -24,8 +24,7 @@ Each wheel has a geared DC motor, T = T_stall (u - omega_rel / omega_0) (T_stall
 the motor becomes a stiff speed servo that ramps each wheel's speed to 0 over 1 s and then holds it (the rover is
 braked by the motors' torque, and stands). The ground is flat up to --slope-start, rises at a grade of --slope
 degrees and levels off at --slope-end onto a plateau (smooth edges 2 cm wide). The rover stops on level ground:
-on the slope itself the stateless low-speed treatment holds a braked wheel only by creeping, and on these slopes the
-creep leaves the low-speed band (docs/embedding.md, "MuJoCo").
+braked to rest on a slope, it leaves the low-speed band after a while (docs/embedding.md, "MuJoCo": open).
 
 Usage: python examples/mujoco/rover.py [--seconds 12] [--slope 15] [--slope-end 0.6] [--brake-at 8] [--plot rover.png]
        [--csv rover.csv]
@@ -263,7 +262,6 @@ class Rover:
                 d.ctrl[k] += b * SERVO * (fraction * self.braked_from[k] - d.qvel[dof])
             jac_motor[dof, dof] = motor_slope
         drawbar = -self.drawbar * u  # taken up as the motors ramp up
-        d.xfrc_applied[:] = 0.0
         d.qfrc_applied[:] = 0.0
         d.qfrc_applied[0] = drawbar
         mujoco.mj_fwdActuation(m, d)

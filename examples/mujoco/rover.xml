@@ -2,7 +2,7 @@
 <!-- A four-wheel rover of 100 kg on rigid wheels (R = 0.15 m, B = 0.12 m, wheelbase 0.8 m, track 0.5 m), the rover
      of examples/python/rover_on_sand.py. It moves in the vertical x-z plane (slide x, slide z, pitch), the plane
      of terrawheel's longitudinal model; every wheel turns on its own hinge, driven by its own motor. No geom
-     collides: the soil is terrawheel's, applied by rover.py through mjData.xfrc_applied. -->
+     collides: the soil is terrawheel's, applied by rover.py through mjData.qfrc_applied. -->
 <mujoco model="terrawheel_rover">
   <compiler angle="radian" inertiafromgeom="false"/>
   <option timestep="0.001" integrator="Euler" gravity="0 0 -9.81">
