@@ -103,7 +103,8 @@ class Contact:
 
 class Solved(NamedTuple):
     """One solve: Td [N], Qd [N m], the wheel sinkage s0 + s_s [m] and its derivative in W [m/N], the signed slip
-    (below v_eps the regularised (R omega - V) / v_eps of the blend), and the derivatives (d/dV, d/d omega) of Td [N s/m, N s] and of Qd [N s, N m s]."""
+    (below v_eps the regularised (R omega - V) / v_eps of the blend), and the derivatives (d/dV, d/d omega) of Td
+    [N s/m, N s] and of Qd [N s, N m s]."""
 
     td: float
     qd: float
