@@ -97,14 +97,15 @@ class Contact:
     def __init__(self, fx=0.0, torque=0.0, support=0.0, load=0.0, slip=0.0, sinkage=0.0, converged=True):
         self.fx, self.torque, self.support, self.load = fx, torque, support, load
         self.slip, self.sinkage, self.converged = slip, sinkage, converged
-        self.dtd = self.dqd = (0.0, 0.0)  # (d/dV, d/d omega) of fx and torque
+        # (d/dV, d/d omega) of fx, torque and load at the step's depth (the load follows the speeds there)
+        self.dtd = self.dqd = self.dload = (0.0, 0.0)
         self.dsupport = 0.0  # d(support)/d(sink rate) [N s/m]
 
 
 class Solved(NamedTuple):
     """One solve: Td [N], Qd [N m], the wheel sinkage s0 + s_s [m] and its derivative in W [m/N], the signed slip
-    (below v_eps the regularised (R omega - V) / v_eps of the blend), and the derivatives (d/dV, d/d omega) of Td
-    [N s/m, N s] and of Qd [N s, N m s]."""
+    (below v_eps the regularised (R omega - V) / v_eps of the blend), and the derivatives (d/dV, d/d omega, d/dW)
+    of Td [N s/m, N s, -], of Qd [N s, N m s, m] and (d/dV, d/d omega) of the sinkage [s, m s]."""
 
     td: float
     qd: float
@@ -113,6 +114,7 @@ class Solved(NamedTuple):
     slip: float
     dtd: tuple
     dqd: tuple
+    dsink: tuple
 
 
 class SoilWheel:
@@ -135,11 +137,12 @@ class SoilWheel:
             return None
 
         def partials(name):
-            return r.derivative(name, "travel_speed"), r.derivative(name, "angular_velocity")
+            return tuple(r.derivative(name, x) for x in ("travel_speed", "angular_velocity", "load"))
 
         sinkage = r.s0 + r.ss  # s0 = R (1 - cos theta_f), eq. 12
-        dsinkage = self.radius * math.sin(r.theta_f) * r.derivative("theta_f", "load") + r.derivative("ss", "load")
-        return Solved(r.td, r.qd, sinkage, dsinkage, r.slip, partials("td"), partials("qd"))
+        lever = self.radius * math.sin(r.theta_f)  # d s0 / d theta_f
+        dsink = tuple(lever * f + s for f, s in zip(partials("theta_f"), partials("ss")))
+        return Solved(r.td, r.qd, sinkage, dsink[2], r.slip, partials("td"), partials("qd"), dsink[:2])
 
     def contact(self, travel_speed, angular_velocity, depth, sink_rate):
         """The forces at this depth below the surface [m] and its rate of increase [m/s]."""
@@ -162,7 +165,12 @@ class SoilWheel:
         damping = 2.0 * math.sqrt(stiffness * self.share_mass)
         support = load + damping * sink_rate
         self.last = Contact(solved.td, solved.qd, max(support, 0.0), load, solved.slip, solved.sinkage)
-        self.last.dtd, self.last.dqd = solved.dtd, solved.dqd
+        # at the fixed depth the load follows the speeds, d(s0 + s_s) = 0: dW/dV = -(ds/dV) / (ds/dW), likewise
+        # omega; below v_eps the sinkage moves by (s_roll - s_static) / v_eps per m/s, a stiff coupling
+        dload = tuple(-x / solved.dsinkage for x in solved.dsink)
+        self.last.dload = dload
+        self.last.dtd, self.last.dqd = ((d[0] + d[2] * dload[0], d[1] + d[2] * dload[1]) for d in (solved.dtd,
+                                                                                                    solved.dqd))
         self.last.dsupport = damping if support > 0.0 else 0.0
         return self.last
 
@@ -235,7 +243,7 @@ class Rover:
             if c.converged:  # held forces (past the end) are not differentiated
                 jac += np.outer(jv, c.dtd[0] * jv + c.dtd[1] * jw)
                 jac -= np.outer(jw, c.dqd[0] * jv + c.dqd[1] * jw)
-                jac -= np.outer(js, c.dsupport * js)
+                jac -= np.outer(js, c.dsupport * js + c.dload[0] * jv + c.dload[1] * jw)
         return force, jac
 
     def step(self):
