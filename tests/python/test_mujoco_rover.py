@@ -128,6 +128,22 @@ def test_energy_ledger_closes_over_the_drive_cycle(cycle_run):
     assert abs(balance) <= 1e-2 * rover.motor_energy
 
 
+def test_millisecond_steps_are_converged_in_the_step_size():
+    """1 s from rest up a 15 degree slope at 1 ms and at 0.5 ms steps: the same motion within 0.3 % (the implicit
+    step's Jacobian includes the load's dependence on the speeds at the step's depth; without it the 1 ms run drives
+    three times as far and its soil does positive work)."""
+    ends = []
+    for dt in (1e-3, 5e-4):
+        rover = rover_module.Rover(rover_module.Ground(slope_deg=15.0, start=0.42))
+        rover.model.opt.timestep = dt
+        for _ in range(int(round(1.0 / dt))):
+            rover.step()
+        assert rover.soil_energy < 0.0
+        ends.append((rover.data.qpos[0], rover.motor_energy, rover.soil_energy))
+    print("x, motor, soil at 1 ms and 0.5 ms:", ends)
+    assert ends[0] == pytest.approx(ends[1], rel=3e-3)
+
+
 def test_command_line_writes_the_plot(tmp_path):
     out = tmp_path / "rover.png"
     assert rover_module.main(["--seconds", "0.05", "--plot", str(out)]) == 0
