@@ -28,7 +28,7 @@ def paper():
 def test_braked_and_locked_states(paper):
     solver = paper.solver()
     locked = solver.solve(-1.0)
-    assert locked.converged()
+    assert locked.converged
     assert locked.td < 0 and locked.qd < 0 and abs(locked.td) < solver.wheel.load
     assert locked.speed == solver.wheel.peripheral_speed  # braking: the reference speed is the travel speed
     assert locked.e1 == 0.0 and locked.efficiency == 0.0  # omega = 0: nothing reaches the brake
