@@ -78,6 +78,8 @@ constexpr double kSpecial[] = {
     0.3148,  // the fold of the paper's case
     0.32,
     -std::numeric_limits<double>::quiet_NaN(),
+    -1.0000000000000002,  // just below the locked wheel's slip -1
+    -0.9999999999999999,  // just above it
 };
 constexpr int kSpecialCount = sizeof kSpecial / sizeof kSpecial[0];
 constexpr int kSpecialInt[] = {0, -1, INT_MIN, INT_MAX, 256, 257, 10000, 10001, 100000, 100001, 1000, 2, 3, 500, 4, 5};
@@ -190,7 +192,8 @@ void check_result(const Result& r, double slip, double load, const Wheel& wheel,
   FUZZ_CHECK(valid_status(r.status), "status %d", static_cast<int>(r.status));
   FUZZ_CHECK(same_bits(r.slip, slip) && same_bits(r.load, load), "slip %.17g/%.17g load %.17g/%.17g", r.slip, slip,
              r.load, load);
-  const bool valid_input = slip >= 0.0 && slip < 1.0 && std::isfinite(load) && load > 0.0;
+  // the signed slip range: driving [0, 1), braking [-1, 0) down to the locked wheel (docs/model.md, "Braking")
+  const bool valid_input = slip >= -1.0 && slip < 1.0 && std::isfinite(load) && load > 0.0;
   FUZZ_CHECK((r.status == Status::InvalidInput) == !valid_input, "status %s for slip %.17g load %.17g",
              to_string(r.status), slip, load);
   FUZZ_CHECK(r.iterations >= 0 && r.evaluations >= 0, "iterations %d evaluations %d", r.iterations, r.evaluations);
@@ -200,7 +203,9 @@ void check_result(const Result& r, double slip, double load, const Wheel& wheel,
       FUZZ_CHECK(std::isnan(r.*f.member), "%s = %.17g in a %s result", f.name, r.*f.member, to_string(r.status));
     }
     const double ls = r.last_solved_slip;
-    FUZZ_CHECK(std::isnan(ls) || (ls >= 0.0 && ls < slip), "last_solved_slip %.17g at slip %.17g", ls, slip);
+    // an end lies between slip 0 and the slip asked for, on the asked slip's half of the branch
+    const bool on_its_half = std::signbit(slip) ? (ls <= 0.0 && ls > slip) : (ls >= 0.0 && ls < slip);
+    FUZZ_CHECK(std::isnan(ls) || on_its_half, "last_solved_slip %.17g at slip %.17g", ls, slip);
     if (r.status == Status::Fold || r.status == Status::TractionLimit || r.status == Status::ContactVanishes)
       FUZZ_CHECK(std::isfinite(ls), "an end without last_solved_slip (slip %.17g)", slip);
     return;
@@ -377,7 +382,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const int solves = 1 + in.byte() % kMaxSolves;
   for (int k = 0; k < solves; ++k) {
     const unsigned control = in.byte();
-    const double slip = decode(in, {0.1, 1.0, 0.0, 1.0, false});
+    const double slip = decode(in, {0.1, 1.0, -1.0, 1.0, false});
     const double load = decode(in, {wheel.load, 1.0, 1e-3, 1e3, true});
     if (control & kReset) solver->reset();
     const bool explicit_load = control & kUseLoad;

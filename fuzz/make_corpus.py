@@ -13,7 +13,7 @@ NOMINAL = b"\x00"
 SPECIAL = {"nan": 0, "inf": 1, "-inf": 2, "0": 3, "-0": 4, "-1": 5, "1e300": 6, "-1e300": 7, "1e-300": 8,
            "denorm": 9, "max": 10, "min": 11, "1": 12, "2": 13, "0.5": 14, "3": 15, "5": 16, "2+": 17, "5+": 18,
            "1-": 19, "0.999": 20, "1e-12": 21, "1e12": 22, "1e-6": 23, "1e7": 24, "fold": 25, "0.32": 26,
-           "-nan": 27}
+           "-nan": 27, "-1-": 28, "-1+": 29}
 # index into kSpecialInt of fuzz_solve.cpp (int fields): byte = 240 + index
 SPECIAL_INT = {0: 0, -1: 1, 256: 4, 257: 5, 10000: 6, 100000: 8, 100001: 9, 1000: 10}
 
@@ -81,8 +81,11 @@ SEEDS = {
     # load changes between solves: heavy, tiny, absurd
     "loads": case(solves=[(USE_LOAD, 0.1, 1520.0), (USE_LOAD, 0.1, 3000.0), (USE_LOAD | SOLVE, 0.1, "1e7"),
                           (USE_LOAD, 0.1, "1e-6"), (USE_LOAD | SOLVE, 0.1, 800.0), (USE_LOAD, 0.1, "1")]),
+    # the braked half: skid, the locked wheel (slip -1) and just above it, the braked side of 0
+    "braking": case(solves=[(FRESH, -0.05, None), (SOLVE, -0.3, None), (0, "-1", None), (FRESH, "-1+", None),
+                            (DISTRIBUTION, "-0", None)]),
     # invalid slips and loads: InvalidInput / invalid_argument
-    "invalid_calls": case(solves=[(SOLVE, "nan", None), (SOLVE, "1", None), (SOLVE, "-1", None),
+    "invalid_calls": case(solves=[(SOLVE, "nan", None), (SOLVE, "1", None), (SOLVE, "-1-", None),
                                   (SOLVE, "1-", None), (USE_LOAD | SOLVE, 0.1, "inf"), (USE_LOAD | SOLVE, 0.1, "-0")]),
     # invalid construction (the first invalid field is named)
     "invalid_n1": case(terrain={"n1": "2+"}),
