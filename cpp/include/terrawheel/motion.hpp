@@ -82,7 +82,7 @@ inline Result static_result(const Wheel& w, const Terrain& t, const QuadratureRu
   r.sigma_max = laws::loading_pressure(s0, laws::size_effect(tt.kc1, tt.kphi1, b), tt.n1,
                                        laws::velocity_factor(0.0, tt.lam, tt.kappa, tt.v0));
   r.td = r.alpha = r.qd = r.driving_force = r.lcd = 0.0;
-  r.s0 = s0, r.u0 = 0.0, r.ss = 0.0, r.s = s0;
+  r.s0 = s0, r.u0 = 0.0, r.ss = 0.0, r.s = s0, r.wheel_sinkage = s0;  // no slip sinkage, no rebound
   r.ed0 = r.ed = r.ld = r.theta_ed = 0.0;
   r.e1 = r.e2 = r.e3 = r.e4 = r.energy_residual = r.efficiency = 0.0;
   r.contact_length = b;
