@@ -188,12 +188,17 @@ bool identical(const Result& a, const Result& b) {
          a.kinsol_flag == b.kinsol_flag && same_bits(a.last_solved_slip, b.last_solved_slip);
 }
 
+/// The calls the engine accepts: the signed slip range, driving [0, 1) and braking [-1, 0) down to the locked wheel
+/// (docs/model.md, "Braking"), and a positive finite load.
+bool valid_call(double slip, double load) {
+  return slip >= -1.0 && slip < 1.0 && std::isfinite(load) && load > 0.0;
+}
+
 void check_result(const Result& r, double slip, double load, const Wheel& wheel, const NumericalOptions& num) {
   FUZZ_CHECK(valid_status(r.status), "status %d", static_cast<int>(r.status));
   FUZZ_CHECK(same_bits(r.slip, slip) && same_bits(r.load, load), "slip %.17g/%.17g load %.17g/%.17g", r.slip, slip,
              r.load, load);
-  // the signed slip range: driving [0, 1), braking [-1, 0) down to the locked wheel (docs/model.md, "Braking")
-  const bool valid_input = slip >= -1.0 && slip < 1.0 && std::isfinite(load) && load > 0.0;
+  const bool valid_input = valid_call(slip, load);
   FUZZ_CHECK((r.status == Status::InvalidInput) == !valid_input, "status %s for slip %.17g load %.17g",
              to_string(r.status), slip, load);
   FUZZ_CHECK(r.iterations >= 0 && r.evaluations >= 0, "iterations %d evaluations %d", r.iterations, r.evaluations);
@@ -422,7 +427,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
 
     if (control & kSolve) {
-      const bool valid_call = slip >= 0.0 && slip < 1.0 && std::isfinite(used_load) && used_load > 0.0;
+      const bool valid = valid_call(slip, used_load);
       const char* thrown = "nothing";
       const auto start2 = std::chrono::steady_clock::now();
       try {
@@ -435,14 +440,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         thrown = "solver";
       } catch (const std::invalid_argument& e) {
         thrown = "invalid";
-        FUZZ_CHECK(!valid_call, "solve rejected a valid call: %s", e.what());
+        FUZZ_CHECK(!valid, "solve rejected a valid call: %s", e.what());
         FUZZ_CHECK(std::strncmp(e.what(), "slip = ", 7) == 0 || std::strncmp(e.what(), "load = ", 7) == 0,
                    "message: %s", e.what());
       }
       const double seconds2 = std::chrono::duration<double>(std::chrono::steady_clock::now() - start2).count();
       if (seconds2 > slow_limit())
         report_slow(seconds2, "solve", slip, used_load, solver->wheel(), terrain, options, numerics);
-      if (!valid_call) FUZZ_CHECK(std::strcmp(thrown, "invalid") == 0, "invalid call threw %s", thrown);
+      if (!valid) FUZZ_CHECK(std::strcmp(thrown, "invalid") == 0, "invalid call threw %s", thrown);
     }
   }
   return 0;
