@@ -287,16 +287,22 @@ TEST_CASE("domain of a trial state") {
 }
 
 TEST_CASE("no stress state: a non-positive denominator of sigma puts the state outside the domain") {
-  // cos(alpha + theta) + g tan phi sin(alpha + theta) <= 0 needs alpha + theta beyond 90 degrees
+  // cos(alpha + theta) + g tan phi sin(alpha + theta) <= 0 needs alpha + theta beyond 90 degrees; at the entry g = 0,
+  // so theta_f + alpha >= pi/2 leaves a band behind theta_f without a stress state, however narrow
   const Wheel w = presets::muro1993_wheel();
   const Terrain t = presets::muro1993_terrain();
   const ModelOptions o;
-  const double td = std::tan(0.7) * w.load;  // alpha = 0.7
-  const ContactStress c(w, t, o, 0.3, 1.5, 0.4, td);
+  const double alpha = 0.7, td = std::tan(alpha) * w.load;
+  CHECK(ContactStress(w, t, o, 0.3, 1.5, 0.4, td).domain() == Domain::Outside);
+  const double edge = 0.5 * M_PI - alpha;
+  CHECK(ContactStress(w, t, o, 0.3, edge + 1e-9, 0.4, td).domain() == Domain::Outside);
+  // just inside: the stresses are finite over the whole contact, however fine the sampling
+  const ContactStress c(w, t, o, 0.3, edge - 1e-9, 0.4, td);
   REQUIRE(c.domain() == Domain::Inside);
-  CHECK(std::isnan(c.at(1.45).sigma));
-  const ContactForces f = evaluate_forces(w, t, o, smoothed_gauss_legendre(24), 0.3, 1.5, 0.4, td);
-  CHECK(f.domain != Domain::Inside);
+  for (double th : grid(-0.4, edge - 1e-9, 4000)) CHECK(std::isfinite(c.at(th).sigma));
+  // whatever the rule: a coarse one whose nodes miss the band agrees with a fine one that would sample it
+  for (int nodes : {4, 24, 96})
+    CHECK(evaluate_forces(w, t, o, smoothed_gauss_legendre(nodes), 0.3, 1.5, 0.4, td).domain != Domain::Inside);
 }
 
 TEST_CASE("the stress at the switch takes Vp = 0 there: the residuals are smooth where Vp^kappa is steep at 0") {

@@ -80,6 +80,12 @@ class BasicContactStress {
       domain_ = Domain::Outside;
       return;
     }
+    // sigma's denominator (see stresses()) must be positive at both ends, or the stress state does not exist on a
+    // band beside that end (at the entry g = 0: theta_f + alpha < pi/2) that a quadrature rule may or may not sample
+    if (!(stress_denominator(kin_.point(theta_f)) > 0.0) || !(stress_denominator(kin_.point(-theta_r)) > 0.0)) {
+      domain_ = Domain::Outside;
+      return;
+    }
     d_s_ = std::max(kin_.locus(theta_s_), T(0.0));
     // at theta_dmax Vp = 0 by definition (eq. 16): its rounding residue (~1e-17 R omega) must not enter F(Vp), whose
     // Vp^kappa has an infinite slope at 0 (with kappa = 0.1 a residue of 1e-17 gives 0.02, of -1e-17 gives 0)
@@ -181,18 +187,14 @@ class BasicContactStress {
     s.cos_t = k.cos_t;
     s.d = k.d;
     s.vp = k.vp;
-    // j >= 0 when driving (the clamp takes the rounding residue near the entry); signed when braking
-    s.jd = braking(op_.slip) ? k.jd : std::max(k.jd, T(0.0));
+    s.jd = slip_amount(k);
     if (theta >= theta_s_)
       s.q = velocity_factor(s.vp) * k1_ * detail::cpow(s.d, t_.n1);
     else
       s.q = std::max(q_s_ - unloading_factor(theta) * k2_ * detail::cpow(d_s_ - s.d, t_.n2), T(0.0));
     const T g = laws::shear_fraction(s.jd, t_.a);  // eq. 19, the sign of j
-    const T& ca = kin_.cos_alpha();
-    const T& sa = kin_.sin_alpha();
-    const T c = s.cos_t * ca - s.sin_t * sa, sn = s.sin_t * ca + s.cos_t * sa;  // of alpha + theta
-    // q = sigma cos(alpha + theta) + tau sin(alpha + theta) with tau = (ca + sigma tan phi) g (eqs. 17-19)
-    const T den = c + g * t_.tan_phi * sn;
+    const T sn = s.sin_t * kin_.cos_alpha() + s.cos_t * kin_.sin_alpha();  // sin(alpha + theta)
+    const T den = stress_denominator(k, g);
     s.sigma = den > 0.0 ? std::max((s.q - t_.ca * g * sn) / den, T(0.0)) : T(NAN);
     s.tau = (t_.ca + s.sigma * t_.tan_phi) * g;
     s.p = T(NAN);
@@ -213,6 +215,21 @@ class BasicContactStress {
     const double root = detail::illinois(slope, a, b, fa, fb, 1e-15);
     const double h = 1e-7 * (hi - lo), curvature = (slope(root + h) - slope(root - h)) / (2.0 * h);
     return root - (loading_slope(T(root)) - slope(root)) / curvature;
+  }
+
+  /// q = sigma cos(alpha + theta) + tau sin(alpha + theta) with tau = (ca + sigma tan phi) g (eqs. 17-19) gives
+  /// sigma = (q - ca g sin(alpha + theta)) / (cos(alpha + theta) + g tan phi sin(alpha + theta)): that denominator.
+  T stress_denominator(const BasicRimPoint<T>& k, const T& g) const noexcept {
+    const T& ca = kin_.cos_alpha();
+    const T& sa = kin_.sin_alpha();
+    return (k.cos_t * ca - k.sin_t * sa) + g * t_.tan_phi * (k.sin_t * ca + k.cos_t * sa);
+  }
+  T stress_denominator(const BasicRimPoint<T>& k) const noexcept {
+    return stress_denominator(k, laws::shear_fraction(slip_amount(k), t_.a));
+  }
+  /// j (eq. 4): >= 0 when driving (the clamp takes the rounding residue near the entry); signed when braking.
+  T slip_amount(const BasicRimPoint<T>& k) const noexcept {
+    return braking(op_.slip) ? k.jd : std::max(k.jd, T(0.0));
   }
 
   static T atan_(const T& x) {
