@@ -26,7 +26,7 @@ option(TERRAWHEEL_BUILD_FMU "Build the FMI 2.0 co-simulation FMU of one wheel (f
 
 find_package(Eigen3 3.3 CONFIG REQUIRED)
 find_package(SUNDIALS CONFIG REQUIRED COMPONENTS kinsol nvecserial sunmatrixdense sunlinsoldense)
-# the SUNDIALS majors detail/kinsol.hpp is written for, checked here and by the installed package config
+# the SUNDIALS majors cpp/src/kinsol.hpp is written for, checked here and by the installed package config
 set(TERRAWHEEL_SUNDIALS_MIN 6)
 set(TERRAWHEEL_SUNDIALS_BELOW 8)
 if(SUNDIALS_VERSION VERSION_LESS TERRAWHEEL_SUNDIALS_MIN OR NOT SUNDIALS_VERSION VERSION_LESS TERRAWHEEL_SUNDIALS_BELOW)
@@ -38,18 +38,25 @@ find_package(Threads REQUIRED)
 
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/terrawheel/version.hpp @ONLY)
 
-add_library(terrawheel INTERFACE)
+# The library: the formulas (kinematics, laws, stress, forces) are header-only templates; the solver, the sweeps and
+# their dual-number instantiations are compiled here, so SUNDIALS stays out of the public headers. The FMU and the
+# fuzz targets compile the same sources into themselves (TERRAWHEEL_LIBRARY_SOURCES) with their own flags.
+set(TERRAWHEEL_LIBRARY_SOURCES ${PROJECT_SOURCE_DIR}/cpp/src/solver.cpp ${PROJECT_SOURCE_DIR}/cpp/src/sweep.cpp)
+set(TERRAWHEEL_SOURCE_DIR ${PROJECT_SOURCE_DIR}/cpp/src)
+add_library(terrawheel ${TERRAWHEEL_LIBRARY_SOURCES})
 add_library(terrawheel::terrawheel ALIAS terrawheel)
-target_compile_features(terrawheel INTERFACE cxx_std_17)
-target_include_directories(terrawheel INTERFACE
+set_target_properties(terrawheel PROPERTIES POSITION_INDEPENDENT_CODE ON)  # the Python module and the FMU link it
+target_compile_features(terrawheel PUBLIC cxx_std_17)
+target_include_directories(terrawheel PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/cpp/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(terrawheel INTERFACE Eigen3::Eigen SUNDIALS::kinsol SUNDIALS::nvecserial
-  SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense Threads::Threads)
+target_include_directories(terrawheel PRIVATE ${TERRAWHEEL_SOURCE_DIR})
+target_link_libraries(terrawheel PUBLIC Eigen3::Eigen Threads::Threads
+  PRIVATE SUNDIALS::kinsol SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 
 # C++ package: headers and an exported config (not part of the Python wheel)
-install(TARGETS terrawheel EXPORT terrawheelTargets)
+install(TARGETS terrawheel EXPORT terrawheelTargets COMPONENT cpp)
 install(DIRECTORY cpp/include/terrawheel DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT cpp)
 install(FILES ${PROJECT_BINARY_DIR}/include/terrawheel/version.hpp
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/terrawheel COMPONENT cpp)

@@ -29,10 +29,11 @@ else()
 endif()
 math(EXPR fmi_bits "8 * ${CMAKE_SIZEOF_VOID_P}")
 
-# the engine's headers without its link interface: SUNDIALS comes in statically, so the FMU needs no SUNDIALS
+# the library's sources compiled into the FMU, linked with SUNDIALS' static libraries: the FMU needs no SUNDIALS
 add_library(terrawheel_fmu_engine INTERFACE)
+target_sources(terrawheel_fmu_engine INTERFACE ${TERRAWHEEL_LIBRARY_SOURCES})
 target_include_directories(terrawheel_fmu_engine INTERFACE
-  $<TARGET_PROPERTY:terrawheel,INTERFACE_INCLUDE_DIRECTORIES>)
+  $<TARGET_PROPERTY:terrawheel,INTERFACE_INCLUDE_DIRECTORIES> ${TERRAWHEEL_SOURCE_DIR})
 target_compile_features(terrawheel_fmu_engine INTERFACE cxx_std_17)
 target_link_libraries(terrawheel_fmu_engine INTERFACE Eigen3::Eigen SUNDIALS::kinsol_static
   SUNDIALS::nvecserial_static SUNDIALS::sunmatrixdense_static SUNDIALS::sunlinsoldense_static Threads::Threads)

@@ -10,8 +10,12 @@ target_compile_features(fuzz_solve_replay PRIVATE cxx_std_17)
 if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   set(TERRAWHEEL_FUZZ_SANITIZERS "-fsanitize=fuzzer,address,undefined" CACHE STRING
       "Sanitizer flags of the libFuzzer targets")
-  add_executable(fuzz_solve fuzz_solve.cpp)
-  target_link_libraries(fuzz_solve PRIVATE terrawheel::terrawheel)
+  # the library's sources compiled into the target, so that they are instrumented too
+  add_executable(fuzz_solve fuzz_solve.cpp ${TERRAWHEEL_LIBRARY_SOURCES})
+  target_include_directories(fuzz_solve PRIVATE $<TARGET_PROPERTY:terrawheel,INTERFACE_INCLUDE_DIRECTORIES>
+                             ${TERRAWHEEL_SOURCE_DIR})
+  target_link_libraries(fuzz_solve PRIVATE Eigen3::Eigen SUNDIALS::kinsol SUNDIALS::nvecserial
+                        SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense Threads::Threads)
   target_compile_features(fuzz_solve PRIVATE cxx_std_17)
   target_compile_options(fuzz_solve PRIVATE ${TERRAWHEEL_FUZZ_SANITIZERS} -fno-sanitize-recover=undefined
                          -fno-omit-frame-pointer -g)

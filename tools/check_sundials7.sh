@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# Builds and runs C++ tests against SUNDIALS 7 (detail/kinsol.hpp's SUNDIALS_VERSION_MAJOR >= 7 path). Debian 12
+# Builds and runs C++ tests against SUNDIALS 7 (cpp/src/kinsol.hpp's SUNDIALS_VERSION_MAJOR >= 7 path). Debian 12
 # ships SUNDIALS 6.4.1 only; the sundials4py wheel on PyPI carries SUNDIALS 7's headers, static libraries and CMake
 # package, so pip fetches it (an abi3 wheel for CPython >= 3.12: downloaded, not installed) and the tests link its
 # libraries. Its core library calls four destructor hooks of its Python bindings (for tables of Python callbacks,

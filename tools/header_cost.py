@@ -8,7 +8,10 @@ the least of --repeat runs, so a loaded machine changes it little):
     eigen        #include <Eigen/Dense>
     baseline     #include <Eigen/Dense> and #include <bits/stdc++.h> (every standard header)
 
-and counts the macros the first defines beyond those of the baseline and beyond TERRAWHEEL_* (g++ -dM -E).
+and counts the macros the first defines beyond those of the baseline and beyond TERRAWHEEL_* (g++ -dM -E). A
+standard header included alone may leave a macro that the whole set does not (clang 14 with glibc: <string> leaves
+__need___va_list): the macros of each standard header the public headers include, alone, count as the standard
+library's.
 Prints a table; with --max-ratio R and --max-macros N it fails (exit 1) when terrawheel / baseline exceeds R or
 the extra macros exceed N.
 
@@ -62,6 +65,30 @@ def macros(cxx, work, source):
     return {line.split()[1].split("(")[0] for line in out.stdout.splitlines() if line.startswith("#define ")}
 
 
+def standard_headers():
+    """The standard headers the public headers include (#include <name> without a directory)."""
+    names = set()
+    for folder, _, files in os.walk(os.path.join(ROOT, "cpp", "include", "terrawheel")):
+        for name in files:
+            with open(os.path.join(folder, name)) as f:
+                for line in f:
+                    line = line.strip()
+                    if line.startswith("#include <") and "/" not in line:
+                        names.add(line[len("#include <"):line.index(">")])
+    return sorted(names)
+
+
+def standard_macros(cxx, work):
+    """The macros of each standard header of standard_headers(), included alone."""
+    out = set()
+    for header in standard_headers():
+        source = os.path.join(work, "standard.cpp")
+        with open(source, "w") as f:
+            f.write(f"#include <{header}>\n")
+        out |= macros(cxx, work, source)
+    return out
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--cxx", default="g++")
@@ -80,7 +107,9 @@ def main(argv=None):
             command = [args.cxx, *flags(work), "-O2", "-c", source, "-o", os.path.join(work, f"{name}.o")]
             times[name] = min(cpu_seconds(command) for _ in range(max(args.repeat, 1)))
             defined[name] = macros(args.cxx, work, source)
-    extra = sorted(m for m in defined["terrawheel"] - defined["baseline"] if not m.startswith(OWN_PREFIXES))
+        standard = standard_macros(args.cxx, work)
+    extra = sorted(m for m in defined["terrawheel"] - defined["baseline"] - standard
+                   if not m.startswith(OWN_PREFIXES))
     ratio = times["terrawheel"] / times["baseline"]
     version = subprocess.run([args.cxx, "--version"], capture_output=True, text=True).stdout.splitlines()[0]
     print(f"compiler: {version}")
