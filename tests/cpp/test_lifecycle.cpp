@@ -10,6 +10,8 @@
 #include <cstring>
 #include <memory>
 #include <stdexcept>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <terrawheel/terrawheel.hpp>
@@ -173,6 +175,37 @@ TEST_CASE("many Solvers alive at once are independent of each other and of their
   solvers.clear();
   const Cycle after = cycle(false);
   check_same(after, ref);
+}
+
+TEST_CASE("a Solver moves with its branch and its previous solution: a vector of Solvers, one per wheel") {
+  static_assert(std::is_nothrow_move_constructible_v<Solver> && std::is_nothrow_move_assignable_v<Solver>);
+  static_assert(!std::is_copy_constructible_v<Solver> && !std::is_copy_assignable_v<Solver>);
+  const Cycle ref = cycle(false);
+  Solver a(presets::muro1993_wheel(), presets::muro1993_terrain());
+  const Result before = a.try_solve(0.3);
+  Solver b(std::move(a));  // the branch followed to 0.3 moves along: the next call is warm
+  const Result warm = b.try_solve(0.3);
+  CHECK(warm.status == before.status);
+  CHECK(warm.td == doctest::Approx(before.td).epsilon(1e-12));
+  CHECK(warm.evaluations < before.evaluations);
+  b.reset();
+  CHECK(identical(b.try_solve(0.1), ref.results[0]));  // reset: as a new Solver
+  Solver c(presets::muro1993_wheel(), presets::muro1993_terrain(), ModelOptions{}, NumericalOptions{});
+  c = std::move(b);
+  c.reset();
+  CHECK(identical(c.try_solve(0.1), ref.results[0]));
+  a = std::move(c);  // a moved-from Solver may be assigned to
+  a.reset();
+  CHECK(identical(a.try_solve(0.1), ref.results[0]));
+  std::vector<Solver> wheels;
+  for (int k = 0; k < 8; ++k) {
+    wheels.emplace_back(presets::muro1993_wheel(), presets::muro1993_terrain());  // reallocations move them
+    wheels.back().try_solve(0.05 + 0.01 * k);
+  }
+  for (Solver& s : wheels) {
+    s.reset();
+    CHECK(identical(s.try_solve(0.1), ref.results[0]));
+  }
 }
 
 TEST_CASE("repeated sweeps on worker threads give identical results") {
