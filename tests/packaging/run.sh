@@ -27,6 +27,13 @@ for header in terrawheel.hpp solver.hpp wheel_slip.hpp version.hpp; do
   [[ -f "$prefix/include/terrawheel/$header" ]] || { echo "not installed: include/terrawheel/$header" >&2; exit 1; }
 done
 
+# the compiled library: SUNDIALS is linked by it, never included by an installed header
+if grep -rlE '#include *[<"](sundials|kinsol|nvector|sunmatrix|sunlinsol)' "$prefix/include/terrawheel"; then
+  echo "an installed header includes SUNDIALS (above)" >&2
+  exit 1
+fi
+ls "$prefix"/lib*/libterrawheel.* >/dev/null || { echo "not installed: lib/libterrawheel" >&2; exit 1; }
+
 echo "== build the consumer against $prefix"
 # only the prefix: no package registry, so a terrawheel exported elsewhere cannot be picked up instead
 cmake -S "$here" -B "$work/consumer" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix" \
