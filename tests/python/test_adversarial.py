@@ -728,18 +728,10 @@ EARLY_FOLD = tw.Wheel(load=18989.307040366082, radius=0.13415222482453243, width
     c2=3.8890520930234693)
 
 
-#: The residuals' rounding floor at the end of STEEP_TRACTION_LIMIT (dTd/di_d = 32 W) is ~1.5e-11, just above the
-#: solver tolerance (1e-11): a corrector 1e-9 below the end stalls there (docs/robustness.md, "Open").
-ROUNDING_FLOOR = pytest.mark.xfail(strict=True, reason="open (docs/robustness.md): the residuals' rounding floor "
-                                   "1e-9 below this end lies just above the solver tolerance")
-
-
 @pytest.mark.parametrize("case, below", [
     (STEEP_TRACTION_LIMIT, 1e-4), (STEEP_TRACTION_LIMIT, 1e-6),
-    pytest.param(STEEP_TRACTION_LIMIT, END_ACCURACY, marks=ROUNDING_FLOOR),
     (EARLY_FOLD, 1e-4), (EARLY_FOLD, 1e-6), (EARLY_FOLD, END_ACCURACY)],
-    ids=["traction_limit-1e-4", "traction_limit-1e-6", "traction_limit-accuracy", "fold-1e-4", "fold-1e-6",
-         "fold-accuracy"])
+    ids=["traction_limit-1e-4", "traction_limit-1e-6", "fold-1e-4", "fold-1e-6", "fold-accuracy"])
 def test_the_branch_reaches_its_located_end(case, below):
     """Every slip before the located end has an equilibrium, and the end state is the end condition."""
     wheel, terrain = case
@@ -750,6 +742,21 @@ def test_the_branch_reaches_its_located_end(case, below):
     assert r.converged, f"{r.status.name} at slip {end - below!r}, before the end at {end!r}"
     if past.status == tw.Status.TRACTION_LIMIT:
         assert abs(past.end_state[2]) == pytest.approx(wheel.load, rel=1e-6)
+
+
+def test_the_rounding_floor_below_a_steep_end():
+    """Open (docs/robustness.md): within ~1e-8 below the steep end of STEEP_TRACTION_LIMIT (dTd/di_d = 32 W) the
+    residuals' rounding floor (~1.5e-11) lies just above the solver tolerance (1e-11), so which slips there converge
+    is decided by rounding. Each slip either converges to an equilibrium or fails as SolverFailure (never another
+    status); some fail while the problem is open, so fixing it (or making it worse) shows here."""
+    wheel, terrain = STEEP_TRACTION_LIMIT
+    end = tw.Solver(wheel, terrain).try_solve(0.5).last_solved_slip
+    results = [tw.Solver(wheel, terrain).try_solve(end - below) for below in (1e-8, 3e-9, 1e-9, 5e-10, 2e-10, 1e-10)]
+    statuses = {r.status for r in results}
+    assert statuses <= {tw.Status.CONVERGED, tw.Status.SOLVER_FAILURE}
+    converged = sum(r.converged for r in results)
+    assert 2 <= converged < len(results)  # measured: 4 of 6 converge (the set changes with the last digits)
+    assert all(max(abs(v) for v in r.residual) <= 1e-10 for r in results if r.converged)
 
 
 #: A 10 N wheel on a soil of low unloading exponent: cold solves converge at 5 % and 10 % slip.
