@@ -1,14 +1,16 @@
 // SPDX-License-Identifier: MIT
 // TabulatedWheel against the Solver it is built from, on seeded random points off the build grid over the whole
-// box: values to 1e-6 of each field's scale (W for Td, W R for Qd, R for s), derivatives against the solver's
-// sensitivities and against differences of the table itself, the end of the branch as the box's boundary, the file
-// round trip and the errors.
+// box, both halves of the signed slip range: values to 1e-6 of each field's scale (W for Td, W R for Qd, R for s and
+// s0 + s_s), derivatives against the solver's sensitivities and against differences of the table itself, the ends
+// of the branch as the box's boundaries, continuity at slip 0, the towed state against Solver::try_solve_towed, the
+// file round trip and the errors.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
 #include <terrawheel/presets.hpp>
 #include <terrawheel/tabulated_wheel.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -30,14 +32,18 @@ TableBox box_around(const Wheel& w, double slip_max = 0.6) {
 }
 
 struct Errors {
-  double value[3] = {0, 0, 0};          ///< largest |table - solver| / scale: Td, Qd, s
-  double derivative[3][3] = {};         ///< largest |d table - d solver| * parameter / scale
+  double value[4] = {0, 0, 0, 0};  ///< largest |table - solver| / scale: Td, Qd, s, s0 + s_s
+  double derivative[3][3] = {};    ///< largest |d table - d solver| * parameter / scale: Td, Qd, s
   int points = 0;
+  double worst_slip = NAN;  ///< where the largest value error over the fields is
 };
 
-/// Compares the table with a fresh Solver at `n` seeded random points of the box: slips uniform up to the end and
-/// log-uniform near 0 (one point in five), loads and speeds log-uniform.
-Errors compare(const TabulatedWheel& t, int n, std::uint64_t seed) {
+enum class Half { Driving, Braked };
+
+/// Compares the table with a fresh Solver at `n` seeded random points of the box on one half of the signed slip
+/// range: |slip| uniform up to the half's end and log-uniform near 0 (one point in five), loads and speeds
+/// log-uniform.
+Errors compare(const TabulatedWheel& t, int n, std::uint64_t seed, Half half = Half::Driving) {
   const Problem& p = t.problem();
   const TableBox& b = t.box();
   Solver solver(p);
@@ -46,31 +52,36 @@ Errors compare(const TabulatedWheel& t, int n, std::uint64_t seed) {
   const Output outputs[3] = {Output::Td, Output::Qd, Output::S};
   for (int k = 0; k < n; ++k) {
     const double W = rng.log_uniform(b.load_min, b.load_max), V = rng.log_uniform(b.speed_min, b.speed_max);
-    const double top = t.top_slip(W, V);
-    const double slip = k % 5 == 0 ? top * rng.log_uniform(1e-7, 1e-2) : rng.uniform(0.0, top);
+    const double top = half == Half::Driving ? t.top_slip(W, V) : t.bottom_slip(W, V);  // signed
+    const double slip = k % 5 == 0 ? top * rng.log_uniform(1e-7, 1e-2) : top * rng.uniform(0.0, 1.0);
     const TabulatedResult a = t.evaluate(slip, W, V);
     const Result r = solver.try_solve(slip, W, V, Sensitivities::OperatingPoint);
     REQUIRE(a.ok());
     REQUIRE(r.converged());
-    const double scale[3] = {W, W * p.wheel.radius, p.wheel.radius}, parameter[3] = {1.0, W, V};
-    const double got[3] = {a.td, a.qd, a.s}, want[3] = {r.td, r.qd, r.s};
+    const double R = p.wheel.radius, scale[4] = {W, W * R, R, R}, parameter[3] = {1.0, W, V};
+    const double got[4] = {a.td, a.qd, a.s, a.wheel_sinkage}, want[4] = {r.td, r.qd, r.s, r.wheel_sinkage};
     const std::array<double, 3>* d[3] = {&a.dtd, &a.dqd, &a.ds};
-    for (int q = 0; q < 3; ++q) {
-      e.value[q] = std::max(e.value[q], std::abs(got[q] - want[q]) / scale[q]);
+    for (int q = 0; q < 4; ++q) {
+      const double err = std::abs(got[q] - want[q]) / scale[q];
+      if (err > *std::max_element(e.value, e.value + 4)) e.worst_slip = slip;
+      e.value[q] = std::max(e.value[q], err);
+    }
+    for (int q = 0; q < 3; ++q)
       for (int j = 0; j < 3; ++j)
         e.derivative[q][j] = std::max(e.derivative[q][j], std::abs((*d[q])[j] - r.derivative(outputs[q], j)) *
                                                               parameter[j] / scale[q]);
-    }
     ++e.points;
   }
   return e;
 }
 
 void report(const char* name, const TabulatedWheel& t, const Errors& e) {
-  std::printf("%s: %d x %d x %d nodes, end %s; max error / scale over %d points: Td %.2e, Qd %.2e, s %.2e; "
-              "derivatives (slip, load, speed) Td %.1e %.1e %.1e\n",
-              name, t.load_points(), t.speed_points(), t.slip_nodes(), to_string(t.end()), e.points, e.value[0],
-              e.value[1], e.value[2], e.derivative[0][0], e.derivative[0][1], e.derivative[0][2]);
+  std::printf("%s: %d x %d x %d nodes, ends %s / %s (braked); max error / scale over %d points: Td %.2e, Qd %.2e, "
+              "s %.2e, s0 + s_s %.2e (largest at slip %.4f); derivatives (slip, load, speed) Td %.1e %.1e %.1e\n",
+              name, t.load_points(), t.speed_points(), t.slip_nodes(), to_string(t.end()), to_string(t.braked_end()),
+              e.points, e.value[0], e.value[1], e.value[2], e.value[3], e.worst_slip, e.derivative[0][0],
+              e.derivative[0][1],
+              e.derivative[0][2]);
 }
 
 /// The paper's table, built once for all subcases.
@@ -90,7 +101,7 @@ TEST_CASE("the paper's wheel: every field within 1e-6 of its scale off the grid,
   SUBCASE("values and derivatives against the solver") {
     CHECK(t.end() == Status::TractionLimit);
     const Errors e = compare(t, 400, 11);
-    report("paper", t, e);
+    report("paper, driving half", t, e);
     for (double v : e.value) CHECK(v <= 1e-6);
     // the derivatives: in slip from the Hermite pieces, in load and speed from the Chebyshev sums
     for (int q = 0; q < 3; ++q) {
@@ -134,7 +145,7 @@ TEST_CASE("the paper's wheel: every field within 1e-6 of its scale off the grid,
 
   SUBCASE("outside the box: invalid input, never an extrapolation") {
     const double W = p.wheel.load, V = p.wheel.peripheral_speed;
-    for (const TabulatedResult& a : {t.evaluate(0.1, 0.8 * W, V), t.evaluate(0.1, W, 0.5 * V), t.evaluate(-0.1, W, V),
+    for (const TabulatedResult& a : {t.evaluate(0.1, 0.8 * W, V), t.evaluate(0.1, W, 0.5 * V), t.evaluate(-1.1, W, V),
                                      t.evaluate(NAN, W, V), t.evaluate(0.1, NAN, V), t.evaluate(0.1, W, INFINITY)}) {
       CHECK(a.status == Status::InvalidInput);
       CHECK(std::string(a.reason).size() > 0);
@@ -145,7 +156,7 @@ TEST_CASE("the paper's wheel: every field within 1e-6 of its scale off the grid,
     CHECK(std::string(t.evaluate(0.1, 2.0 * W, V).reason) == "load above the table's load_max");
     CHECK(std::string(t.evaluate(0.1, W, 0.5 * V).reason) == "peripheral speed below the table's speed_min");
     CHECK(std::string(t.evaluate(0.1, W, 9.0 * V).reason) == "peripheral speed above the table's speed_max");
-    CHECK(std::string(t.evaluate(-0.1, W, V).reason) == "slip below the table's slip_min 0");
+    CHECK(std::string(t.evaluate(-1.1, W, V).reason) == "slip below the table's slip_min");
     CHECK(std::string(t.evaluate(NAN, W, V).reason) == "slip must be finite");
     CHECK(std::string(t.evaluate(0.1, NAN, V).reason) == "load must be finite");
   }
@@ -196,15 +207,168 @@ TEST_CASE("the paper's wheel: every field within 1e-6 of its scale off the grid,
     CHECK(message(flipped).find("corrupt") != std::string::npos);
     CHECK(message(bytes.substr(0, bytes.size() / 3)).find("corrupt") != std::string::npos);
     CHECK(message("not a table at all").find("not a terrawheel table") != std::string::npos);
-    std::string newer = bytes;
-    newer[8] = 2;
-    CHECK(message(newer).find("version 2") != std::string::npos);
+    std::string newer = bytes, older = bytes;
+    newer[8] = 3;
+    CHECK(message(newer).find("version 3") != std::string::npos);
+    older[8] = 1;  // version 1: the driving half only, without s0 + s_s and A9-A10
+    CHECK(message(older).find("format version 1; this terrawheel reads version 2 (rebuild the table") !=
+          std::string::npos);
     CHECK_THROWS_AS(TabulatedWheel::load("no/such/table.twt"), TableFileError);
   }
 }
 
+TEST_CASE("the braked half of the paper's wheel: within 1e-6 of scale, continuous at 0, the towed state") {
+  const Problem p = paper();
+  const TabulatedWheel& t = paper_table();
+  const double R = p.wheel.radius;
+
+  SUBCASE("values and derivatives against the solver, off the grid down to the locked wheel") {
+    CHECK(t.box().slip_min == -1.0);
+    CHECK(t.braked_end() == Status::Converged);  // the paper's braked branch reaches the locked wheel
+    const Errors e = compare(t, 400, 13, Half::Braked);
+    report("paper, braked half", t, e);
+    for (double v : e.value) CHECK(v <= 1e-6);
+    for (int q = 0; q < 3; ++q) {
+      CHECK(e.derivative[q][0] <= 2e-3);
+      CHECK(e.derivative[q][1] <= 5e-4);
+      CHECK(e.derivative[q][2] <= 5e-4);
+    }
+  }
+
+  SUBCASE("continuous at 0, with each side's slip derivative") {
+    Solver solver(p);
+    census::Random rng(21);
+    double gap = 0.0;
+    for (int k = 0; k < 30; ++k) {
+      const double W = rng.uniform(0.9, 1.1) * p.wheel.load, V = rng.uniform(0.75, 1.4) * p.wheel.peripheral_speed;
+      const TabulatedResult plus = t.evaluate(0.0, W, V), minus = t.evaluate(-0.0, W, V);
+      REQUIRE(plus.ok());
+      REQUIRE(minus.ok());
+      const double scale[4] = {W, W * R, R, R};
+      const double a[4] = {plus.td, plus.qd, plus.s, plus.wheel_sinkage};
+      const double b[4] = {minus.td, minus.qd, minus.s, minus.wheel_sinkage};
+      for (int q = 0; q < 4; ++q) gap = std::max(gap, std::abs(a[q] - b[q]) / scale[q]);
+      const TabulatedResult up = t.evaluate(1e-12, W, V), down = t.evaluate(-1e-12, W, V);
+      CHECK(std::abs(up.td - down.td) <= 1e-9 * W);
+      CHECK(std::abs(up.qd - down.qd) <= 1e-9 * W * R);
+      CHECK(std::abs(up.s - down.s) <= 1e-9 * R);
+      // the load derivative is the same from both sides, the slip derivative is each side's (the convention)
+      CHECK(std::abs(plus.dtd[1] - minus.dtd[1]) * W <= 1e-9 * W);
+      const double h = 1e-4;
+      const Result rp = solver.try_solve(h, W, V), rm = solver.try_solve(-h, W, V), r0 = solver.try_solve(0.0, W, V);
+      const TabulatedResult tp = t.evaluate(h, W, V), tm = t.evaluate(-h, W, V);
+      CHECK(std::abs((tp.td - plus.td) - (rp.td - r0.td)) <= 2e-6 * W);
+      CHECK(std::abs((plus.td - tm.td) - (r0.td - rm.td)) <= 2e-6 * W);
+    }
+    CHECK(gap <= 1e-12);  // both halves interpolate the one slip-0 state
+  }
+
+  SUBCASE("the towed state against Solver::try_solve_towed, within the table's error") {
+    Solver solver(p);
+    census::Random rng(23);
+    double slip_error = 0.0, td_error = 0.0;
+    for (int k = 0; k < 25; ++k) {
+      const double W = rng.uniform(0.9, 1.1) * p.wheel.load, V = rng.uniform(0.75, 1.4) * p.wheel.peripheral_speed;
+      const TabulatedResult a = t.towed(V, W);
+      const Result r = solver.try_solve_towed(V, W, Sensitivities::OperatingPoint);
+      REQUIRE(a.ok());
+      REQUIRE(r.converged());
+      CHECK(a.slip < 0.0);
+      CHECK(std::abs(a.qd) <= TabulatedWheel::towed_tolerance * W * R);
+      // the table's Qd is within 1e-6 W R of the solver's: the towed slip within that over dQd/dslip
+      const double dqd = r.derivative(Output::Qd, 0), dtd = r.derivative(Output::Td, 0);
+      const double di = std::abs(a.slip - r.slip);
+      CHECK(di <= 1e-6 * W * R / std::abs(dqd));
+      CHECK(std::abs(a.td - r.td) <= 1e-6 * W + std::abs(dtd) * di);
+      CHECK(std::abs(a.wheel_sinkage - r.wheel_sinkage) <= 1e-6 * R + std::abs(r.derivative(Output::S, 0)) * di +
+                                                               std::abs(r.derivative(Output::Ss, 0)) * di);
+      slip_error = std::max(slip_error, di), td_error = std::max(td_error, std::abs(a.td - r.td) / W);
+    }
+    std::printf("paper, towed state: largest |slip - solver's| %.2e, |Td - solver's| / W %.2e\n", slip_error,
+                td_error);
+    // outside the box: the bound named
+    CHECK(std::string(t.towed(9.0 * p.wheel.peripheral_speed, p.wheel.load).reason) ==
+          "peripheral speed above the table's speed_max");
+    CHECK(t.towed(p.wheel.peripheral_speed, NAN).status == Status::InvalidInput);
+  }
+
+  SUBCASE("below slip_min: invalid input naming the bound") {
+    const double W = p.wheel.load, V = p.wheel.peripheral_speed;
+    CHECK(t.bottom_slip(W, V) == -1.0);
+    CHECK(t.evaluate(-1.0, W, V).ok());  // the locked wheel
+    for (double slip : {-1.0 - 1e-9, -2.0, -double(INFINITY)}) {
+      const TabulatedResult a = t.evaluate(slip, W, V);
+      CHECK(a.status == Status::InvalidInput);
+      CHECK(std::string(a.reason) == "slip below the table's slip_min");
+      CHECK(std::isnan(a.td));
+    }
+  }
+}
+
+TEST_CASE("slip_min above -1, slip_min 0 and the braking options: bounds, the towed state, the file") {
+  const Problem p = paper();
+  const double W = p.wheel.load, V = p.wheel.peripheral_speed;
+  TableBox b = box_around(p.wheel, 0.3);
+  b.load_min = b.load_max = W, b.speed_min = b.speed_max = V;  // one column: cheap
+
+  SUBCASE("slip_min -0.3: the bound below, the towed state inside it") {
+    b.slip_min = -0.3;
+    const TabulatedWheel t = TabulatedWheel::build(p, b);
+    CHECK(t.bottom_slip(W, V) == -0.3);
+    CHECK(t.evaluate(-0.3, W, V).ok());
+    CHECK(std::string(t.evaluate(-0.3001, W, V).reason) == "slip below the table's slip_min");
+    Solver solver(p);
+    const TabulatedResult a = t.towed(V, W);
+    const Result r = solver.try_solve_towed(V, W, Sensitivities::OperatingPoint);
+    REQUIRE(a.ok());
+    CHECK(std::abs(a.slip - r.slip) <= 1e-6 * W * p.wheel.radius / std::abs(r.derivative(Output::Qd, 0)));
+    // the towed state below a slip_min: refused, the bound named
+    b.slip_min = -0.05;
+    const TabulatedResult below = TabulatedWheel::build(p, b).towed(V, W);
+    CHECK(below.status == Status::InvalidInput);
+    CHECK(std::string(below.reason) == "the towed state lies below the table's slip_min");
+  }
+
+  SUBCASE("slip_min 0: the driving half only; -0.0 is its slip 0") {
+    b.slip_min = 0.0;
+    const TabulatedWheel t = TabulatedWheel::build(p, b);
+    CHECK(t.bottom_slip(W, V) == 0.0);
+    CHECK(std::string(t.evaluate(-0.1, W, V).reason) == "slip below the table's slip_min");
+    const TabulatedResult zero = t.evaluate(0.0, W, V), minus = t.evaluate(-0.0, W, V);
+    CHECK(minus.ok());
+    CHECK(std::memcmp(&zero.td, &minus.td, sizeof zero.td) == 0);
+    CHECK(std::memcmp(zero.dtd.data(), minus.dtd.data(), sizeof zero.dtd) == 0);
+    CHECK(t.towed(V, W).status == Status::InvalidInput);
+    const TabulatedWheel back = TabulatedWheel::deserialise(t.serialise());
+    CHECK(back.serialise() == t.serialise());
+    CHECK(back.box().slip_min == 0.0);
+    CHECK(!back.evaluate(-0.1, W, V).ok());
+  }
+
+  SUBCASE("A9 and A10 are part of the table and its file") {
+    Problem q = p;
+    q.options.skid_sinkage = SkidSinkage::None;
+    q.options.braking_efficiency = BrakingEfficiency::NoInput;
+    b.slip_min = -0.5;
+    const TabulatedWheel t = TabulatedWheel::build(q, b);
+    const TabulatedWheel back = TabulatedWheel::deserialise(t.serialise());
+    CHECK(back.serialise() == t.serialise());
+    CHECK(back.problem().options.skid_sinkage == SkidSinkage::None);
+    CHECK(back.problem().options.braking_efficiency == BrakingEfficiency::NoInput);
+    // the braked half is that of A9 NONE: no slip sinkage when braking
+    Solver solver(q), magnitude(p);
+    for (double slip : {-0.37, -0.11, -0.013}) {
+      const TabulatedResult a = back.evaluate(slip, W, V);
+      const Result r = solver.try_solve(slip, W, V), m = magnitude.try_solve(slip, W, V);
+      CHECK(std::abs(a.s - r.s) <= 1e-6 * p.wheel.radius);
+      CHECK(std::abs(a.wheel_sinkage - r.wheel_sinkage) <= 1e-6 * p.wheel.radius);
+      CHECK(std::abs(m.s - r.s) > 1e-4 * p.wheel.radius);  // the option matters there
+    }
+  }
+}
+
 TEST_CASE("random plausible wheels and soils: every field within 1e-6 of its scale") {
-  int built = 0;
+  int built = 0, braked_ends = 0;
   for (int index = 0; index < 40 && built < 3; ++index) {
     const Problem p = census::make_case(20240611, index);
     std::optional<TabulatedWheel> table;
@@ -222,8 +386,28 @@ TEST_CASE("random plausible wheels and soils: every field within 1e-6 of its sca
     std::snprintf(name, sizeof name, "census case %d", index);
     report(name, t, e);
     for (double v : e.value) CHECK(v <= 1e-6);
+    std::snprintf(name, sizeof name, "census case %d, braked", index);
+    const Errors braked = compare(t, 100, 200 + index, Half::Braked);
+    report(name, t, braked);
+    for (double v : braked.value) CHECK(v <= 1e-6);
+    // past the braked end: the end's status and where it is, as the solver says
+    const double W = p.wheel.load, V = p.wheel.peripheral_speed, bottom = t.bottom_slip(W, V);
+    if (t.braked_end() != Status::Converged && bottom > t.box().slip_min) {
+      Solver solver(p);
+      const Result r = solver.try_solve(-1.0, W, V);
+      CHECK(r.status == t.braked_end());
+      CHECK(bottom == doctest::Approx(r.last_solved_slip).epsilon(1e-6));
+      const TabulatedResult past = t.evaluate(bottom - 1e-4, W, V);
+      CHECK(past.status == t.braked_end());
+      CHECK(std::string(past.reason) == "past the end of the equilibrium branch");
+      CHECK(past.last_solved_slip == bottom);
+      CHECK(std::isnan(past.td));
+      CHECK(t.evaluate(bottom + 1e-4, W, V).ok());
+      ++braked_ends;
+    }
   }
   CHECK(built == 3);
+  CHECK(braked_ends >= 1);
 }
 
 TEST_CASE("bad boxes and resolutions name the parameter, its value and the valid range") {

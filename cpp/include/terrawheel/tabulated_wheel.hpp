@@ -1,15 +1,22 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// \file tabulated_wheel.hpp
-/// A table of the equilibrium branch over a box of slip x load x peripheral speed, for simulators that evaluate
-/// many wheels per step: Td, Qd and the total sinkage s with their derivatives in a fraction of a microsecond,
-/// built once from a Solver, saved to and loaded from a file (docs/model.md, "Tabulated wheel").
+/// A table of the equilibrium branch over a box of signed slip x load x reference speed, for simulators that
+/// evaluate many wheels per step: Td, Qd, the total sinkage s and the wheel's depth s0 + s_s with their derivatives
+/// in a fraction of a microsecond, built once from a Solver, saved to and loaded from a file (docs/model.md,
+/// "Tabulated wheel").
 ///
-/// Layout. Load and speed enter through log W and log(R omega), split into panels with Chebyshev points each
-/// (the sinkage is a power of W, the rate factor 1 + lambda Vp^kappa nearly entire in log V). Slip enters through
-/// the fraction u = i_d / i_top(W, V) of the tabulated slip range, i_top = the end of the branch i_end(W, V) when
-/// the branch ends within the box's slip_max (i_end is tabulated over (W, V) like every field), else slip_max: the
-/// end of the branch is a boundary of the box. In u the fields are piecewise cubic Hermite, from the values and the
+/// Two halves. The driving half (slip in [0, slip_max]) and the braked half (slip in [slip_min, 0]) are tabulated
+/// separately, each in the magnitude |i| from a node at slip 0: the slip derivatives step at 0 (the signed-slip
+/// convention holds R omega fixed on one side and V on the other, docs/model.md "Braking"), so no interpolant spans
+/// 0. Slip -0.0 is the braked half's limit at 0, as for the Solver.
+///
+/// Layout of a half. Load and speed enter through log W and log u (u the reference speed max(V, R omega), the
+/// Solver's peripheral_speed), split into panels with Chebyshev points each (the sinkage is a power of W, the rate
+/// factor 1 + lambda Vp^kappa nearly entire in log V). Slip enters through the fraction u = |i| / i_top(W, V) of
+/// the half's range, i_top = the end of the half's branch i_end(W, V) when it ends within the box's slip_max (or
+/// -slip_min; i_end is tabulated over (W, V) like every field), else slip_max (-slip_min): the end of the branch is
+/// a boundary of the box. In u the fields are piecewise cubic Hermite, from the values and the
 /// exact slip derivatives of Solver::try_solve with Sensitivities::OperatingPoint, on nodes graded towards u = 0 (the
 /// slip sinkage grows as i_d^c2, eq. 29: on the first interval the interpolant is a + b u + c u^c2, which carries
 /// that singularity) and placed by the branch's curvature above.
@@ -18,7 +25,7 @@
 /// nearly singular, and may not converge), the last interval reaching the fold.
 ///
 /// Evaluation is allocation-free and const (any number of threads may share one table); it never extrapolates:
-/// a slip past i_end(W, V) returns the end's Status, anything outside the box Status::InvalidInput.
+/// a slip past either end of the branch returns that end's Status, anything outside the box Status::InvalidInput.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -43,13 +50,17 @@
 namespace terrawheel {
 
 /// The box a TabulatedWheel covers. SI units. load_min = load_max (or speed_min = speed_max) tabulates one load
-/// (one speed); with lambda = 0 the speed does not enter the model and one speed node is used.
+/// (one speed); with lambda = 0 the speed does not enter the model and one speed node is used. The speed is the
+/// reference speed u = max(V, R omega) of the signed slip, the Solver's peripheral_speed (R omega when driving, V
+/// when braking). slip_min comes last so that the positional initialisers of a driving box keep their meaning.
 struct TableBox {
   double slip_max = 0.6;   ///< largest slip tabulated, in (0, 1); the branch's end bounds it where it is smaller
   double load_min = NAN;   ///< smallest axle load W [N]
   double load_max = NAN;   ///< largest axle load W [N]
-  double speed_min = NAN;  ///< smallest peripheral speed R omega [m/s]
-  double speed_max = NAN;  ///< largest peripheral speed R omega [m/s]
+  double speed_min = NAN;  ///< smallest reference speed u [m/s]
+  double speed_max = NAN;  ///< largest reference speed u [m/s]
+  double slip_min = -1.0;  ///< smallest slip, in [-1, 0]: -1 the locked wheel, 0 no braked half; the braked end
+                           ///< bounds it where that is larger
 };
 
 /// How finely a TabulatedWheel samples its box. Load and speed are split into panels of equal width in log W and
@@ -68,6 +79,7 @@ struct TableResolution {
 /// Throws std::invalid_argument naming the first invalid field, its value and the valid range.
 inline void validate(const TableBox& b) {
   detail::require(b.slip_max > 0.0 && b.slip_max < 1.0, "box.slip_max", b.slip_max, "in (0, 1)");
+  detail::require(b.slip_min >= -1.0 && b.slip_min <= 0.0, "box.slip_min", b.slip_min, "in [-1, 0]");
   detail::require_positive("box.load_min", b.load_min);
   detail::require(std::isfinite(b.load_max) && b.load_max >= b.load_min, "box.load_max", b.load_max,
                   "finite and >= box.load_min");
@@ -90,39 +102,45 @@ inline void validate(const TableResolution& r) {
                   "an integer in [1, 64]");
 }
 
-/// One evaluation of a TabulatedWheel: Td, Qd, s and their derivatives with respect to (slip, load, peripheral
-/// speed), the columns of Result::sensitivity. NaN unless status is Status::Converged.
+/// One evaluation of a TabulatedWheel: Td, Qd, s, s0 + s_s and their derivatives with respect to (slip, load,
+/// peripheral speed), the columns of Result::sensitivity. NaN unless status is Status::Converged.
 struct TabulatedResult {
   Status status = Status::InvalidInput;
   const char* reason = "";        ///< why there is no value ("" when there is one); a static string
+  double slip = NAN;              ///< the signed slip of the state: evaluate()'s argument, towed()'s root
   double td = NAN;                ///< effective driving force Td (eq. 35) [N]
   double qd = NAN;                ///< driving torque Qd (eq. 22) [N m]
   double s = NAN;                 ///< total sinkage (eq. 30) [m]
+  double wheel_sinkage = NAN;     ///< depth s0 + s_s of the rim's lowest point below the surface [m]
   std::array<double, 3> dtd{{NAN, NAN, NAN}};  ///< dTd/d(slip, load, peripheral speed) [N, -, N s/m]
   std::array<double, 3> dqd{{NAN, NAN, NAN}};  ///< dQd/d(slip, load, peripheral speed) [N m, m, N m s/m]
   std::array<double, 3> ds{{NAN, NAN, NAN}};   ///< ds/d(slip, load, peripheral speed) [m, m/N, s]
-  double last_solved_slip = NAN;  ///< past the end of the branch: the tabulated end i_end(W, V)
+  std::array<double, 3> dwheel_sinkage{{NAN, NAN, NAN}};  ///< d(s0 + s_s)/d(slip, load, peripheral speed)
+  double last_solved_slip = NAN;  ///< past an end of the branch: the tabulated end (negative on the braked half)
   bool ok() const noexcept { return status == Status::Converged; }
 };
 
-/// Td, Qd and s of one Problem tabulated over a TableBox (file header comment). Build once with build() or
-/// load(), then evaluate() from any thread.
+/// Td, Qd, s and s0 + s_s of one Problem tabulated over a TableBox (file header comment). Build once with build()
+/// or load(), then evaluate() and towed() from any thread.
 class TabulatedWheel {
  public:
-  /// Version of the file format written by save().
-  static constexpr std::uint32_t file_version = 1;
+  /// Version of the file format written by save(): 2 adds the braked half, s0 + s_s and options A9-A10.
+  static constexpr std::uint32_t file_version = 2;
   /// Graded slip nodes below the others: z = 2/slip_intervals * ratio^-k, k = 1.., down to first_node.
-  static constexpr double grading_ratio = 1.5, first_node = 1e-5;
+  static constexpr double grading_ratio = 1.25, first_node = 1e-5;
   /// The last node before the end of the branch, as a fraction of it: the end itself is where the solver stops (at
   /// a fold its corrector is singular); the last interval reaches the end.
   static constexpr double end_margin = 1e-9, fold_margin = 1e-4;
   static constexpr int max_nodes = 16;  ///< the largest TableResolution::load_nodes and speed_nodes
+  /// towed() locates Qd = 0 of the interpolant to this fraction of W R.
+  static constexpr double towed_tolerance = 1e-12;
 
-  /// Tabulates `problem` over `box`: at each (load, speed) point the branch's end from a Solver, then the branch at
-  /// the slip nodes. Throws std::invalid_argument for a bad box or resolution (naming the parameter, its value and
-  /// the valid range), or where the branch ends differently across the box (the end jumps there: the message says
-  /// the smallest end slip, for a slip_max below it); NoEquilibriumError where a load and speed of the box have no
-  /// branch, SolverError if a solve fails. `threads` workers (1 = serial).
+  /// Tabulates `problem` over `box`: for each half of the signed slip range at each (load, speed) point the end of
+  /// its branch from a Solver, then the branch at the slip nodes. Throws std::invalid_argument for a bad box or
+  /// resolution (naming the parameter, its value and the valid range), or where a half's branch ends differently
+  /// across the box (the end jumps there: the message says the end slip nearest 0, for a slip_max below it or a
+  /// slip_min above it); NoEquilibriumError where a load and speed of the box have no branch, SolverError if a
+  /// solve fails. `threads` workers (1 = serial).
   static TabulatedWheel build(const Problem& problem, const TableBox& box, const TableResolution& resolution = {},
                               int threads = 1) {
     validate(problem);
@@ -133,64 +151,21 @@ class TabulatedWheel {
     t.box_ = box;
     t.resolution_ = resolution;
     t.set_axes();
-    const int columns = t.w_.count() * t.v_.count();
-    auto load_of = [&](int c) { return t.w_.value(c / t.v_.count()); };
-    auto speed_of = [&](int c) { return t.v_.value(c % t.v_.count()); };
-
-    // the end of the branch at every (load, speed) point
-    std::vector<double> ends(static_cast<std::size_t>(columns));
-    std::vector<Status> kinds(static_cast<std::size_t>(columns));
-    parallel(problem, columns, threads, [&](Solver& solver, int c) {
-      const Result r = solver.try_solve(max_slip_ratio, load_of(c), speed_of(c));
-      if (r.converged()) {
-        kinds[c] = Status::Converged, ends[c] = INFINITY;
-      } else {
-        if (!no_equilibrium(r.status) || !std::isfinite(r.last_solved_slip)) throw_if_failed(r);
-        kinds[c] = r.status, ends[c] = r.last_solved_slip;
-      }
-    });
-    const int low = static_cast<int>(std::min_element(ends.begin(), ends.end()) - ends.begin());
-    t.end_ = Status::Converged;
-    if (ends[low] <= box.slip_max) {  // the end bounds the slip somewhere: tabulate every point up to its end
-      t.end_ = kinds[low];
-      for (int c = 0; c < columns; ++c) {
-        if (kinds[c] == t.end_) continue;
-        const char* other = kinds[c] == Status::Converged ? "no end before slip 1" : to_string(kinds[c]);
-        char buf[480];
-        std::snprintf(buf, sizeof buf,
-                      "TabulatedWheel: the equilibrium branch ends differently within the box (%s at slip %.6g, "
-                      "load %g N, speed %g m/s; %s at load %g N, speed %g m/s), and its end jumps between them. "
-                      "Take a smaller box, or box.slip_max below %.6g, the smallest end",
-                      to_string(t.end_), ends[low], load_of(low), speed_of(low), other, load_of(c),
-                      speed_of(c), ends[low]);
-        throw std::invalid_argument(buf);
-      }
-    }
-    t.fold_ = t.end_ == Status::Fold;
-    t.top_.resize(static_cast<std::size_t>(columns));
-    for (int c = 0; c < columns; ++c) t.top_[c] = t.end_ == Status::Converged ? box.slip_max : ends[c];
-
-    // slip nodes from the curvature of the branch at the box's corners and centre
-    t.make_nodes(threads, load_of, speed_of);
-    const int nz = static_cast<int>(t.z_.size());
-    std::vector<double> values(static_cast<std::size_t>(columns) * nz * fields2);  // [m][column][field]
-    parallel(problem, columns, threads, [&](Solver& solver, int c) {
-      t.top_[c] = t.branch_top(solver, load_of(c), speed_of(c));
-      for (int m = 0; m < nz; ++m)
-        t.sample(solver, load_of(c), speed_of(c), t.top_[c], t.z_[m],
-                 &values[(static_cast<std::size_t>(m) * columns + c) * fields2]);
-    });
-    t.top_coef_ = t.panel_coefficients(t.top_.data(), 1, 1);
-    t.coef_ = t.panel_coefficients(values.data(), nz, fields2);
+    for (Half& h : t.halves_)
+      if (h.tabulated()) t.build_half(h, threads);
     return t;
   }
 
-  /// Td, Qd, s and their derivatives at (slip, load, peripheral speed). Never throws, never allocates.
+  /// Td, Qd, s, s0 + s_s and their derivatives at (signed slip, load, reference speed): the driving half for
+  /// slip >= +0, the braked half for slip <= -0.0 (-0.0 is the driving half's 0 where slip_min = 0). Never throws,
+  /// never allocates.
   TabulatedResult evaluate(double slip, double load, double speed) const noexcept {
     TabulatedResult out;
+    out.slip = slip;
     // outside the box: which bound (InvalidInput), checked in the order slip, load, speed
-    if (!(slip >= 0.0)) {
-      out.reason = slip < 0.0 ? "slip below the table's slip_min 0" : "slip must be finite";
+    const bool braked = slip < 0.0 || (slip == 0.0 && std::signbit(slip) && halves_[1].tabulated());
+    if (std::isnan(slip) || (braked && !halves_[1].tabulated())) {
+      out.reason = braked ? "slip below the table's slip_min" : "slip must be finite";
       return out;
     }
     if (!(load >= box_.load_min && load <= box_.load_max)) {
@@ -205,79 +180,125 @@ class TabulatedWheel {
                                             : "peripheral speed must be finite";
       return out;
     }
+    const Half& h = halves_[braked ? 1 : 0];
+    const double m = std::abs(slip), sign = h.sign;  // slip = sign * m
     const Place pl = place(load, speed);
-    double top[3];  // i_top and its x, y derivatives
-    top_of(pl, top);
-    const bool past_end = end_ != Status::Converged && slip > top[0];  // also above slip_max, where it ends below
-    if (!past_end && !(slip <= box_.slip_max)) {
-      out.reason = slip > box_.slip_max ? "slip above the table's slip_max" : "slip must be finite";
+    double top[3];  // i_top of the half and its x, y derivatives
+    top_of(h, pl, top);
+    const bool past_end = h.end != Status::Converged && m > top[0];  // also beyond the box, where it ends inside
+    if (!past_end && !(m <= h.limit)) {
+      out.reason = braked ? "slip below the table's slip_min" : "slip above the table's slip_max";
       return out;
     }
     if (past_end) {
-      out.status = end_;
+      out.status = h.end;
       out.reason = "past the end of the equilibrium branch";
-      out.last_solved_slip = top[0];
+      out.last_solved_slip = sign * top[0];
       return out;
     }
-    const double u = std::min(slip / top[0], 1.0);
-    const double z = z_of_u(u);
-    const int nz = static_cast<int>(z_.size());
-    const int m = std::clamp(static_cast<int>(std::upper_bound(z_.begin(), z_.end(), z) - z_.begin()) - 1, 0, nz - 2);
-    // the 6 stored fields at both nodes of [z_m, z_m+1]: value, d/dx, d/dy
+    const double u = std::min(m / top[0], 1.0);
+    const double z = h.z_of_u(u);
+    const int nz = static_cast<int>(h.z.size());
+    const int k = std::clamp(static_cast<int>(std::upper_bound(h.z.begin(), h.z.end(), z) - h.z.begin()) - 1, 0,
+                             nz - 2);
+    // the stored fields at both nodes of [z_k, z_k+1]: value, d/dx, d/dy
     double g[2][3 * fields2];
     const std::size_t block = cells() * fields2;
-    const double* panel = &coef_[static_cast<std::size_t>(pl.panel) * nz * block];
-    const double* const nodes[2] = {panel + m * block, panel + (m + 1) * block};
+    const double* panel = &h.coef[static_cast<std::size_t>(pl.panel) * nz * block];
+    const double* const nodes[2] = {panel + k * block, panel + (k + 1) * block};
     contract<fields2, 2>(nodes, pl, g);
-    double f[3][3], fs[3];  // f[field][value, d/dx, d/dy] at fixed z; fs = d/dslip
-    if (m == 0) {
-      first_interval(u, top[0], g, f, fs);
+    double f[fields][3], fs[fields];  // f[field][value, d/dx, d/dy] at fixed z; fs = d/dslip
+    if (k == 0) {
+      first_interval(h, u, top[0], g, f, fs);
     } else {
-      const double h = z_[m + 1] - z_[m], r = (z - z_[m]) / h;
-      const double h00 = (1 + 2 * r) * (1 - r) * (1 - r), h10 = r * (1 - r) * (1 - r) * h;
-      const double h01 = r * r * (3 - 2 * r), h11 = r * r * (r - 1) * h;
-      const double d00 = 6 * r * (r - 1) / h, d10 = (1 - r) * (1 - 3 * r), d01 = -d00, d11 = r * (3 * r - 2);
-      const double dz_dslip = 1.0 / (top[0] * du_dz(z));
-      for (int q = 0; q < 3; ++q) {
+      const double dz = h.z[k + 1] - h.z[k], r = (z - h.z[k]) / dz;
+      const double h00 = (1 + 2 * r) * (1 - r) * (1 - r), h10 = r * (1 - r) * (1 - r) * dz;
+      const double h01 = r * r * (3 - 2 * r), h11 = r * r * (r - 1) * dz;
+      const double d00 = 6 * r * (r - 1) / dz, d10 = (1 - r) * (1 - 3 * r), d01 = -d00, d11 = r * (3 * r - 2);
+      const double dz_dslip = 1.0 / (sign * top[0] * h.du_dz(z));
+      for (int q = 0; q < fields; ++q) {
         for (int a = 0; a < 3; ++a)  // a: value, d/dx, d/dy
-          f[q][a] = h00 * g[0][3 * q + a] + h10 * g[0][3 * (q + 3) + a] + h01 * g[1][3 * q + a] +
-                    h11 * g[1][3 * (q + 3) + a];
-        fs[q] = dz_dslip *
-                (d00 * g[0][3 * q] + d10 * g[0][3 * (q + 3)] + d01 * g[1][3 * q] + d11 * g[1][3 * (q + 3)]);
+          f[q][a] = h00 * g[0][3 * q + a] + h10 * g[0][3 * (q + fields) + a] + h01 * g[1][3 * q + a] +
+                    h11 * g[1][3 * (q + fields) + a];
+        fs[q] = dz_dslip * (d00 * g[0][3 * q] + d10 * g[0][3 * (q + fields)] + d01 * g[1][3 * q] +
+                            d11 * g[1][3 * (q + fields)]);
       }
     }
-    // d/dW at fixed slip = (d/dx at fixed u - d/dslip * u * di_top/dx) dx/dW, and alike for the speed
-    double* values[3] = {&out.td, &out.qd, &out.s};
-    std::array<double, 3>* derivatives[3] = {&out.dtd, &out.dqd, &out.ds};
-    for (int q = 0; q < 3; ++q) {
+    // d/dW at fixed slip = (d/dx at fixed u - d/dslip * sign * u * di_top/dx) dx/dW, and alike for the speed
+    double* values[fields] = {&out.td, &out.qd, &out.s, &out.wheel_sinkage};
+    std::array<double, 3>* derivatives[fields] = {&out.dtd, &out.dqd, &out.ds, &out.dwheel_sinkage};
+    for (int q = 0; q < fields; ++q) {
       *values[q] = f[q][0];
       (*derivatives[q])[0] = fs[q];
-      (*derivatives[q])[1] = (f[q][1] - fs[q] * u * top[1]) * pl.dx;
-      (*derivatives[q])[2] = (f[q][2] - fs[q] * u * top[2]) * pl.dy;
+      (*derivatives[q])[1] = (f[q][1] - fs[q] * sign * u * top[1]) * pl.dx;
+      (*derivatives[q])[2] = (f[q][2] - fs[q] * sign * u * top[2]) * pl.dy;
     }
     out.status = Status::Converged;
     return out;
+  }
+
+  /// The towed (free-rolling) state Qd = 0 at travel speed V [m/s] and load W [N], located on the table (docs/model.md,
+  /// "Tabulated wheel"): Qd >= 0 at slip 0 (eq. 22 with j >= 0 of eq. 4), so the state is braked, its reference
+  /// speed is V, and it is the root of the interpolant's Qd(i, W, V) in [bottom_slip(W, V), -0], by Newton's method
+  /// with the table's own slip derivative, bisecting where a step leaves the bracket, to |Qd| <= towed_tolerance
+  /// W R. The result is evaluate() at the root (slip in TabulatedResult::slip). Never throws, never allocates: V or
+  /// W outside the box is Status::InvalidInput; where Qd stays > 0 down to the braked end of the branch, that end's
+  /// Status with it in last_solved_slip; down to slip_min, InvalidInput.
+  TabulatedResult towed(double travel_speed, double load) const noexcept {
+    TabulatedResult at_zero = evaluate(0.0, load, travel_speed);
+    const double tolerance = towed_tolerance * load * problem_.wheel.radius;
+    if (!at_zero.ok() || at_zero.qd <= tolerance) return at_zero;  // outside the box, or no shear at slip 0
+    TabulatedResult out;
+    const Half& h = halves_[1];
+    if (!h.tabulated()) {
+      out.reason = "the towed state is braked, and the table has no braked half (slip_min 0)";
+      return out;
+    }
+    const double bottom = bottom_slip(load, travel_speed);
+    TabulatedResult r = evaluate(bottom, load, travel_speed);
+    if (!r.ok()) return r;
+    if (r.qd > tolerance) {  // no root above the bottom
+      const bool end = h.end != Status::Converged && bottom > box_.slip_min;
+      out.status = end ? h.end : Status::InvalidInput;
+      out.reason = end ? "the branch ends before Qd reaches 0" : "the towed state lies below the table's slip_min";
+      out.last_solved_slip = end ? bottom : NAN;
+      return out;
+    }
+    double lo = bottom, hi = -0.0, slip = -0.0;  // Qd(lo) <= 0 < Qd(hi)
+    r = evaluate(slip, load, travel_speed);     // Newton starts at 0 with the braked half's slope
+    for (int it = 0; it < 200; ++it) {
+      if (std::abs(r.qd) <= tolerance || hi - lo <= 4e-16) return r;
+      (r.qd > 0.0 ? hi : lo) = slip;
+      const double newton = slip - r.qd / r.dqd[0];
+      slip = newton > lo && newton < hi ? newton : 0.5 * (lo + hi);
+      r = evaluate(slip, load, travel_speed);
+    }
+    r.status = Status::SolverFailure;
+    r.reason = "the towed state was not located on the table in 200 steps";
+    return r;
   }
 
   /// The problem tabulated, the box and the resolution it was built with.
   const Problem& problem() const noexcept { return problem_; }
   const TableBox& box() const noexcept { return box_; }
   const TableResolution& resolution() const noexcept { return resolution_; }
-  /// How the branch ends within the box: Status::Converged when it reaches slip_max everywhere.
-  Status end() const noexcept { return end_; }
+  /// How the driving half's branch ends within the box: Status::Converged when it reaches slip_max everywhere.
+  Status end() const noexcept { return halves_[0].end; }
+  /// How the braked half's branch ends within the box: Status::Converged when it reaches slip_min everywhere (or
+  /// slip_min is 0).
+  Status braked_end() const noexcept { return halves_[1].end; }
   /// Largest slip with a value at (load, speed): min(slip_max, the tabulated end i_end(W, V)); NaN outside the box.
-  double top_slip(double load, double speed) const noexcept {
-    if (!(load >= box_.load_min && load <= box_.load_max && speed >= box_.speed_min && speed <= box_.speed_max))
-      return NAN;
-    const Place pl = place(load, speed);
-    double top[3];
-    top_of(pl, top);
-    return std::min(top[0], box_.slip_max);
+  double top_slip(double load, double speed) const noexcept { return limit_slip(halves_[0], load, speed); }
+  /// Smallest slip with a value at (load, speed): max(slip_min, the tabulated braked end); 0 without a braked
+  /// half; NaN outside the box.
+  double bottom_slip(double load, double speed) const noexcept {
+    if (!halves_[1].tabulated()) return in_box(load, speed) ? 0.0 : NAN;
+    return limit_slip(halves_[1], load, speed);
   }
-  /// Distinct (load, speed) points solved, and slip nodes per point.
+  /// Distinct (load, speed) points solved, and slip nodes per point (both halves; slip 0 is a node of each).
   int load_points() const noexcept { return w_.count(); }
   int speed_points() const noexcept { return v_.count(); }
-  int slip_nodes() const noexcept { return static_cast<int>(z_.size()); }
+  int slip_nodes() const noexcept { return static_cast<int>(halves_[0].z.size() + halves_[1].z.size()); }
 
   /// Writes the table (format in docs/model.md, "Tabulated wheel"). Throws TableFileError if it cannot.
   void save(const std::string& path) const {
@@ -289,7 +310,8 @@ class TabulatedWheel {
   }
 
   /// Reads a table written by save(). Throws TableFileError for a missing, truncated or corrupt file, another
-  /// format version, or a table whose problem or box is invalid.
+  /// format version (version 1 files are not read: they lack the braked half and s0 + s_s; rebuild them), or a
+  /// table whose problem or box is invalid.
   static TabulatedWheel load(const std::string& path) {
     std::ifstream f(path, std::ios::binary);
     if (!f) throw TableFileError("TabulatedWheel::load: cannot open '" + path + "'");
@@ -309,17 +331,20 @@ class TabulatedWheel {
     const ModelOptions& o = problem_.options;
     for (int v : {int(o.switch_point), int(o.velocity_effect), int(o.slip_sinkage), o.slip_sinkage_steps,
                   int(o.compaction_speed), int(o.compaction_factor), int(o.rut_plate), int(o.eccentricity_moment),
-                  int(o.resultant_angle), int(o.corrected_entry)})
+                  int(o.resultant_angle), int(o.corrected_entry), int(o.skid_sinkage), int(o.braking_efficiency)})
       w.i32(v);
     const NumericalOptions& n = problem_.numerics;
     w.i32(n.quadrature_nodes), w.f64(n.tolerance), w.i32(n.max_iterations), w.i32(n.max_evaluations);
-    for (double v : {box_.slip_max, box_.load_min, box_.load_max, box_.speed_min, box_.speed_max}) w.f64(v);
+    for (double v : {box_.slip_min, box_.slip_max, box_.load_min, box_.load_max, box_.speed_min, box_.speed_max})
+      w.f64(v);
     const TableResolution& res = resolution_;
     for (int v : {res.slip_intervals, res.load_nodes, res.speed_nodes, res.load_panels, res.speed_panels}) w.i32(v);
-    w.i32(static_cast<int>(end_)), w.i32(static_cast<int>(z_.size()));
-    for (double v : z_) w.f64(v);
-    for (double v : top_) w.f64(v);
-    for (double v : coef_) w.f64(v);
+    for (const Half& h : halves_) {
+      w.i32(static_cast<int>(h.end)), w.i32(static_cast<int>(h.z.size()));
+      for (double v : h.z) w.f64(v);
+      for (double v : h.top) w.f64(v);
+      for (double v : h.coef) w.f64(v);
+    }
     w.u64(fnv1a(w.bytes));
     return w.bytes;
   }
@@ -332,7 +357,8 @@ class TabulatedWheel {
     const std::uint32_t version = r.u32();
     if (version != file_version)
       throw TableFileError("TabulatedWheel::load: '" + name + "' has format version " + std::to_string(version) +
-                           "; this terrawheel reads version " + std::to_string(file_version));
+                           "; this terrawheel reads version " + std::to_string(file_version) +
+                           (version < file_version ? " (rebuild the table: an older file lacks the braked half)" : ""));
     const std::size_t body = bytes.size() - 8;
     Reader tail{bytes, body, name};
     if (tail.u64() != fnv1a(std::string_view(bytes.data(), body)))
@@ -348,42 +374,52 @@ class TabulatedWheel {
     o.compaction_speed = CompactionSpeed(r.i32()), o.compaction_factor = CompactionFactor(r.i32());
     o.rut_plate = RutPlate(r.i32()), o.eccentricity_moment = EccentricityMoment(r.i32());
     o.resultant_angle = ResultantAngle(r.i32()), o.corrected_entry = CorrectedEntry(r.i32());
+    o.skid_sinkage = SkidSinkage(r.i32()), o.braking_efficiency = BrakingEfficiency(r.i32());
     NumericalOptions& n = p.numerics;
     n.quadrature_nodes = r.i32(), n.tolerance = r.f64(), n.max_iterations = r.i32(), n.max_evaluations = r.i32();
     TableBox& b = t.box_;
-    b.slip_max = r.f64(), b.load_min = r.f64(), b.load_max = r.f64(), b.speed_min = r.f64(), b.speed_max = r.f64();
+    b.slip_min = r.f64(), b.slip_max = r.f64();
+    b.load_min = r.f64(), b.load_max = r.f64(), b.speed_min = r.f64(), b.speed_max = r.f64();
     TableResolution& res = t.resolution_;
     res.slip_intervals = r.i32(), res.load_nodes = r.i32(), res.speed_nodes = r.i32();
     res.load_panels = r.i32(), res.speed_panels = r.i32();
-    const int end = r.i32();
-    const int nz = r.i32();
     try {
       validate(p);
       check(b, t.resolution_);
-      detail::require(end >= 0 && end < status_count, "end", end, "a Status value");
-      detail::require(nz >= 3 && nz <= 4096, "slip nodes", nz, "in [3, 4096]");
     } catch (const std::invalid_argument& e) {
       throw TableFileError("TabulatedWheel::load: '" + name + "' holds an invalid table: " + e.what());
     }
     t.set_axes();
     const std::size_t columns = static_cast<std::size_t>(t.w_.count()) * t.v_.count();
-    const std::size_t coefficients = static_cast<std::size_t>(t.panels()) * nz * t.cells() * fields2;
-    if (r.at + 8 * (nz + columns + coefficients) != body)
-      throw TableFileError("TabulatedWheel::load: '" + name + "' has the wrong size for its table");
-    t.end_ = Status(end);
-    t.fold_ = t.end_ == Status::Fold;
-    t.z_.resize(static_cast<std::size_t>(nz));
-    for (double& v : t.z_) v = r.f64();
-    t.top_.resize(columns);
-    for (double& v : t.top_) v = r.f64();
-    t.coef_.resize(coefficients);
-    for (double& v : t.coef_) v = r.f64();
-    t.top_coef_ = t.panel_coefficients(t.top_.data(), 1, 1);
+    for (Half& h : t.halves_) {
+      const int end = r.i32(), nz = r.i32();
+      try {
+        detail::require(end >= 0 && end < status_count, "end", end, "a Status value");
+        if (h.tabulated()) detail::require(nz >= 3 && nz <= 4096, "slip nodes", nz, "in [3, 4096]");
+        else detail::require(nz == 0 && end == 0, "slip nodes", nz, "0 without a braked half");
+      } catch (const std::invalid_argument& e) {
+        throw TableFileError("TabulatedWheel::load: '" + name + "' holds an invalid table: " + e.what());
+      }
+      if (!h.tabulated()) continue;
+      const std::size_t coefficients = static_cast<std::size_t>(t.panels()) * nz * t.cells() * fields2;
+      if (r.at + 8 * (nz + columns + coefficients) > body)
+        throw TableFileError("TabulatedWheel::load: '" + name + "' has the wrong size for its table");
+      h.end = Status(end);
+      h.fold = h.end == Status::Fold;
+      h.z.resize(static_cast<std::size_t>(nz));
+      for (double& v : h.z) v = r.f64();
+      h.top.resize(columns);
+      for (double& v : h.top) v = r.f64();
+      h.coef.resize(coefficients);
+      for (double& v : h.coef) v = r.f64();
+      h.top_coef = t.panel_coefficients(h.top.data(), 1, 1);
+    }
+    if (r.at != body) throw TableFileError("TabulatedWheel::load: '" + name + "' has the wrong size for its table");
     return t;
   }
 
  private:
-  static constexpr int fields = 3, fields2 = 6;  // Td, Qd, s; and their z-derivatives
+  static constexpr int fields = 4, fields2 = 8;  // Td, Qd, s, s0 + s_s; and their z-derivatives
   static constexpr char magic[8] = {'T', 'W', 'T', 'A', 'B', 'L', 'E', '\0'};
 
   TabulatedWheel() = default;
@@ -414,6 +450,24 @@ class TabulatedWheel {
     for (const auto& e : errors)
       if (e) std::rethrow_exception(e);
   }
+
+  /// One half of the signed slip range, tabulated in |slip| = sign * slip: driving (sign +1, up to slip_max) or
+  /// braked (sign -1, down to slip_min; limit 0: not tabulated).
+  struct Half {
+    double sign = 1.0;
+    double limit = 0.0;  ///< slip_max, or -slip_min
+    Status end = Status::Converged;
+    bool fold = false;
+    std::vector<double> z;         ///< slip nodes in z
+    std::vector<double> top;       ///< i_top (|slip|) at the distinct (load, speed) points, [load][speed]
+    std::vector<double> top_coef;  ///< its Chebyshev coefficients, [panel][a][b]
+    std::vector<double> coef;      ///< [panel][m][a][b][field]: Td, Qd, s, s0 + s_s and their z-derivatives
+    bool tabulated() const noexcept { return limit > 0.0; }
+    /// z(u): u, or 1 - sqrt(1 - u) before a fold; and its inverse and du/dz.
+    double z_of_u(double u) const noexcept { return fold ? 1.0 - std::sqrt(1.0 - u) : u; }
+    double u_of_z(double zz) const noexcept { return fold ? 1.0 - (1.0 - zz) * (1.0 - zz) : zz; }
+    double du_dz(double zz) const noexcept { return fold ? 2.0 * (1.0 - zz) : 1.0; }
+  };
 
   /// One of load and speed: log of the value mapped to panels of equal width, each with `nodes` Chebyshev points
   /// (the ends of a panel shared with its neighbours).
@@ -450,6 +504,8 @@ class TabulatedWheel {
           one_speed ? 1 : resolution_.speed_nodes, one_speed ? 1 : resolution_.speed_panels};
     if (w_.nodes == 1) w_.panels = 1;
     if (v_.nodes == 1) v_.panels = 1;
+    halves_[0].sign = 1.0, halves_[0].limit = box_.slip_max;
+    halves_[1].sign = -1.0, halves_[1].limit = -box_.slip_min;
   }
   int panels() const noexcept { return w_.panels * v_.panels; }
   std::size_t cells() const noexcept { return static_cast<std::size_t>(w_.nodes) * v_.nodes; }
@@ -472,54 +528,127 @@ class TabulatedWheel {
     return pl;
   }
 
-  /// i_top at a place, with its x and y derivatives.
-  void top_of(const Place& pl, double (&top)[3]) const noexcept {
-    const double* const c[1] = {&top_coef_[static_cast<std::size_t>(pl.panel) * cells()]};
+  bool in_box(double load, double speed) const noexcept {
+    return load >= box_.load_min && load <= box_.load_max && speed >= box_.speed_min && speed <= box_.speed_max;
+  }
+  /// The half's slip farthest from 0 with a value at (load, speed), signed; NaN outside the box.
+  double limit_slip(const Half& h, double load, double speed) const noexcept {
+    if (!in_box(load, speed)) return NAN;
+    double top[3];
+    top_of(h, place(load, speed), top);
+    return h.sign * std::min(top[0], h.limit);
+  }
+
+  /// i_top of a half at a place, with its x and y derivatives.
+  void top_of(const Half& h, const Place& pl, double (&top)[3]) const noexcept {
+    const double* const c[1] = {&h.top_coef[static_cast<std::size_t>(pl.panel) * cells()]};
     double out[1][3];
     contract<1>(c, pl, out);
     std::copy(out[0], out[0] + 3, top);
   }
 
-  /// z(u): u, or 1 - sqrt(1 - u) before a fold; and its inverse and du/dz.
-  double z_of_u(double u) const noexcept { return fold_ ? 1.0 - std::sqrt(1.0 - u) : u; }
-  double u_of_z(double z) const noexcept { return fold_ ? 1.0 - (1.0 - z) * (1.0 - z) : z; }
-  double du_dz(double z) const noexcept { return fold_ ? 2.0 * (1.0 - z) : 1.0; }
+  /// Tabulates one half (build()): the end of its branch at every (load, speed) point, its nodes, its samples.
+  void build_half(Half& h, int threads) {
+    const int columns = w_.count() * v_.count();
+    auto load_of = [&](int c) { return w_.value(c / v_.count()); };
+    auto speed_of = [&](int c) { return v_.value(c % v_.count()); };
+    std::vector<double> ends(static_cast<std::size_t>(columns));  // |slip| of the end
+    std::vector<Status> kinds(static_cast<std::size_t>(columns));
+    parallel(problem_, columns, threads, [&](Solver& solver, int c) {
+      const Result r = solver.try_solve(far_slip(h), load_of(c), speed_of(c));
+      if (r.converged()) {
+        kinds[c] = Status::Converged, ends[c] = INFINITY;
+      } else {
+        if (!no_equilibrium(r.status) || !std::isfinite(r.last_solved_slip)) throw_if_failed(r);
+        kinds[c] = r.status, ends[c] = h.sign * r.last_solved_slip;
+      }
+    });
+    const int low = static_cast<int>(std::min_element(ends.begin(), ends.end()) - ends.begin());
+    h.end = Status::Converged;
+    if (ends[low] <= h.limit) {  // the end bounds the slip somewhere: tabulate every point up to its end
+      h.end = kinds[low];
+      const bool driving = h.sign > 0.0;
+      for (int c = 0; c < columns; ++c) {
+        if (kinds[c] == h.end) continue;
+        const char* other = kinds[c] != Status::Converged ? to_string(kinds[c])
+                            : driving                    ? "no end before slip 1"
+                                                         : "no end before the locked wheel";
+        char buf[480];
+        std::snprintf(buf, sizeof buf,
+                      "TabulatedWheel: the equilibrium branch ends differently within the box (%s at slip %.6g, "
+                      "load %g N, speed %g m/s; %s at load %g N, speed %g m/s), and its end jumps between them. "
+                      "Take a smaller box, or box.%s %s %.6g, the end nearest slip 0",
+                      to_string(h.end), h.sign * ends[low], load_of(low), speed_of(low), other, load_of(c),
+                      speed_of(c), driving ? "slip_max" : "slip_min", driving ? "below" : "above",
+                      h.sign * ends[low]);
+        throw std::invalid_argument(buf);
+      }
+    }
+    h.fold = h.end == Status::Fold;
+    h.top.resize(static_cast<std::size_t>(columns));
+    for (int c = 0; c < columns; ++c) h.top[c] = h.end == Status::Converged ? h.limit : ends[c];
 
-  /// The slip range of the column (load, speed) on the branch `solver` follows next: slip_max, or the end as this
-  /// solver locates it (a fold is located to about 1e-7 relative; the nodes near it must lie on the same following).
-  double branch_top(Solver& solver, double load, double speed) const {
-    if (end_ == Status::Converged) return box_.slip_max;
-    const Result r = solver.try_solve(max_slip_ratio, load, speed);
-    if (r.status != end_ || !std::isfinite(r.last_solved_slip)) throw_if_failed(r);
-    return r.last_solved_slip;
+    // slip nodes from the curvature of the branch at the box's corners and centre
+    make_nodes(h, threads, load_of, speed_of);
+    const int nz = static_cast<int>(h.z.size());
+    std::vector<double> values(static_cast<std::size_t>(columns) * nz * fields2);  // [m][column][field]
+    parallel(problem_, columns, threads, [&](Solver& solver, int c) {
+      h.top[c] = branch_top(h, solver, load_of(c), speed_of(c));
+      for (int m = 0; m < nz; ++m)
+        sample(h, solver, load_of(c), speed_of(c), h.top[c], h.z[m],
+               &values[(static_cast<std::size_t>(m) * columns + c) * fields2]);
+    });
+    h.top_coef = panel_coefficients(h.top.data(), 1, 1);
+    h.coef = panel_coefficients(values.data(), nz, fields2);
   }
 
-  /// Td, Qd, s and their z-derivatives at node z of the column (load, speed) whose slips end at top.
-  void sample(Solver& solver, double load, double speed, double top, double z, double* v) const {
-    const Result r = solver.try_solve(u_of_z(z) * top, load, speed, Sensitivities::OperatingPoint);
+  /// The slip past which a half has no branch: 1 (driving, up to max_slip_ratio), the locked wheel -1 (braked).
+  static double far_slip(const Half& h) noexcept { return h.sign > 0.0 ? max_slip_ratio : -1.0; }
+
+  /// The half's slip range |i| of the column (load, speed) on the branch `solver` follows next: its limit, or the
+  /// end as this solver locates it (a fold is located to about 1e-7 relative; the nodes near it must lie on the
+  /// same following).
+  double branch_top(const Half& h, Solver& solver, double load, double speed) const {
+    if (h.end == Status::Converged) return h.limit;
+    const Result r = solver.try_solve(far_slip(h), load, speed);
+    if (r.status != h.end || !std::isfinite(r.last_solved_slip)) throw_if_failed(r);
+    return h.sign * r.last_solved_slip;
+  }
+
+  /// Td, Qd, s, s0 + s_s and their z-derivatives at node z of the half's column (load, speed) whose |slip| ends at
+  /// top.
+  void sample(const Half& h, Solver& solver, double load, double speed, double top, double z, double* v) const {
+    const double m = std::min(h.u_of_z(z) * top, 1.0);  // a fine sample's last z may round past the locked wheel
+    const Result r = solver.try_solve(h.sign * m, load, speed, Sensitivities::OperatingPoint);
     throw_if_failed(r);
-    const double dslip_dz = z == 0.0 ? 0.0 : top * du_dz(z);  // at z = 0 unused: the first interval is not Hermite
-    v[0] = r.td, v[1] = r.qd, v[2] = r.s;
-    v[3] = r.derivative(Output::Td, 0) * dslip_dz;
-    v[4] = r.derivative(Output::Qd, 0) * dslip_dz;
-    v[5] = r.derivative(Output::S, 0) * dslip_dz;
-    if (z == 0.0) v[3] = v[4] = v[5] = 0.0;  // infinite slope at slip 0 when c2 < 1
+    const double dslip_dz = h.sign * top * h.du_dz(z);
+    auto slope = [&](Output o) { return r.derivative(o, 0); };
+    const double value[fields] = {r.td, r.qd, r.s, r.wheel_sinkage};
+    const double d[fields] = {slope(Output::Td), slope(Output::Qd), slope(Output::S),
+                              problem_.wheel.radius * std::sin(r.theta_f) * slope(Output::ThetaF) +
+                                  slope(Output::Ss)};  // s0 = R (1 - cos theta_f), eq. 12
+    for (int q = 0; q < fields; ++q) {
+      v[q] = value[q];
+      v[q + fields] = z == 0.0 ? 0.0 : d[q] * dslip_dz;  // at z = 0 unused (the first interval is not Hermite),
+    }                                                    // and infinite when c2 < 1
   }
 
   /// Nodes in z: 0, the graded nodes up to z_g = 2/slip_intervals, then slip_intervals - 2 intervals up to the end
   /// (before a fold at u = 1 - fold_margin) placed where the branch bends: the cubic Hermite error of an interval
   /// h is h^4 |f4| / 384 (f4 the fourth derivative), so the nodes equidistribute |f4|^(1/4), the largest over the
-  /// three fields (each over its scale) at the box's corners and centre, from a fine sample (4 points per interval;
+  /// four fields (each over its scale) at the box's corners and centre, from a fine sample (4 points per interval;
   /// f4 from the jumps of the third derivatives of its Hermite cubics).
   template <class LoadOf, class SpeedOf>
-  void make_nodes(int threads, LoadOf load_of, SpeedOf speed_of) {
+  void make_nodes(Half& hf, int threads, LoadOf load_of, SpeedOf speed_of) {
     const int n = resolution_.slip_intervals, fine = 4 * (n - 2);
     const double zg = 2.0 / n;
-    const double last = end_ == Status::Converged ? 1.0 : z_of_u(1.0 - (fold_ ? fold_margin : end_margin));
-    z_.assign(1, 0.0);
+    const double last =
+        hf.end == Status::Converged ? 1.0 : hf.z_of_u(1.0 - (hf.fold ? fold_margin : end_margin));
+    std::vector<double>& nodes = hf.z;
+    nodes.assign(1, 0.0);
     std::vector<double> graded;
     for (double g = zg / grading_ratio; g > first_node; g /= grading_ratio) graded.push_back(g);
-    z_.insert(z_.end(), graded.rbegin(), graded.rend());
+    nodes.insert(nodes.end(), graded.rbegin(), graded.rend());
     // probe columns: the corners and the centre of the box
     const int gw = w_.count(), gv = v_.count();
     std::vector<int> probes;
@@ -533,20 +662,20 @@ class TabulatedWheel {
     std::vector<double> samples(probes.size() * (fine + 1) * fields2);
     parallel(problem_, static_cast<int>(probes.size()), threads, [&](Solver& solver, int p) {
       const int c = probes[p];
-      const double top = branch_top(solver, load_of(c), speed_of(c));
+      const double top = branch_top(hf, solver, load_of(c), speed_of(c));
       for (int k = 0; k <= fine; ++k)
-        sample(solver, load_of(c), speed_of(c), top, zg + h * k, &samples[(p * (fine + 1) + k) * fields2]);
+        sample(hf, solver, load_of(c), speed_of(c), top, zg + h * k, &samples[(p * (fine + 1) + k) * fields2]);
     });
     // third derivative of the Hermite cubic on each fine interval, per probe and field over its scale
     std::vector<double> density(static_cast<std::size_t>(fine), 0.0);
     for (std::size_t p = 0; p < probes.size(); ++p) {
-      const double W = load_of(probes[p]), R = problem_.wheel.radius, scale[3] = {W, W * R, R};
+      const double W = load_of(probes[p]), R = problem_.wheel.radius, scale[fields] = {W, W * R, R, R};
       for (int q = 0; q < fields; ++q) {
         std::vector<double> c3(static_cast<std::size_t>(fine));
         for (int k = 0; k < fine; ++k) {
           const double* a = &samples[(p * (fine + 1) + k) * fields2];
           const double* b = a + fields2;
-          c3[k] = (6.0 * (a[q + 3] + b[q + 3]) / (h * h) - 12.0 * (b[q] - a[q]) / (h * h * h)) / scale[q];
+          c3[k] = (6.0 * (a[q + fields] + b[q + fields]) / (h * h) - 12.0 * (b[q] - a[q]) / (h * h * h)) / scale[q];
         }
         for (int k = 0; k < fine; ++k) {
           const double f4 = std::abs(c3[std::min(k + 1, fine - 1)] - c3[std::max(k - 1, 0)]) /
@@ -562,15 +691,15 @@ class TabulatedWheel {
     std::vector<double> cumulative(static_cast<std::size_t>(fine) + 1, 0.0);
     for (int k = 0; k < fine; ++k) cumulative[k + 1] = cumulative[k] + std::max(density[k], floor);
     const int intervals = n - 2;
-    z_.push_back(zg);
+    nodes.push_back(zg);
     for (int i = 1; i < intervals; ++i) {
       const double target = cumulative[fine] * i / intervals;
       const int k = static_cast<int>(std::upper_bound(cumulative.begin(), cumulative.end(), target) -
                                      cumulative.begin()) - 1;
       const double frac = (target - cumulative[k]) / (cumulative[k + 1] - cumulative[k]);
-      z_.push_back(zg + h * (k + frac));
+      nodes.push_back(zg + h * (k + frac));
     }
-    z_.push_back(last);
+    nodes.push_back(last);
   }
 
   /// Chebyshev coefficients of every panel from values at the distinct points, `width` interleaved fields,
@@ -656,17 +785,17 @@ class TabulatedWheel {
   /// (eq. 29) at i_d = 0 (a quadratic where c2 = 1). In r = u/u_1 and D = u_1 f'(u_1):
   /// f = f0 (1 - r + phi) + f1 (r - phi) + D phi, phi = (r^e - r)/(e - 1). Values and their x, y derivatives alike;
   /// fs is d/dslip.
-  void first_interval(double u, double top, const double (&g)[2][3 * fields2], double (&f)[3][3],
-                      double (&fs)[3]) const noexcept {
-    const double u1 = u_of_z(z_[1]), r = u / u1, c2 = problem_.terrain.c2;
+  void first_interval(const Half& h, double u, double top, const double (&g)[2][3 * fields2],
+                      double (&f)[fields][3], double (&fs)[fields]) const noexcept {
+    const double u1 = h.u_of_z(h.z[1]), r = u / u1, c2 = problem_.terrain.c2;
     const double e = std::abs(c2 - 1.0) > 1e-6 ? c2 : 2.0;
     const double phi = (std::pow(r, e) - r) / (e - 1.0), dphi = (e * std::pow(r, e - 1.0) - 1.0) / (e - 1.0);
-    const double d_scale = u1 / du_dz(z_[1]);  // D = u1 df/du = u1 (df/dz) / (du/dz) at u1
-    for (int q = 0; q < 3; ++q) {
+    const double d_scale = u1 / h.du_dz(h.z[1]);  // D = u1 df/du = u1 (df/dz) / (du/dz) at u1
+    for (int q = 0; q < fields; ++q) {
       for (int a = 0; a < 3; ++a) {
-        const double f0 = g[0][3 * q + a], f1 = g[1][3 * q + a], D = d_scale * g[1][3 * (q + 3) + a];
+        const double f0 = g[0][3 * q + a], f1 = g[1][3 * q + a], D = d_scale * g[1][3 * (q + fields) + a];
         f[q][a] = f0 * (1.0 - r + phi) + f1 * (r - phi) + D * phi;
-        if (a == 0) fs[q] = ((f1 - f0) + dphi * (D - (f1 - f0))) / (u1 * top);
+        if (a == 0) fs[q] = ((f1 - f0) + dphi * (D - (f1 - f0))) / (h.sign * u1 * top);  // slip = sign u top
       }
     }
   }
@@ -717,13 +846,8 @@ class TabulatedWheel {
   Problem problem_{};
   TableBox box_{};
   TableResolution resolution_{};
-  Status end_ = Status::Converged;
-  bool fold_ = false;
-  Axis w_, v_;                    ///< log load, log speed
-  std::vector<double> z_;         ///< slip nodes in z
-  std::vector<double> top_;       ///< i_top at the distinct (load, speed) points, [load][speed]
-  std::vector<double> top_coef_;  ///< its Chebyshev coefficients, [panel][a][b]
-  std::vector<double> coef_;      ///< [panel][m][a][b][field]: Td, Qd, s, dTd/dz, dQd/dz, ds/dz
+  Axis w_, v_;        ///< log load, log speed
+  Half halves_[2]{};  ///< driving (slip >= 0), braked (slip <= 0)
 };
 
 }  // namespace terrawheel
