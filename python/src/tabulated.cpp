@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // TableBox, TableResolution and the core TabulatedWheel: built from a Solver's problem, evaluated on numpy arrays,
 // saved and loaded (terrawheel.TabulatedWheel, tabulated.py, documents and wraps each method once).
+#include <initializer_list>
+
 #include "prelude.hpp"
 
 namespace terrawheel::python {
@@ -10,14 +12,19 @@ struct Record<TableBox> {
   static constexpr const char* name = "TableBox";
   static constexpr bool required = true;
   static constexpr auto fields = std::make_tuple(
+      optional_quantity("slip_min", &TableBox::slip_min, "-", "-",
+                        "Smallest slip tabulated, in [-1, 0]: -1 the locked wheel, 0 no braked half; the braked "
+                        "end of the branch bounds it where that is larger."),
       optional_quantity("slip_max", &TableBox::slip_max, "-", "-",
                         "Largest slip tabulated, in (0, 1); the branch's end bounds it where that is smaller."),
       quantity("load_min", &TableBox::load_min, "N", "kN", "Smallest axle load W [N]."),
       quantity("load_max", &TableBox::load_max, "N", "kN", "Largest axle load W [N] (= load_min: one load)."),
-      quantity("speed_min", &TableBox::speed_min, "m/s", "cm/s", "Smallest peripheral speed R omega [m/s]."),
+      quantity("speed_min", &TableBox::speed_min, "m/s", "cm/s",
+               "Smallest reference speed u = max(V, R omega) [m/s] (the Solver's peripheral_speed)."),
       quantity("speed_max", &TableBox::speed_max, "m/s", "cm/s",
-               "Largest peripheral speed R omega [m/s] (= speed_min: one speed)."));
-  static constexpr const char* doc = "The box of slip x load x peripheral speed a TabulatedWheel covers, in SI.";
+               "Largest reference speed u [m/s] (= speed_min: one speed)."));
+  static constexpr const char* doc =
+      "The box of signed slip x load x reference speed a TabulatedWheel covers, in SI.";
 };
 
 template <>
@@ -40,34 +47,62 @@ namespace {
 
 using array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
-/// The table at n points: status (int), td, qd, s (n), dtd, dqd, ds (n x 3), last_solved_slip (n).
-py::dict evaluate(const TabulatedWheel& t, const array& slips, const array& loads, const array& speeds) {
-  if (slips.ndim() != 1 || loads.ndim() != 1 || speeds.ndim() != 1 || slips.size() != loads.size() ||
-      slips.size() != speeds.size())
-    throw py::value_error("slips, loads and peripheral_speeds must be 1-D arrays of one length");
-  const py::ssize_t n = slips.size();
+/// at(k) for k < n as numpy arrays: status (int), slip, td, qd, s, wheel_sinkage (n), dtd, dqd, ds,
+/// dwheel_sinkage (n x 3), last_solved_slip (n).
+template <class At>
+py::dict tabulate(py::ssize_t n, At&& at) {
   py::array_t<int> status(n);
-  array td(n), qd(n), s(n), last(n), dtd({n, py::ssize_t{3}}), dqd({n, py::ssize_t{3}}), ds({n, py::ssize_t{3}});
-  const double *x = slips.data(), *w = loads.data(), *v = speeds.data();
+  array slip(n), last(n);
+  array value[4] = {array(n), array(n), array(n), array(n)};
+  array slope[4] = {array({n, py::ssize_t{3}}), array({n, py::ssize_t{3}}), array({n, py::ssize_t{3}}),
+                    array({n, py::ssize_t{3}})};
   int* st = status.mutable_data();
-  double *o_td = td.mutable_data(), *o_qd = qd.mutable_data(), *o_s = s.mutable_data(), *o_last = last.mutable_data();
-  double *o_dtd = dtd.mutable_data(), *o_dqd = dqd.mutable_data(), *o_ds = ds.mutable_data();
+  double *o_slip = slip.mutable_data(), *o_last = last.mutable_data();
+  double* o_value[4] = {value[0].mutable_data(), value[1].mutable_data(), value[2].mutable_data(),
+                        value[3].mutable_data()};
+  double* o_slope[4] = {slope[0].mutable_data(), slope[1].mutable_data(), slope[2].mutable_data(),
+                        slope[3].mutable_data()};
   {
-    // Safe: the loop reads and writes only the buffers above, owned by arrays kept alive here; evaluate() is const.
+    // Safe: the loop reads and writes only the buffers of arrays kept alive here; the table's queries are const.
     py::gil_scoped_release release;
     for (py::ssize_t k = 0; k < n; ++k) {
-      const TabulatedResult r = t.evaluate(x[k], w[k], v[k]);
+      const TabulatedResult r = at(k);
       st[k] = static_cast<int>(r.status);
-      o_td[k] = r.td, o_qd[k] = r.qd, o_s[k] = r.s, o_last[k] = r.last_solved_slip;
-      for (int j = 0; j < 3; ++j) o_dtd[3 * k + j] = r.dtd[j], o_dqd[3 * k + j] = r.dqd[j], o_ds[3 * k + j] = r.ds[j];
+      o_slip[k] = r.slip, o_last[k] = r.last_solved_slip;
+      const double v[4] = {r.td, r.qd, r.s, r.wheel_sinkage};
+      const std::array<double, 3>* d[4] = {&r.dtd, &r.dqd, &r.ds, &r.dwheel_sinkage};
+      for (int q = 0; q < 4; ++q) {
+        o_value[q][k] = v[q];
+        for (int j = 0; j < 3; ++j) o_slope[q][3 * k + j] = (*d[q])[j];
+      }
     }
   }
   py::dict out;
   out["status"] = status;
-  out["td"] = td, out["qd"] = qd, out["s"] = s;
-  out["dtd"] = dtd, out["dqd"] = dqd, out["ds"] = ds;
+  out["slip"] = slip;
+  const char* names[4] = {"td", "qd", "s", "wheel_sinkage"};
+  const char* slopes[4] = {"dtd", "dqd", "ds", "dwheel_sinkage"};
+  for (int q = 0; q < 4; ++q) out[names[q]] = value[q], out[slopes[q]] = slope[q];
   out["last_solved_slip"] = last;
   return out;
+}
+
+void require_one_length(std::initializer_list<const array*> arrays, const char* names) {
+  for (const array* a : arrays)
+    if (a->ndim() != 1 || a->size() != (*arrays.begin())->size())
+      throw py::value_error(std::string(names) + " must be 1-D arrays of one length");
+}
+
+/// The table at n points (evaluate) and the towed states at n travel speeds and loads (towed).
+py::dict evaluate(const TabulatedWheel& t, const array& slips, const array& loads, const array& speeds) {
+  require_one_length({&slips, &loads, &speeds}, "slips, loads and peripheral_speeds");
+  const double *x = slips.data(), *w = loads.data(), *v = speeds.data();
+  return tabulate(slips.size(), [&](py::ssize_t k) { return t.evaluate(x[k], w[k], v[k]); });
+}
+py::dict towed(const TabulatedWheel& t, const array& speeds, const array& loads) {
+  require_one_length({&speeds, &loads}, "travel_speeds and loads");
+  const double *v = speeds.data(), *w = loads.data();
+  return tabulate(speeds.size(), [&](py::ssize_t k) { return t.towed(v[k], w[k]); });
 }
 
 }  // namespace
@@ -103,7 +138,9 @@ void register_tabulated(py::module_& m) {
       .def_static("from_bytes", [](const py::bytes& b) { return TabulatedWheel::deserialise(std::string(b)); },
                   py::arg("data"))
       .def("evaluate", &evaluate, py::arg("slips"), py::arg("loads"), py::arg("peripheral_speeds"))
+      .def("towed", &towed, py::arg("travel_speeds"), py::arg("loads"))
       .def("top_slip", &TabulatedWheel::top_slip, py::arg("load"), py::arg("peripheral_speed"))
+      .def("bottom_slip", &TabulatedWheel::bottom_slip, py::arg("load"), py::arg("peripheral_speed"))
       .def_property_readonly("wheel", [](const TabulatedWheel& t) { return t.problem().wheel; })
       .def_property_readonly("terrain", [](const TabulatedWheel& t) { return t.problem().terrain; })
       .def_property_readonly("options", [](const TabulatedWheel& t) { return t.problem().options; })
@@ -111,6 +148,7 @@ void register_tabulated(py::module_& m) {
       .def_property_readonly("box", &TabulatedWheel::box)
       .def_property_readonly("resolution", &TabulatedWheel::resolution)
       .def_property_readonly("end", &TabulatedWheel::end)
+      .def_property_readonly("braked_end", &TabulatedWheel::braked_end)
       .def_property_readonly("load_points", &TabulatedWheel::load_points)
       .def_property_readonly("speed_points", &TabulatedWheel::speed_points)
       .def_property_readonly("slip_nodes", &TabulatedWheel::slip_nodes);

@@ -398,13 +398,21 @@ class TableBox:
     fields: ClassVar[Tuple[str, ...]]
     units: ClassVar[Dict[str, str]]
     paper_units: ClassVar[Dict[str, str]]
+    slip_min: float
     slip_max: float
     load_min: float
     load_max: float
     speed_min: float
     speed_max: float
     def __init__(
-        self, *, slip_max: float = 0.6, load_min: float, load_max: float, speed_min: float, speed_max: float
+        self,
+        *,
+        slip_min: float = -1.0,
+        slip_max: float = 0.6,
+        load_min: float,
+        load_max: float,
+        speed_min: float,
+        speed_max: float,
     ) -> None: ...
     def to_dict(self) -> Dict[str, float]: ...
     @staticmethod
@@ -449,7 +457,11 @@ class TabulatedWheel:
         loads: npt.NDArray[np.float64],
         peripheral_speeds: npt.NDArray[np.float64],
     ) -> Dict[str, npt.NDArray[Any]]: ...
+    def towed(
+        self, travel_speeds: npt.NDArray[np.float64], loads: npt.NDArray[np.float64]
+    ) -> Dict[str, npt.NDArray[Any]]: ...
     def top_slip(self, load: float, peripheral_speed: float) -> float: ...
+    def bottom_slip(self, load: float, peripheral_speed: float) -> float: ...
     @property
     def wheel(self) -> Wheel: ...
     @property
@@ -464,6 +476,8 @@ class TabulatedWheel:
     def resolution(self) -> TableResolution: ...
     @property
     def end(self) -> Status: ...
+    @property
+    def braked_end(self) -> Status: ...
     @property
     def load_points(self) -> int: ...
     @property

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""TabulatedWheel: the equilibrium branch of one Solver tabulated over a box of slip x load x peripheral speed."""
+"""TabulatedWheel: the equilibrium branch of one Solver tabulated over a box of signed slip x load x reference
+speed."""
 
 from dataclasses import dataclass
 
@@ -11,20 +12,27 @@ from ._core import Status, TableBox, TableResolution
 
 @dataclass(frozen=True)
 class TabulatedValues:
-    """Td, Qd and s of a TabulatedWheel at an array of operating points, with their derivatives.
+    """Td, Qd, s and s0 + s_s of a TabulatedWheel at an array of operating points, with their derivatives.
 
     Every array has the broadcast shape of the inputs; the derivatives have one more axis of length 3: d/d(slip,
     load, peripheral speed), the columns of `Result.sensitivity`. NaN where ``status`` is not CONVERGED.
     """
 
     status: np.ndarray  #: `Status` codes: CONVERGED, the branch's end past it, INVALID_INPUT outside the box
+    slip: np.ndarray  #: the signed slip of the state: the slip asked (evaluate), the towed slip (towed)
     td: np.ndarray  #: effective driving force Td [N]
     qd: np.ndarray  #: driving torque Qd [N m]
     s: np.ndarray  #: total sinkage s [m]
+    wheel_sinkage: np.ndarray  #: depth s0 + s_s of the rim's lowest point below the surface [m]
     dtd: np.ndarray  #: dTd/d(slip, load, peripheral speed) [N, -, N s/m]
     dqd: np.ndarray  #: dQd/d(slip, load, peripheral speed) [N m, m, N m s/m]
     ds: np.ndarray  #: ds/d(slip, load, peripheral speed) [m, m/N, s]
-    last_solved_slip: np.ndarray  #: past the end of the branch: the tabulated end
+    dwheel_sinkage: np.ndarray  #: d(s0 + s_s)/d(slip, load, peripheral speed) [m, m/N, s]
+    last_solved_slip: np.ndarray  #: past an end of the branch: the tabulated end (negative on the braked half)
+
+    @classmethod
+    def _from_core(cls, out, shape):
+        return cls(**{name: out[name].reshape(shape + out[name].shape[1:]) for name in cls.__dataclass_fields__})
 
     @property
     def converged(self):
@@ -33,14 +41,17 @@ class TabulatedValues:
 
 
 class TabulatedWheel:
-    """Td, Qd and the total sinkage s of one wheel on one terrain, tabulated for fast evaluation.
+    """Td, Qd, the total sinkage s and the wheel's depth s0 + s_s of one wheel on one terrain, tabulated.
 
-    Built once from a Solver over a `TableBox` of slip, load and peripheral speed (about a second for the
-    defaults), then evaluated in a fraction of a microsecond per point, to about 1e-6 of each field's scale
-    (W for Td, W R for Qd, R for s) inside the box the defaults are made for (docs/model.md, "Tabulated wheel").
-    The end of the equilibrium branch is a boundary of the box: past it the status names the end, and nothing is
-    ever extrapolated. Tables are saved to and loaded from a versioned binary file; `wheel`, `terrain`,
-    `options` and `numerics` say what a loaded table was built for.
+    Built once from a Solver over a `TableBox` of signed slip (slip_min to slip_max; by default the braked half
+    down to the locked wheel, -1), load and reference speed (the Solver's peripheral_speed: R omega when driving,
+    V when braking), then evaluated in a fraction of a microsecond per point, to about 1e-6 of each field's scale
+    (W for Td, W R for Qd, R for the sinkages) inside the box the defaults are made for (docs/model.md, "Tabulated
+    wheel"). The driving and the braked half are tabulated apart from slip 0, where the slip derivatives step;
+    -0.0 is the braked half's 0. Both ends of the equilibrium branch are boundaries of the box: past one the status
+    names it, and nothing is ever extrapolated. `towed` locates the free-rolling state (Qd = 0) on the table.
+    Tables are saved to and loaded from a versioned binary file; `wheel`, `terrain`, `options` and `numerics` say
+    what a loaded table was built for.
 
     Use `TabulatedWheel.build` or `TabulatedWheel.load`; evaluation is thread-safe.
     """
@@ -88,7 +99,8 @@ class TabulatedWheel:
         Raises
         ------
         TableFileError
-            For a missing, truncated, corrupt or foreign file, or one of another format version.
+            For a missing, truncated, corrupt or foreign file, or one of another format version (version 1 files,
+            without the braked half, are not read: rebuild them).
         """
         return cls(_core.TabulatedWheel.load(str(path)))
 
@@ -109,37 +121,49 @@ class TabulatedWheel:
         return (TabulatedWheel.from_bytes, (self.to_bytes(),))
 
     def evaluate(self, slip, load, peripheral_speed):
-        """Td, Qd, s and their derivatives at operating points (numpy arrays or scalars, broadcast together).
-
-        The loop runs without the GIL.
+        """Td, Qd, s, s0 + s_s and their derivatives at operating points (numpy arrays or scalars, broadcast
+        together): signed slip, load and reference speed. The loop runs without the GIL.
 
         Returns
         -------
         TabulatedValues
         """
         x, w, v = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (slip, load, peripheral_speed)))
-        shape = x.shape
         flat = [np.ascontiguousarray(a).reshape(-1) for a in (x, w, v)]
-        out = self._core.evaluate(*flat)
-        return TabulatedValues(
-            status=out["status"].reshape(shape),
-            td=out["td"].reshape(shape),
-            qd=out["qd"].reshape(shape),
-            s=out["s"].reshape(shape),
-            dtd=out["dtd"].reshape(shape + (3,)),
-            dqd=out["dqd"].reshape(shape + (3,)),
-            ds=out["ds"].reshape(shape + (3,)),
-            last_solved_slip=out["last_solved_slip"].reshape(shape),
-        )
+        return TabulatedValues._from_core(self._core.evaluate(*flat), x.shape)
+
+    def towed(self, travel_speed, load):
+        """The towed (free-rolling) states, Qd = 0, at travel speeds V and loads W (numpy arrays or scalars,
+        broadcast together), located on the table: Newton's method on the interpolant in slip with its own slip
+        derivative, bracketed in [bottom_slip(W, V), 0] (Qd >= 0 at slip 0, so the state is braked and its
+        reference speed is V). The table's answer at the root, the towed slip in ``slip``; the rolling resistance
+        is ``-td``. Outside the box INVALID_INPUT; where Qd stays > 0 down to the braked end, that end's status.
+
+        Returns
+        -------
+        TabulatedValues
+        """
+        v, w = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (travel_speed, load)))
+        flat = [np.ascontiguousarray(a).reshape(-1) for a in (v, w)]
+        return TabulatedValues._from_core(self._core.towed(*flat), v.shape)
 
     def top_slip(self, load, peripheral_speed):
         """float: the largest slip with a value at (load, peripheral speed): min(slip_max, the branch's end)."""
         return self._core.top_slip(load, peripheral_speed)
 
+    def bottom_slip(self, load, peripheral_speed):
+        """float: the smallest slip with a value at (load, peripheral speed): max(slip_min, the braked end)."""
+        return self._core.bottom_slip(load, peripheral_speed)
+
     @property
     def end(self):
         """Status: how the branch ends within the box (CONVERGED: it reaches slip_max at every load and speed)."""
         return Status(int(self._core.end))
+
+    @property
+    def braked_end(self):
+        """Status: how the braked half ends within the box (CONVERGED: it reaches slip_min everywhere)."""
+        return Status(int(self._core.braked_end))
 
     @property
     def box(self):
@@ -173,10 +197,11 @@ class TabulatedWheel:
 
     @property
     def shape(self):
-        """tuple: distinct loads, speeds and slip nodes solved."""
+        """tuple: distinct loads, speeds and slip nodes solved (both halves; slip 0 is a node of each)."""
         return (self._core.load_points, self._core.speed_points, self._core.slip_nodes)
 
     def __repr__(self):
         b = self.box
-        return (f"TabulatedWheel(slip <= {b.slip_max:g}, load {b.load_min:g}-{b.load_max:g} N, "
-                f"speed {b.speed_min:g}-{b.speed_max:g} m/s, end {self.end.name}, points {self.shape})")
+        return (f"TabulatedWheel(slip {b.slip_min:g} to {b.slip_max:g}, load {b.load_min:g}-{b.load_max:g} N, "
+                f"speed {b.speed_min:g}-{b.speed_max:g} m/s, ends {self.end.name} and {self.braked_end.name} "
+                f"(braked), points {self.shape})")

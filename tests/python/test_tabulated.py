@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
-"""TabulatedWheel from Python: against the solver off the build grid, numpy broadcasting, the end of the branch as
-the box's boundary, files, errors."""
+"""TabulatedWheel from Python: against the solver off the build grid on both halves of the signed slip range, numpy
+broadcasting, the ends of the branch as the box's boundaries, continuity at slip 0, the towed state, files, errors;
+the API mirrors the C++ one."""
 
 import math
 import pickle
@@ -82,7 +83,7 @@ def test_past_the_end_the_status_names_it_and_says_where(table, paper):
 def test_outside_the_box_is_invalid_input_not_an_extrapolation(table, paper):
     wheel = paper[0]
     W, V = wheel.load, wheel.peripheral_speed
-    got = table.evaluate([0.1, 0.1, -0.1, math.nan], [0.5 * W, W, W, W], [V, 3 * V, V, V])
+    got = table.evaluate([0.1, 0.1, -1.1, math.nan], [0.5 * W, W, W, W], [V, 3 * V, V, V])
     assert (got.status == tw.Status.INVALID_INPUT).all()
     assert np.isnan(got.td).all() and np.isnan(got.dqd).all()
     # above slip_max where the branch has ended inside the box: the end, with where it is
@@ -150,3 +151,105 @@ def test_threads_share_one_table(table):
         t.join()
     for r in results:
         assert r.tobytes() == want.tobytes()
+
+
+def test_the_braked_half_within_1e6_of_scale_off_the_grid(paper, table):
+    wheel, _, solver = paper
+    assert table.box.slip_min == -1.0 and table.braked_end == tw.Status.CONVERGED
+    rng = np.random.default_rng(17)
+    b = table.box
+    loads = np.exp(rng.uniform(math.log(b.load_min), math.log(b.load_max), 120))
+    speeds = np.exp(rng.uniform(math.log(b.speed_min), math.log(b.speed_max), 120))
+    slips = rng.uniform(0.0, 1.0, 120) * np.array([table.bottom_slip(w, v) for w, v in zip(loads, speeds)])
+    got = table.evaluate(slips, loads, speeds)
+    assert got.converged.all() and (got.slip == slips).all()
+    R = wheel.radius
+    for k, (i, w, v) in enumerate(zip(slips, loads, speeds)):
+        r = solver.solve(i, load=w, peripheral_speed=v, sensitivities=tw.Sensitivities.OPERATING_POINT)
+        assert abs(got.td[k] - r.td) <= 1e-6 * w
+        assert abs(got.qd[k] - r.qd) <= 1e-6 * w * R
+        assert abs(got.s[k] - r.s) <= 1e-6 * R
+        assert abs(got.wheel_sinkage[k] - r.wheel_sinkage) <= 1e-6 * R
+        assert abs(got.dtd[k, 0] - r.derivative("td", "slip")) <= 2e-3 * w
+        assert abs(got.dqd[k, 1] - r.derivative("qd", "load")) * w <= 5e-4 * w * R
+
+
+def test_continuous_at_0_with_each_sides_slip_derivative(paper, table):
+    wheel = paper[0]
+    W, V, R = wheel.load, wheel.peripheral_speed, wheel.radius
+    got = table.evaluate([0.0, -0.0, 1e-12, -1e-12], W, V)
+    assert got.converged.all()
+    assert abs(got.td[0] - got.td[1]) <= 1e-12 * W and abs(got.s[0] - got.s[1]) <= 1e-12 * R
+    assert abs(got.td[2] - got.td[3]) <= 1e-9 * W and abs(got.qd[2] - got.qd[3]) <= 1e-9 * W * R
+    assert abs(got.wheel_sinkage[2] - got.wheel_sinkage[3]) <= 1e-9 * R
+    # -0.0 is the braked half's 0: its slip derivative is the braked side's, as the solver's at -0.0
+    solver = paper[2]
+    braked = solver.solve(-1e-3, load=W, peripheral_speed=V)
+    driving = solver.solve(1e-3, load=W, peripheral_speed=V)
+    rest = table.evaluate([-1e-3, 1e-3], W, V)
+    assert abs(rest.td[0] - braked.td) <= 1e-6 * W and abs(rest.td[1] - driving.td) <= 1e-6 * W
+
+
+def test_towed_against_try_solve_towed_within_the_tables_error(paper, table):
+    wheel, _, solver = paper
+    R = wheel.radius
+    rng = np.random.default_rng(29)
+    speeds = wheel.peripheral_speed * rng.uniform(0.75, 1.4, 8)
+    loads = wheel.load * rng.uniform(0.9, 1.1, 8)
+    got = table.towed(speeds, loads)
+    assert got.converged.all() and (got.slip < 0.0).all()
+    assert (np.abs(got.qd) <= 1e-12 * loads * R).all()
+    for k, (v, w) in enumerate(zip(speeds, loads)):
+        r = solver.solve_towed(v, w, sensitivities=tw.Sensitivities.OPERATING_POINT)
+        di = abs(got.slip[k] - r.slip)
+        assert di <= 1e-6 * w * R / abs(r.derivative("qd", "slip"))
+        assert abs(got.td[k] - r.td) <= 1e-6 * w + abs(r.derivative("td", "slip")) * di
+    # broadcasting, and a scalar
+    one = table.towed(float(speeds[0]), float(loads[0]))
+    assert one.slip.shape == () and one.slip == got.slip[0]
+    assert table.towed(speeds[:3], wheel.load).td.shape == (3,)
+    outside = table.towed(9.0 * wheel.peripheral_speed, wheel.load)
+    assert outside.status == tw.Status.INVALID_INPUT
+
+
+def test_slip_min_bounds_and_the_braking_options_in_the_file(paper, tmp_path):
+    wheel, terrain, _ = paper
+    W, V = wheel.load, wheel.peripheral_speed
+    options = tw.ModelOptions(skid_sinkage=tw.SkidSinkage.NONE, braking_efficiency=tw.BrakingEfficiency.NO_INPUT)
+    solver = tw.Solver(wheel, terrain, options)
+    box = tw.TableBox(slip_min=-0.3, slip_max=0.3, load_min=W, load_max=W, speed_min=V, speed_max=V)
+    table = tw.TabulatedWheel.build(solver, box)
+    assert table.bottom_slip(W, V) == -0.3
+    got = table.evaluate([-0.3, -0.3001, -2.0], W, V)
+    assert got.status.tolist() == [tw.Status.CONVERGED, tw.Status.INVALID_INPUT, tw.Status.INVALID_INPUT]
+    r = solver.solve(-0.2, load=W, peripheral_speed=V)
+    at = table.evaluate(-0.2, W, V)
+    assert abs(at.s - r.s) <= 1e-6 * wheel.radius and abs(at.wheel_sinkage - r.wheel_sinkage) <= 1e-6 * wheel.radius
+    path = tmp_path / "braked.twt"
+    table.save(path)
+    back = tw.TabulatedWheel.load(path)
+    assert back.to_bytes() == table.to_bytes()
+    assert back.options == options and back.box == box and back.box.slip_min == -0.3
+    assert back.evaluate(-0.2, W, V).td == at.td
+    # no braked half: slip_min 0, -0.0 its slip 0, the towed state refused
+    driving = tw.TabulatedWheel.build(solver, tw.TableBox(slip_min=0.0, slip_max=0.3, load_min=W, load_max=W,
+                                                          speed_min=V, speed_max=V))
+    assert driving.evaluate(-0.1, W, V).status == tw.Status.INVALID_INPUT
+    assert driving.evaluate(-0.0, W, V).td == driving.evaluate(0.0, W, V).td
+    assert driving.towed(V, W).status == tw.Status.INVALID_INPUT
+    with pytest.raises(ValueError, match=r"box.slip_min = -1.5 is invalid: must be in \[-1, 0\]"):
+        tw.TableBox(slip_min=-1.5, load_min=1.0, load_max=2.0, speed_min=0.05, speed_max=0.1)
+
+
+def test_an_older_file_version_is_refused_saying_rebuild(table):
+    older = bytearray(table.to_bytes())
+    older[8] = 1
+    with pytest.raises(tw.TableFileError, match=r"format version 1; this terrawheel reads version 2 \(rebuild"):
+        tw.TabulatedWheel.from_bytes(bytes(older))
+
+
+def test_the_python_api_mirrors_the_cpp_one(table):
+    for name in ("evaluate", "towed", "top_slip", "bottom_slip", "end", "braked_end", "box", "save", "load"):
+        assert hasattr(tw.TabulatedWheel, name) and hasattr(tw._core.TabulatedWheel, name)
+    assert set(tw.TableBox.fields) == {"slip_min", "slip_max", "load_min", "load_max", "speed_min", "speed_max"}
+    assert {"slip", "wheel_sinkage", "dwheel_sinkage"} <= set(tw.TabulatedValues.__dataclass_fields__)
