@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: MIT
 // Google Benchmark cases of TabulatedWheel on the paper's wheel over the box its defaults are made for
-// (0.9-1.1 W, 7.07 cm/s / sqrt 2 to x sqrt 2, slip up to the end of the branch).
+// (0.9-1.1 W, 7.07 cm/s / sqrt 2 to x sqrt 2, slip from the locked wheel up to the end of the branch).
 //
-//   BM_TableEvaluate          one evaluate() at a random (slip, load, speed) of the box: Td, Qd, s and their 9
-//                             derivatives (1024 points cycled, so the table is cache-warm as in a simulator)
+//   BM_TableEvaluate          one evaluate() at a random (slip, load, speed) of the box's driving half: Td, Qd, s,
+//                             s0 + s_s and their 12 derivatives (1024 points cycled, so the table is cache-warm as
+//                             in a simulator)
+//   BM_TableEvaluate_Braked   the same on the braked half
+//   BM_TableTowed             towed() at a random (travel speed, load): the free-rolling state located on the table
 //   BM_TableEvaluate_Coherent the four wheels of a vehicle step: small moves of slip, load and speed per call
 //   BM_WarmSolve_Reference    the solver's warm-started try_solve with Sensitivities::OperatingPoint along the path
 //                             of one wheel of the coherent case, for comparison
@@ -42,21 +45,22 @@ struct Points {
   std::vector<double> slip, load, speed;
 };
 
-/// n random operating points of the box, below the end of the branch.
-Points random_points(const tw::TabulatedWheel& t, int n) {
+/// n random operating points of the box, within the branch on the driving half (or the braked half).
+Points random_points(const tw::TabulatedWheel& t, int n, bool braked = false) {
   census::Random rng(42);
   Points p;
   const tw::TableBox& b = t.box();
   for (int k = 0; k < n; ++k) {
     const double W = rng.log_uniform(b.load_min, b.load_max), V = rng.log_uniform(b.speed_min, b.speed_max);
-    p.load.push_back(W), p.speed.push_back(V), p.slip.push_back(rng.uniform(0.0, t.top_slip(W, V)));
+    const double end = braked ? t.bottom_slip(W, V) : t.top_slip(W, V);
+    p.load.push_back(W), p.speed.push_back(V), p.slip.push_back(end * rng.uniform(0.0, 1.0));
   }
   return p;
 }
 
-void BM_TableEvaluate(benchmark::State& st) {
+void evaluate_at_random_points(benchmark::State& st, bool braked) {
   const tw::TabulatedWheel& t = paper_table();
-  const Points p = random_points(t, 1024);
+  const Points p = random_points(t, 1024, braked);
   std::size_t k = 0;
   for (auto _ : st) {
     const tw::TabulatedResult r = t.evaluate(p.slip[k], p.load[k], p.speed[k]);
@@ -64,7 +68,22 @@ void BM_TableEvaluate(benchmark::State& st) {
     k = (k + 1) & 1023;
   }
 }
+void BM_TableEvaluate(benchmark::State& st) { evaluate_at_random_points(st, false); }
 BENCHMARK(BM_TableEvaluate);
+void BM_TableEvaluate_Braked(benchmark::State& st) { evaluate_at_random_points(st, true); }
+BENCHMARK(BM_TableEvaluate_Braked);
+
+void BM_TableTowed(benchmark::State& st) {
+  const tw::TabulatedWheel& t = paper_table();
+  const Points p = random_points(t, 1024);
+  std::size_t k = 0;
+  for (auto _ : st) {
+    const tw::TabulatedResult r = t.towed(p.speed[k], p.load[k]);
+    benchmark::DoNotOptimize(r);
+    k = (k + 1) & 1023;
+  }
+}
+BENCHMARK(BM_TableTowed);
 
 void BM_TableEvaluate_Coherent(benchmark::State& st) {
   const tw::TabulatedWheel& t = paper_table();
