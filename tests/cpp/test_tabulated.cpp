@@ -124,11 +124,11 @@ TEST_CASE("the paper's wheel: every field within 1e-6 of its scale off the grid,
     CHECK(t.evaluate(past.last_solved_slip - 1e-4, W, V).ok());
   }
 
-  SUBCASE("the derivatives are those of the interpolant (central differences of the table)") {
+  SUBCASE("the derivatives are those of the interpolant (central differences of the table), on both halves") {
     census::Random rng(5);
-    for (int k = 0; k < 50; ++k) {
+    for (int k = 0; k < 100; ++k) {
       const double W = rng.uniform(0.92, 1.08) * p.wheel.load, V = rng.uniform(0.75, 1.3) * p.wheel.peripheral_speed;
-      const double slip = rng.uniform(0.01, 0.95) * t.top_slip(W, V);
+      const double slip = rng.uniform(0.01, 0.95) * (k % 2 == 0 ? t.top_slip(W, V) : t.bottom_slip(W, V));
       const TabulatedResult a = t.evaluate(slip, W, V);
       const double h[3] = {1e-6, 1e-5 * W, 1e-5 * V};
       for (int j = 0; j < 3; ++j) {
@@ -139,6 +139,9 @@ TEST_CASE("the paper's wheel: every field within 1e-6 of its scale off the grid,
         CHECK(std::abs((ap.td - am.td) / (2 * h[j]) - a.dtd[j]) * scale_j / W < 1e-6);
         CHECK(std::abs((ap.qd - am.qd) / (2 * h[j]) - a.dqd[j]) * scale_j / (W * p.wheel.radius) < 1e-6);
         CHECK(std::abs((ap.s - am.s) / (2 * h[j]) - a.ds[j]) * scale_j / p.wheel.radius < 1e-6);
+        CHECK(std::abs((ap.wheel_sinkage - am.wheel_sinkage) / (2 * h[j]) - a.dwheel_sinkage[j]) * scale_j /
+                  p.wheel.radius <
+              1e-6);
       }
     }
   }
