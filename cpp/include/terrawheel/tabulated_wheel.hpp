@@ -9,18 +9,18 @@
 /// Two halves. The driving half (slip in [0, slip_max]) and the braked half (slip in [slip_min, 0]) are tabulated
 /// separately, each in the magnitude |i| from a node at slip 0: the slip derivatives step at 0 (the signed-slip
 /// convention holds R omega fixed on one side and V on the other, docs/model.md "Braking"), so no interpolant spans
-/// 0. Slip -0.0 is the braked half's limit at 0, as for the Solver.
+/// 0. Slip -0.0 is the braked half's limit at 0, as for the Solver (the driving half's 0 where slip_min = 0).
 ///
-/// Layout of a half. Load and speed enter through log W and log u (u the reference speed max(V, R omega), the
+/// Layout of a half. Load and speed enter through log W and the log of the reference speed max(V, R omega) (the
 /// Solver's peripheral_speed), split into panels with Chebyshev points each (the sinkage is a power of W, the rate
 /// factor 1 + lambda Vp^kappa nearly entire in log V). Slip enters through the fraction u = |i| / i_top(W, V) of
 /// the half's range, i_top = the end of the half's branch i_end(W, V) when it ends within the box's slip_max (or
 /// -slip_min; i_end is tabulated over (W, V) like every field), else slip_max (-slip_min): the end of the branch is
 /// a boundary of the box. In u the fields are piecewise cubic Hermite, from the values and the
 /// exact slip derivatives of Solver::try_solve with Sensitivities::OperatingPoint, on nodes graded towards u = 0 (the
-/// slip sinkage grows as i_d^c2, eq. 29: on the first interval the interpolant is a + b u + c u^c2, which carries
+/// slip sinkage grows as |i|^c2, eq. 29: on the first interval the interpolant is a + b u + c u^c2, which carries
 /// that singularity) and placed by the branch's curvature above.
-/// Near a fold the branch behaves as sqrt(i_end - i_d): there the Hermite variable is z = 1 - sqrt(1 - u), in which
+/// Near a fold the branch behaves as sqrt(i_end - |i|): there the Hermite variable is z = 1 - sqrt(1 - u), in which
 /// the branch is smooth, and the last node sits at u = 1 - 1e-4 (z = 0.99; within that the solver's corrector is
 /// nearly singular, and may not converge), the last interval reaching the fold.
 ///
