@@ -70,7 +70,7 @@ class TabulatedWheel:
         solver : Solver
             The wheel, terrain, options and numerics to tabulate (its load and speed are not used).
         box : TableBox
-            The slips, loads and peripheral speeds to cover.
+            The signed slips (slip_min, by default -1, to slip_max), loads and reference speeds to cover.
         resolution : TableResolution, optional
             Points per dimension; the defaults meet 1e-6 of scale over 0.9-1.1 W and a factor 2 in speed on the
             paper's wheel.
@@ -84,8 +84,8 @@ class TabulatedWheel:
         Raises
         ------
         ValueError
-            For an invalid box or resolution, or a box over which the branch ends in different ways (the message
-            gives the smallest end slip, for a slip_max below it).
+            For an invalid box or resolution, or a box over which a half's branch ends in different ways (the
+            message gives the end slip nearest 0, for a slip_max below it or a slip_min above it).
         NoEquilibriumError
             If some load and speed of the box have no branch at all.
         """
