@@ -189,9 +189,13 @@ TEST_CASE("the speed derivatives are exact: central differences of try_solve_mot
       const double dl = (fd.try_solve_motion(c.V, omega, W + hl).*y - fd.try_solve_motion(c.V, omega, W - hl).*y) /
                         (2 * hl);
       const double scale_v = std::abs(dv) + 1e-3 * std::abs(r.*y) / std::abs(c.r_omega);
-      CHECK(std::abs(r.motion_sensitivity[i][0] - dv) <= 1e-4 * scale_v + 1e-9);
-      CHECK(std::abs(r.motion_sensitivity[i][1] - dw) <= 1e-4 * (std::abs(dw) + 1e-3 * std::abs(r.*y) / omega) + 1e-9);
-      CHECK(std::abs(r.derivative(static_cast<Output>(i), 1) - dl) <= 1e-4 * (std::abs(dl) + 1e-6) + 1e-9);
+      const Output out = static_cast<Output>(i);
+      CHECK(std::abs(r.derivative(out, Input::TravelSpeed) - dv) <= 1e-4 * scale_v + 1e-9);
+      CHECK(std::abs(r.derivative(out, Input::AngularVelocity) - dw) <=
+            1e-4 * (std::abs(dw) + 1e-3 * std::abs(r.*y) / omega) + 1e-9);
+      CHECK(std::abs(r.derivative(out, Input::Load) - dl) <= 1e-4 * (std::abs(dl) + 1e-6) + 1e-9);
+      CHECK(r.derivative(out, Input::TravelSpeed) == r.motion_sensitivity[i][0]);  // the named columns
+      CHECK(r.derivative(out, Input::Load) == r.derivative(out, 1));
     }
   }
 }

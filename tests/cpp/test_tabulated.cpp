@@ -60,16 +60,20 @@ Errors compare(const TabulatedWheel& t, int n, std::uint64_t seed, Half half = H
     REQUIRE(r.converged());
     const double R = p.wheel.radius, scale[4] = {W, W * R, R, R}, parameter[3] = {1.0, W, V};
     const double got[4] = {a.td, a.qd, a.s, a.wheel_sinkage}, want[4] = {r.td, r.qd, r.s, r.wheel_sinkage};
-    const std::array<double, 3>* d[3] = {&a.dtd, &a.dqd, &a.ds};
     for (int q = 0; q < 4; ++q) {
       const double err = std::abs(got[q] - want[q]) / scale[q];
       if (err > *std::max_element(e.value, e.value + 4)) e.worst_slip = slip;
       e.value[q] = std::max(e.value[q], err);
     }
     for (int q = 0; q < 3; ++q)
-      for (int j = 0; j < 3; ++j)
-        e.derivative[q][j] = std::max(e.derivative[q][j], std::abs((*d[q])[j] - r.derivative(outputs[q], j)) *
+      for (int j = 0; j < 3; ++j) {  // one shape: derivative(Output, Input) of the tabulated and the solved result
+        const Input in = static_cast<Input>(j);
+        e.derivative[q][j] = std::max(e.derivative[q][j], std::abs(a.derivative(outputs[q], in) -
+                                                                   r.derivative(outputs[q], in)) *
                                                               parameter[j] / scale[q]);
+      }
+    CHECK(std::isnan(a.derivative(Output::ThetaF, Input::Slip)));  // not tabulated
+    CHECK(std::isnan(a.derivative(Output::Td, Input::TravelSpeed)));
     ++e.points;
   }
   return e;
@@ -136,9 +140,13 @@ TEST_CASE("the paper's wheel: every field within 1e-6 of its scale off the grid,
         x[j] += h[j], y[j] -= h[j];
         const TabulatedResult ap = t.evaluate(x[0], x[1], x[2]), am = t.evaluate(y[0], y[1], y[2]);
         const double scale_j = j == 0 ? 1.0 : x[j];
-        CHECK(std::abs((ap.td - am.td) / (2 * h[j]) - a.dtd[j]) * scale_j / W < 1e-6);
-        CHECK(std::abs((ap.qd - am.qd) / (2 * h[j]) - a.dqd[j]) * scale_j / (W * p.wheel.radius) < 1e-6);
-        CHECK(std::abs((ap.s - am.s) / (2 * h[j]) - a.ds[j]) * scale_j / p.wheel.radius < 1e-6);
+        const Input in = static_cast<Input>(j);  // the named inputs of Result::derivative, in its column order
+        CHECK(std::abs((ap.td - am.td) / (2 * h[j]) - a.derivative(Output::Td, in)) * scale_j / W < 1e-6);
+        CHECK(std::abs((ap.qd - am.qd) / (2 * h[j]) - a.derivative(Output::Qd, in)) * scale_j /
+                  (W * p.wheel.radius) <
+              1e-6);
+        CHECK(std::abs((ap.s - am.s) / (2 * h[j]) - a.derivative(Output::S, in)) * scale_j / p.wheel.radius < 1e-6);
+        CHECK(a.derivative(Output::Td, in) == a.dtd[j]);
         CHECK(std::abs((ap.wheel_sinkage - am.wheel_sinkage) / (2 * h[j]) - a.dwheel_sinkage[j]) * scale_j /
                   p.wheel.radius <
               1e-6);

@@ -83,6 +83,11 @@ enum class Sensitivities {
   All,             ///< and with respect to the 15 terrain constants
 };
 
+/// The inputs of a call that derivative(Output, Input) is taken with respect to, for solved and tabulated results
+/// alike: the operating parameters (columns of Result::sensitivity, the Python names of operating_parameter_names)
+/// and the speeds of Solver::try_solve_motion (columns of Result::motion_sensitivity; its load column is Load).
+enum class Input { Slip, Load, PeripheralSpeed, TravelSpeed, AngularVelocity };
+
 /// The wheel at one operating point. SI units; NaN where the solve failed.
 struct Result {
   Status status = Status::SolverFailure;
@@ -139,7 +144,19 @@ struct Result {
     for (auto& row : motion_sensitivity) row.fill(NAN);
   }
   bool converged() const noexcept { return status == Status::Converged; }
+  /// converged(), by the name TabulatedResult shares.
+  bool ok() const noexcept { return converged(); }
+  /// d(y)/d(parameter), a column of sensitivity: 0-2 the operating parameters, then the terrain constants.
   double derivative(Output y, int parameter) const noexcept { return sensitivity[static_cast<int>(y)][parameter]; }
+  /// d(y)/d(x); NaN unless the call computed it (Sensitivities; the speeds only from try_solve_motion).
+  double derivative(Output y, Input x) const noexcept {
+    const int i = static_cast<int>(y);
+    switch (x) {
+      case Input::TravelSpeed: return motion_sensitivity[i][0];
+      case Input::AngularVelocity: return motion_sensitivity[i][1];
+      default: return sensitivity[i][static_cast<int>(x)];  // Slip, Load, PeripheralSpeed: columns 0-2
+    }
+  }
 };
 
 /// The Result member of each Output.

@@ -118,6 +118,18 @@ struct TabulatedResult {
   std::array<double, 3> dwheel_sinkage{{NAN, NAN, NAN}};  ///< d(s0 + s_s)/d(slip, load, peripheral speed)
   double last_solved_slip = NAN;  ///< past an end of the branch: the tabulated end (negative on the braked half)
   bool ok() const noexcept { return status == Status::Converged; }
+  /// d(y)/d(x) as Result::derivative gives it, for the tabulated outputs Td, Qd and S and the operating
+  /// parameters; NaN for any other output or input.
+  double derivative(Output y, Input x) const noexcept {
+    const int j = static_cast<int>(x);
+    if (j > static_cast<int>(Input::PeripheralSpeed)) return NAN;
+    switch (y) {
+      case Output::Td: return dtd[j];
+      case Output::Qd: return dqd[j];
+      case Output::S: return ds[j];
+      default: return NAN;
+    }
+  }
 };
 
 /// Td, Qd, s and s0 + s_s of one Problem tabulated over a TableBox (file header comment). Build once with build()
