@@ -8,7 +8,7 @@
 //   BM_TableEvaluate_Braked   the same on the braked half
 //   BM_TableTowed             towed() at a random (travel speed, load): the free-rolling state located on the table
 //   BM_TableEvaluate_Coherent the four wheels of a vehicle step: small moves of slip, load and speed per call
-//   BM_WarmSolve_Reference    the solver's warm-started try_solve with Sensitivities::OperatingPoint along the path
+//   BM_WarmSolve_Reference    the solver's warm-started try_solve with Sensitivities::OperatingParameters along the path
 //                             of one wheel of the coherent case, for comparison
 //   BM_TableBuild             TabulatedWheel::build with the default resolution, one thread
 //
@@ -109,7 +109,7 @@ void BM_WarmSolve_Reference(benchmark::State& st) {
   for (auto _ : st) {  // the path of one wheel of BM_TableEvaluate_Coherent: each call near the previous
     const double phase = 1e-3 * static_cast<double>(step++ % 1000);
     const tw::Result r = solver.try_solve(0.1 + 0.2 * phase, w.load * (0.95 + 0.01 * phase),
-                                          w.peripheral_speed * (1.0 + 0.1 * phase), tw::Sensitivities::OperatingPoint);
+                                          w.peripheral_speed * (1.0 + 0.1 * phase), tw::Sensitivities::OperatingParameters);
     benchmark::DoNotOptimize(r);
   }
 }

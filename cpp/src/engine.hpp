@@ -1476,7 +1476,7 @@ class Solver {
       return lin.ok && fill_from(out, op, x, lin, true);
     }
     const detail::Linearisation<6>& lin = linearised(op, x);
-    return lin.ok && fill_from(out, op, x, lin, want == Sensitivities::OperatingPoint);
+    return lin.ok && fill_from(out, op, x, lin, want == Sensitivities::OperatingParameters);
   }
 
   template <int N>
@@ -1656,7 +1656,7 @@ inline Result Solver::try_solve_towed(double V, double load, Sensitivities want)
   auto speed = [V](double i) { return i > 0.0 ? V / (1.0 - i) : V; };  // u = max(V, R omega)
   // g(i) = Qd(i, W, u(i)) and g'(i) = dQd/di + dQd/du du/di, exact
   auto at = [&](double i, Result& r) -> double {
-    r = try_solve(i, load, speed(i), want == Sensitivities::All ? want : Sensitivities::OperatingPoint);
+    r = try_solve(i, load, speed(i), want == Sensitivities::All ? want : Sensitivities::OperatingParameters);
     if (!r.converged()) return NAN;
     const double du = i > 0.0 ? V / ((1.0 - i) * (1.0 - i)) : 0.0;
     return r.derivative(Output::Qd, 0) + r.derivative(Output::Qd, 2) * du;

@@ -197,7 +197,7 @@ Optimum find_maximum(Solver& solver, const std::vector<Result>& points, Output y
   Result at;
   bool solved = true;
   auto slope = [&](double s) {
-    at = solver.try_solve(s, Sensitivities::OperatingPoint);
+    at = solver.try_solve(s, Sensitivities::OperatingParameters);
     solved = solved && at.converged();
     return at.converged() ? at.derivative(y, 0) : 0.0;
   };

@@ -4,7 +4,7 @@
 // brakes to a stop and stands still (docs/model.md, "The wheel in motion").
 //
 // Each wheel has one terrawheel::Solver, called every step with
-//     r = solver.try_solve_motion(V, omega_k, W_k, Sensitivities::OperatingPoint)
+//     r = solver.try_solve_motion(V, omega_k, W_k, Sensitivities::OperatingParameters)
 // the rover's travel speed, the wheel's angular velocity and load: the signed slip, the static state at rest and the
 // low-speed treatment below 1 mm/s are the Solver's. The derivatives d/dV and d/domega of Td and Qd
 // (Result::motion_sensitivity) make the linearly implicit Euler step; past the end of a wheel's branch the wheel
@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
     const double u = cfg.ramp > 0.0 ? std::min(1.0, t / cfg.ramp) : 1.0;
     for (int k = 0; k < wheels; ++k) {
       const double load = k < 2 ? 0.5 * front : 0.5 * (normal - front);
-      const Result r = solver[k]->try_solve_motion(V, omega[k], load, terrawheel::Sensitivities::OperatingPoint);
+      const Result r = solver[k]->try_solve_motion(V, omega[k], load, terrawheel::Sensitivities::OperatingParameters);
       if (r.converged()) {
         td[k] = r.td, qd[k] = r.qd, sink[k] = r.s;
         td_v[k] = r.motion_sensitivity[td_row][0], td_w[k] = r.motion_sensitivity[td_row][1];

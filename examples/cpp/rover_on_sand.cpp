@@ -21,7 +21,7 @@
 //   rover    m dV/dt = sum_k Td_k - m g sin(beta)
 //   wheel k  I domega_k/dt = T_k - Qd_k
 // Td_k (effective driving force, eq. 35) and Qd_k (driving torque, eq. 22) come from one terrawheel::Solver per
-// wheel, constructed once and called every step with try_solve(i_k, W_k, R omega_k, Sensitivities::OperatingPoint):
+// wheel, constructed once and called every step with try_solve(i_k, W_k, R omega_k, Sensitivities::OperatingParameters):
 // warm-started from that wheel's previous state, no allocation, and one solve per wheel and step, which also gives
 // the derivatives of Td and Qd with respect to slip and rim speed that the integrator needs. The slip is
 // i_k = driving_slip(V, R omega_k, v_eps) (eq. 2), regularised below v_eps = 1 mm/s; below v_eps the
@@ -170,7 +170,7 @@ struct Corner {
 
   Result solve(double at_slip) {
     ++solves;
-    const Result r = table ? from_table(at_slip) : solver.try_solve(at_slip, load, rim, Sensitivities::OperatingPoint);
+    const Result r = table ? from_table(at_slip) : solver.try_solve(at_slip, load, rim, Sensitivities::OperatingParameters);
     no_equilibrium_reports += terrawheel::no_equilibrium(r.status);
     return r;
   }

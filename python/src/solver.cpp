@@ -262,7 +262,7 @@ void register_solver(py::module_& m) {
         "Raises\n------\nValueError\n    For a speed that is not finite (NaN or infinite).\n");
   py::native_enum<Sensitivities>(m, "Sensitivities", "enum.Enum", "What a solve computes besides the equilibrium.")
       .value("NONE", Sensitivities::None, "nothing")
-      .value("OPERATING_POINT", Sensitivities::OperatingPoint,
+      .value("OPERATING_POINT", Sensitivities::OperatingParameters,
              "derivatives with respect to slip, load and peripheral speed")
       .value("ALL", Sensitivities::All, "and with respect to the 15 terrain constants")
       .finalize();

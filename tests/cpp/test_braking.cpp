@@ -181,7 +181,7 @@ TEST_CASE("the slip derivatives step at 0: each side's exact derivative is its o
   p.terrain.c0 = 0.0;
   p.numerics.tolerance = 1e-14;
   Solver plus(p), minus(p);
-  const Result a = plus.solve(0.0, Sensitivities::OperatingPoint), b = minus.solve(-0.0, Sensitivities::OperatingPoint);
+  const Result a = plus.solve(0.0, Sensitivities::OperatingParameters), b = minus.solve(-0.0, Sensitivities::OperatingParameters);
   const double W = p.wheel.load, R = p.wheel.radius, h = 1e-4;
   auto at = [&](double slip) { return Solver(p).solve(slip); };
   const Result r1 = at(h), r2 = at(0.5 * h), l1 = at(-h), l2 = at(-0.5 * h);

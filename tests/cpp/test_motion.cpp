@@ -48,7 +48,7 @@ TEST_CASE("the static state: the vertical balance of the quasi-static loading cu
   const Wheel w = s.wheel();
   for (double W : {200.0, 1000.0, 1560.0, 3000.0}) {
     CAPTURE(W);
-    const Result r = s.static_state(W, Sensitivities::OperatingPoint);
+    const Result r = s.static_state(W, Sensitivities::OperatingParameters);
     REQUIRE(r.converged());
     CHECK(r.theta_f == r.theta_r);
     CHECK(r.td == 0.0);
@@ -93,10 +93,10 @@ TEST_CASE("try_solve_motion(0, 0) is the converged static state") {
     CAPTURE(f.name);
     CHECK(r.*f.member == st.*f.member);
   }
-  const Result d = s.try_solve_motion(0.0, 0.0, 1200.0, Sensitivities::OperatingPoint);
+  const Result d = s.try_solve_motion(0.0, 0.0, 1200.0, Sensitivities::OperatingParameters);
   REQUIRE(d.converged());
   CHECK(d.load == 1200.0);
-  CHECK(d.derivative(Output::S, 1) == doctest::Approx(s.static_state(1200.0, Sensitivities::OperatingPoint)
+  CHECK(d.derivative(Output::S, 1) == doctest::Approx(s.static_state(1200.0, Sensitivities::OperatingParameters)
                                                          .derivative(Output::S, 1)));
   CHECK(std::isfinite(d.motion_sensitivity[0][1]));  // dTd/d omega towards driving
 }
@@ -145,8 +145,8 @@ TEST_CASE("reversing is the mirrored motion: Td and Qd change sign, nothing else
   for (double r_omega : {0.0004, 0.05}) {
     for (double slip : {0.0, 0.1, 0.3}) {
       const double V = r_omega * (1.0 - slip), omega = r_omega / R();
-      const Result f = s.try_solve_motion(V, omega, W, Sensitivities::OperatingPoint);
-      const Result b = m.try_solve_motion(-V, -omega, W, Sensitivities::OperatingPoint);
+      const Result f = s.try_solve_motion(V, omega, W, Sensitivities::OperatingParameters);
+      const Result b = m.try_solve_motion(-V, -omega, W, Sensitivities::OperatingParameters);
       REQUIRE(f.converged());
       REQUIRE(b.converged());
       CHECK(b.td == -f.td);
@@ -176,7 +176,7 @@ TEST_CASE("the speed derivatives are exact: central differences of try_solve_mot
     CAPTURE(c.V);
     CAPTURE(c.r_omega);
     const double omega = c.r_omega / R();
-    const Result r = s.try_solve_motion(c.V, omega, W, Sensitivities::OperatingPoint);
+    const Result r = s.try_solve_motion(c.V, omega, W, Sensitivities::OperatingParameters);
     REQUIRE(r.converged());
     const double hv = 1e-6 * std::abs(c.V), hw = 1e-6 * std::abs(omega), hl = 1e-5 * W;
     for (int i : {0, 1, 4, 6}) {  // Td, Qd, theta_f, s

@@ -143,7 +143,7 @@ TEST_CASE("sensitivities: only on request, and operating-point ones cost no extr
   Solver a(paper), b(paper), c(paper);
   a.try_solve(0.1);
   b.try_solve(0.1);
-  const Result plain = a.try_solve(0.11), op = b.try_solve(0.11, Sensitivities::OperatingPoint);
+  const Result plain = a.try_solve(0.11), op = b.try_solve(0.11, Sensitivities::OperatingParameters);
   CHECK(std::isnan(plain.sensitivity[0][0]));
   CHECK(std::isfinite(op.sensitivity[0][0]));
   CHECK(std::isnan(op.sensitivity[0][operating_parameter_count]));

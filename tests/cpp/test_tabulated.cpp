@@ -55,7 +55,7 @@ Errors compare(const TabulatedWheel& t, int n, std::uint64_t seed, Half half = H
     const double top = half == Half::Driving ? t.top_slip(W, V) : t.bottom_slip(W, V);  // signed
     const double slip = k % 5 == 0 ? top * rng.log_uniform(1e-7, 1e-2) : top * rng.uniform(0.0, 1.0);
     const TabulatedResult a = t.evaluate(slip, W, V);
-    const Result r = solver.try_solve(slip, W, V, Sensitivities::OperatingPoint);
+    const Result r = solver.try_solve(slip, W, V, Sensitivities::OperatingParameters);
     REQUIRE(a.ok());
     REQUIRE(r.converged());
     const double R = p.wheel.radius, scale[4] = {W, W * R, R, R}, parameter[3] = {1.0, W, V};
@@ -281,7 +281,7 @@ TEST_CASE("the braked half of the paper's wheel: within 1e-6 of scale, continuou
     for (int k = 0; k < 25; ++k) {
       const double W = rng.uniform(0.9, 1.1) * p.wheel.load, V = rng.uniform(0.75, 1.4) * p.wheel.peripheral_speed;
       const TabulatedResult a = t.towed(V, W);
-      const Result r = solver.try_solve_towed(V, W, Sensitivities::OperatingPoint);
+      const Result r = solver.try_solve_towed(V, W, Sensitivities::OperatingParameters);
       REQUIRE(a.ok());
       REQUIRE(r.converged());
       CHECK(a.slip < 0.0);
@@ -330,7 +330,7 @@ TEST_CASE("slip_min above -1, slip_min 0 and the braking options: bounds, the to
     CHECK(std::string(t.evaluate(-0.3001, W, V).reason) == "slip below the table's slip_min");
     Solver solver(p);
     const TabulatedResult a = t.towed(V, W);
-    const Result r = solver.try_solve_towed(V, W, Sensitivities::OperatingPoint);
+    const Result r = solver.try_solve_towed(V, W, Sensitivities::OperatingParameters);
     REQUIRE(a.ok());
     CHECK(std::abs(a.slip - r.slip) <= 1e-6 * W * p.wheel.radius / std::abs(r.derivative(Output::Qd, 0)));
     // the towed state below a slip_min: refused, the bound named
@@ -465,7 +465,7 @@ TEST_CASE("one load and one speed, and lambda = 0: the degenerate dimensions hav
   Solver solver(p);
   for (double slip : {0.0, 0.013, 0.17, 0.29}) {
     const TabulatedResult a = t.evaluate(slip, b.load_min, 0.07);
-    const Result r = solver.try_solve(slip, b.load_min, 0.07, Sensitivities::OperatingPoint);
+    const Result r = solver.try_solve(slip, b.load_min, 0.07, Sensitivities::OperatingParameters);
     CHECK(std::abs(a.td - r.td) <= 1e-6 * b.load_min);
     CHECK(a.dtd[2] == 0.0);
   }

@@ -79,7 +79,7 @@ inline constexpr const char* motion_parameter_names[motion_parameter_count] = {"
 /// What a solve computes besides the equilibrium.
 enum class Sensitivities {
   None,            ///< nothing
-  OperatingPoint,  ///< derivatives with respect to slip, load and peripheral speed
+  OperatingParameters,  ///< derivatives with respect to the operating parameters: slip, load, peripheral speed
   All,             ///< and with respect to the 15 terrain constants
 };
 

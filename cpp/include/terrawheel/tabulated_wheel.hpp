@@ -17,7 +17,7 @@
 /// the half's range, i_top = the end of the half's branch i_end(W, V) when it ends within the box's slip_max (or
 /// -slip_min; i_end is tabulated over (W, V) like every field), else slip_max (-slip_min): the end of the branch is
 /// a boundary of the box. In u the fields are piecewise cubic Hermite, from the values and the
-/// exact slip derivatives of Solver::try_solve with Sensitivities::OperatingPoint, on nodes graded towards u = 0 (the
+/// exact slip derivatives of Solver::try_solve with Sensitivities::OperatingParameters, on nodes graded towards u = 0 (the
 /// slip sinkage grows as |i|^c2, eq. 29: on the first interval the interpolant is a + b u + c u^c2, which carries
 /// that singularity) and placed by the branch's curvature above.
 /// Near a fold the branch behaves as sqrt(i_end - |i|): there the Hermite variable is z = 1 - sqrt(1 - u), in which
@@ -631,7 +631,7 @@ class TabulatedWheel {
   /// top.
   void sample(const Half& h, Solver& solver, double load, double speed, double top, double z, double* v) const {
     const double m = std::min(h.u_of_z(z) * top, 1.0);  // a fine sample's last z may round past the locked wheel
-    const Result r = solver.try_solve(h.sign * m, load, speed, Sensitivities::OperatingPoint);
+    const Result r = solver.try_solve(h.sign * m, load, speed, Sensitivities::OperatingParameters);
     throw_if_failed(r);
     const double dslip_dz = h.sign * top * h.du_dz(z);
     auto slope = [&](Output o) { return r.derivative(o, 0); };
