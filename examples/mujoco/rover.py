@@ -23,11 +23,18 @@ Each wheel has a geared DC motor, T = T_stall (u - omega_rel / omega_0) (T_stall
 6 cm/s). The drive cycle (Cycle): the voltage fraction u ramps from 0 to 1 over 2 s and is held; from --brake-at
 the motor becomes a stiff speed servo that ramps each wheel's speed to 0 over 1 s and then holds it (the rover is
 braked by the motors' torque, and stands). The ground is flat up to --slope-start, rises at a grade of --slope
-degrees and levels off at --slope-end onto a plateau (smooth edges 2 cm wide). The rover stops on level ground:
-braked to rest on a slope, it leaves the low-speed band after a while (docs/embedding.md, "MuJoCo": open).
+degrees and levels off at --slope-end onto a plateau (smooth edges 2 cm wide). --stand-on-slope runs instead the
+rover braked to a stop with its front axle on a 10 degree slope that does not level off (STAND_ON_SLOPE).
+
+Standing: the static state carries no force along the surface (the Solver is stateless, docs/model.md "Low speeds"),
+so a held wheel is held by a stick state of the soil's shear that the example owns (Hold): once the servo holds the
+wheel and it is inside the low-speed band, the rim's slip since it stuck is a Janosi-Hanamoto shear displacement
+(eq. 19, j0 = 1/a) and the soil holds the wheel up to the largest braking force it gives a held wheel, then lets it
+slip. Held wheels turn with the chassis' pitch; one turning against its travel beyond the band (outside the model)
+is sent as locked (docs/embedding.md, "MuJoCo").
 
 Usage: python examples/mujoco/rover.py [--seconds 12] [--slope 15] [--slope-end 0.6] [--brake-at 8] [--plot rover.png]
-       [--csv rover.csv]
+       [--csv rover.csv] [--stand-on-slope]
 """
 
 from __future__ import annotations
@@ -50,6 +57,7 @@ RADIUS, WIDTH = 0.15, 0.12  # [m], as in rover.xml
 T_STALL, NO_LOAD_RIM_SPEED = 50.0, 0.06  # [N m], [m/s]
 NEWTON_STEPS = 8  # at most, per step (Rover.step)
 SERVO = 1e5  # gain of the braking speed servo [N m s]: holds a wheel to |R omega| ~ 1e-2 of v_eps
+STAND_ON_SLOPE = dict(slope_deg=10.0, start=0.42, blend=0.02, brake_at=3.0, seconds=7.5)  # held from 4 s
 
 
 class Cycle:
@@ -100,6 +108,7 @@ class Contact:
         # (d/dV, d/d omega) of fx, torque and load at the step's depth (the load follows the speeds there)
         self.dtd = self.dqd = self.dload = (0.0, 0.0)
         self.dsupport = 0.0  # d(support)/d(sink rate) [N s/m]
+        self.stuck = False  # held by the soil's shear (Hold), not rolling
 
 
 class Solved(NamedTuple):
@@ -117,6 +126,62 @@ class Solved(NamedTuple):
     dsink: tuple
 
 
+def braking_limit(solver, load, samples=64):
+    """The largest braking force the soil gives a held wheel (omega = 0), per newton of load: the maximum of |Td|
+    over the low-speed band, V in (0, v_eps), up to where the braked branch ends (on the paper's case near
+    V = 0.79 v_eps, 0.29 of the load)."""
+    best = 0.0
+    for v in tw.default_low_speed * np.arange(1, samples) / samples:
+        r = solver.try_solve_motion(float(v), 0.0, load)
+        if not r.converged:
+            break
+        best = max(best, -r.td)
+    return best / load
+
+
+class Hold:
+    """The soil's hold on a wheel its brake holds: the stick state of the rim's shear, owned by the simulator
+    (the Solver stays stateless).
+
+    A wheel at rest has sheared no soil (j = 0 in eq. 4: the static state carries no force along the surface); once
+    held, the rim's slip along the surface since it stuck, x = integral of (V - R omega) dt, is a shear displacement
+    of the soil under it, and eq. 19 (Janosi-Hanamoto) mobilises the fraction 1 - exp(-|x| / j0), j0 = 1/a, of the
+    shear strength. Summed over the contact, the soil's force on the axle is
+
+        Td = -sgn(x) F_max (1 - exp(-|x| / j0)) - c (V - R omega),   Qd = R Td (the shear acts at the rim),
+
+    with F_max = ratio * W the largest braking force the soil gives the held wheel (braking_limit) and c the
+    critical damping 2 sqrt(k m) of its initial stiffness k = F_max / j0 with the mass m the wheel carries (as for
+    the vertical support). At sticking, x starts where it carries the force of the step before (Td continuous),
+    and the soil under the stuck wheel answers further loading by the static state's load-sinkage curve shifted
+    through the depth and load at sticking (the load continuous; the depth no longer depends on V and omega). The
+    wheel slips again (back to the library's answer) once |x| > SLIP_AT j0: 95 % of the shear strength mobilised,
+    the soil under the rim fails. Whether the wheel is held by the soil is decided once per step (begin)."""
+
+    SLIP_AT = 3.0
+
+    def __init__(self, j0, ratio, mass):
+        self.j0, self.ratio, self.mass = j0, ratio, mass
+        self.displacement = None  # x since the wheel stuck [m]; None: not stuck
+        self.offset = 0.0  # depth at sticking less the static state's sinkage at its load [m]
+        self.active = False  # held by the soil in this step
+        self.trial = None  # x at the step's trial velocity
+
+    def force(self, slip_speed, load, dt):
+        """Td [N] at the trial slip speed V - R omega [m/s] (backward Euler in x) and dTd/d(slip speed) [N s/m]."""
+        limit = self.ratio * load
+        x = self.displacement + dt * slip_speed
+        stiffness = limit / self.j0
+        damping = 2.0 * math.sqrt(stiffness * self.mass)
+        self.trial = x
+        td = -math.copysign(limit * -math.expm1(-abs(x) / self.j0), x) - damping * slip_speed
+        return td, -(stiffness * math.exp(-abs(x) / self.j0) * dt + damping)
+
+    def commit(self):
+        if self.active:
+            self.displacement = self.trial if abs(self.trial) <= self.SLIP_AT * self.j0 else None
+
+
 class SoilWheel:
     """One wheel on the soil: its terrawheel solver and the load of its last step (Newton's start in the next)."""
 
@@ -127,6 +192,8 @@ class SoilWheel:
         self.load = load
         self.last = None  # the last converged Contact
         self.reason = ""  # why the last solve failed
+        self.applied = Contact()  # the forces of the last step taken
+        self.hold = Hold(1.0 / terrain.a, braking_limit(self.solver, load), share_mass)
 
     def solve(self, travel_speed, angular_velocity, load):
         """The one terrawheel call: Solved at (V, omega, W), or None (the reason in self.reason)."""
@@ -144,8 +211,45 @@ class SoilWheel:
         dsink = tuple(lever * f + s for f, s in zip(partials("theta_f"), partials("ss")))
         return Solved(r.td, r.qd, sinkage, dsink[2], r.slip, partials("td"), partials("qd"), dsink[:2])
 
-    def contact(self, travel_speed, angular_velocity, depth, sink_rate):
-        """The forces at this depth below the surface [m] and its rate of increase [m/s]."""
+    def begin(self, held, travel_speed, angular_velocity):
+        """Whether the soil holds the wheel in this step, from the speeds at its start: `held`, the wheel's brake
+        holds its joint, and the wheel is stuck already or inside the low-speed band."""
+        h = self.hold
+        h.active = held and (h.displacement is not None or
+                             max(abs(travel_speed), abs(self.radius * angular_velocity)) < tw.default_low_speed)
+        if h.active and h.displacement is None and self.applied.load > 0.0:  # sticking now
+            before, limit = self.applied.fx, h.ratio * self.applied.load
+            h.displacement = math.copysign(h.j0 * -math.log1p(-min(abs(before) / limit, 0.99)), -before)
+            h.offset = self.applied.sinkage - self.solve(0.0, 0.0, self.applied.load).sinkage
+        h.active = h.active and h.displacement is not None
+
+    def contact(self, travel_speed, angular_velocity, depth, sink_rate, dt=0.0):
+        """The forces at this depth below the surface [m] and its rate of increase [m/s]; dt the step [s]."""
+        rim = self.radius * angular_velocity
+        if self.hold.active:  # the static state's load at the shifted depth, the hold's force along the surface
+            c = self.rolling(0.0, 0.0, depth - self.hold.offset, sink_rate)
+            force, slope = self.hold.force(travel_speed - rim, c.load, dt)
+            c.fx, c.torque, c.slip, c.stuck = force, self.radius * force, 0.0, True
+            c.dtd = (slope, -self.radius * slope)  # the shear acts at the rim: Qd = R Td
+            c.dqd = (self.radius * slope, -self.radius ** 2 * slope)
+            c.dload = (0.0, 0.0)
+            return c
+        locked = (travel_speed * angular_velocity < 0.0 and tw.default_low_speed <= abs(travel_speed)
+                  and abs(rim) <= abs(travel_speed))
+        if locked:  # beyond the band, the rim turning slowly against the travel (a wheel held on a pitching
+            # chassis): outside the model (refused), and nearest to the locked wheel
+            c = self.rolling(travel_speed, 0.0, depth, sink_rate)
+            c.dtd, c.dqd, c.dload = ((x[0], 0.0) for x in (c.dtd, c.dqd, c.dload))
+            return c
+        return self.rolling(travel_speed, angular_velocity, depth, sink_rate)
+
+    def commit(self, contact):
+        """The step is taken with `contact`: the hold's displacement and the forces the next step starts from."""
+        self.hold.commit()
+        self.applied = contact
+
+    def rolling(self, travel_speed, angular_velocity, depth, sink_rate):
+        """The library's forces at this depth below the surface [m] and its rate of increase [m/s]."""
         if depth <= 0.0:  # above the surface: no soil forces
             return Contact()
         guess = self.load
@@ -210,6 +314,7 @@ class Rover:
         self.initial_energy = float(self.data.energy[0] + self.data.energy[1])
         self.contacts = [Contact() for _ in WHEELS]
         self.braked_from = None
+        self.held = False
         self.inertia = np.zeros((m.nv, m.nv))
         self.jacp, self.jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
 
@@ -237,7 +342,7 @@ class Rover:
         force, jac = np.zeros(nv), np.zeros((nv, nv))
         for k, wheel in enumerate(self.wheels):
             speed, omega, depth, sink_rate, tangent, normal, (jv, jw, js) = self.wheel_state(k, velocity)
-            c = wheel.contact(speed, omega, depth, sink_rate)
+            c = wheel.contact(speed, omega, depth, sink_rate, self.model.opt.timestep)
             self.contacts[k] = c
             force += jv * c.fx - jw * c.torque - js * c.support  # Td along the surface, -Qd about the axle
             if c.converged:  # held forces (past the end) are not differentiated
@@ -262,6 +367,7 @@ class Rover:
         mujoco.mj_step1(m, d)
         jac_motor = np.zeros((m.nv, m.nv))
         u, (b, fraction) = self.cycle.voltage(self.time), self.cycle.servo(self.time)
+        self.held = b == 1.0 and fraction == 0.0  # the servo holds every wheel's joint at rest
         if b > 0.0 and self.braked_from is None:  # the wheels' speeds the servo ramps down from
             self.braked_from = d.qvel[self.wheel_dofs].copy()
         motor_slope = -((1.0 - b) * T_STALL * RADIUS / NO_LOAD_RIM_SPEED + b * SERVO)  # dT/d omega_rel [N m s]
@@ -277,6 +383,8 @@ class Rover:
         mujoco.mj_fwdAcceleration(m, d)
         mujoco.mj_fullM(m, d, self.inertia)
         explicit, before = d.qfrc_smooth.copy(), d.qvel.copy()
+        for k, wheel in enumerate(self.wheels):
+            wheel.begin(self.held, *self.wheel_state(k)[:2])
         velocity = before.copy()
         for _ in range(NEWTON_STEPS):
             soil, jac = self.soil(velocity)
@@ -289,6 +397,8 @@ class Rover:
                 break
         change = velocity - before
         d.qfrc_applied[:] += self.inertia @ change / dt - explicit
+        for wheel, c in zip(self.wheels, self.contacts):  # the contacts of the last iterate, the step's
+            wheel.commit(c)
         mujoco.mj_step2(m, d)
         mean = 0.5 * (before + d.qvel)  # the mean velocity of the step: the work of its constant forces
         motor = d.qfrc_actuator + jac_motor @ change
@@ -303,12 +413,12 @@ class Rover:
         return float(self.data.energy[0] + self.data.energy[1]) - self.initial_energy
 
     def record(self):
-        """speed [m/s], x [m], per wheel slip, sinkage [m], load [N], Td [N], Qd [N m], converged, and the work of
-        the wheel torques so far [J]."""
+        """speed [m/s], x [m], per wheel slip, sinkage [m], load [N], Td [N], Qd [N m], converged, the work of the
+        wheel torques so far [J], and per wheel whether the soil holds it (Hold)."""
         c = self.contacts
         return (self.time, float(self.data.qvel[0]), float(self.data.qpos[0]), [w.slip for w in c],
                 [w.sinkage for w in c], [w.load for w in c], [w.fx for w in c], [w.torque for w in c],
-                [w.converged for w in c], self.motor_energy)
+                [w.converged for w in c], self.motor_energy, [w.stuck for w in c])
 
 
 def run(seconds, ground=None, every=10, drawbar=0.0, cycle=None):
@@ -354,6 +464,9 @@ def main(argv=None):
                         help="where the slope levels off onto a plateau [m] (default 0.6; inf: no plateau)")
     parser.add_argument("--brake-at", type=float, default=8.0,
                         help="when the motors start braking to rest, over 1 s [s] (default 8)")
+    parser.add_argument("--stand-on-slope", action="store_true",
+                        help="brake to a stop with the front axle on a 10 degree slope and stand (7.5 s; the slope and "
+                             "brake options ignored)")
     parser.add_argument("--plot", metavar="FILE", help="speed, slip and sinkage against time (PNG)")
     parser.add_argument("--csv", metavar="FILE", help="the record, every 10 ms")
     args = parser.parse_args(argv)
@@ -362,8 +475,12 @@ def main(argv=None):
     if not args.brake_at >= 0.0:
         parser.error(f"--brake-at must be >= 0, got {args.brake_at}")
     start = time.process_time()
-    ground = Ground(args.slope, args.slope_start, blend=0.02, end=args.slope_end)
-    rover, rows = run(args.seconds, ground, cycle=Cycle(args.brake_at))
+    ground, cycle = Ground(args.slope, args.slope_start, blend=0.02, end=args.slope_end), Cycle(args.brake_at)
+    if args.stand_on_slope:
+        stand = STAND_ON_SLOPE
+        ground, cycle = Ground(stand["slope_deg"], stand["start"], stand["blend"]), Cycle(stand["brake_at"])
+        args.seconds = stand["seconds"]
+    rover, rows = run(args.seconds, ground, cycle=cycle)
     cost = (time.process_time() - start) / len(range(int(round(args.seconds / rover.model.opt.timestep))))
     t, speed, x, slips = rows[-1][:4]
     print(f"after {t:.2f} s: x = {x:.3f} m, speed {100 * speed:.4f} cm/s, slips "

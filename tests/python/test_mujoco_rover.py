@@ -148,3 +148,79 @@ def test_command_line_writes_the_plot(tmp_path):
     out = tmp_path / "rover.png"
     assert rover_module.main(["--seconds", "0.05", "--plot", str(out)]) == 0
     assert out.stat().st_size > 0
+
+
+@pytest.fixture(scope="module")
+def slope_run():
+    """--stand-on-slope: from rest the front axle climbs onto a 10 degree slope that does not level off; from 3 s
+    the motors brake the wheels to rest over 1 s and hold them, and the soil's shear holds the wheels (Hold) to 7.5 s.
+    Recorded every step."""
+    stand = rover_module.STAND_ON_SLOPE
+    return rover_module.run(stand["seconds"], rover_module.Ground(stand["slope_deg"], stand["start"], stand["blend"]),
+                            every=1,
+                            cycle=rover_module.Cycle(stand["brake_at"]))
+
+
+def test_the_rover_brakes_to_a_stop_on_a_slope_and_stands(slope_run):
+    rover, rows = slope_run
+    t = np.array([r[0] for r in rows])
+    speed = np.array([r[1] for r in rows])
+    stuck = np.array([r[10] for r in rows])
+    assert np.all(np.array([r[8] for r in rows]))  # no solve refused, every wheel on its branch at every step
+    assert speed[t < 3.0].max() > 0.04  # it drove off
+    front = rover.data.xpos[rover.wheel_bodies[0]][0]
+    assert math.degrees(rover.ground.angle(front)) == pytest.approx(10.0, abs=0.1)  # the front axle on the slope
+    standing = t >= 4.5  # 3 s, from 0.5 s after the wheels are held
+    print(f"standing on the slope: |speed| <= {np.abs(speed[standing]).max():.2e} m/s, x = {rows[-1][2]:.5f} m, "
+          f"Td = {[round(c.fx, 3) for c in rover.contacts]} N")
+    assert np.all(np.abs(speed[standing]) < 1e-4)
+    assert np.all(stuck[standing])  # every wheel held by the soil's shear
+    assert np.ptp([r[2] for r in rows if r[0] >= 4.5]) < 1e-4  # it moves by less than 0.1 mm in 3 s
+    # the soil's forces carry the weight; along the slope the wheels' Td balance the weight's component
+    total = sum(c.fx * t_ + c.support * n_ for c, (*_, t_, n_, _) in
+                zip(rover.contacts, (rover.wheel_state(k) for k in range(4))))
+    along = rover.weight * math.sin(math.radians(10.0))
+    fx = np.array([r[6] for r in rows])
+    print(f"soil on the rover: horizontal {total[0]:.2e} N, vertical - weight {total[2] - rover.weight:.2e} N "
+          f"(W sin 10 deg = {along:.1f} N); per step |dTd| <= {np.abs(np.diff(fx, axis=0)).max():.3f} N")
+    assert total[2] == pytest.approx(rover.weight, rel=1e-3) and abs(total[0]) < 1e-2 * along
+    assert np.abs(np.diff(fx, axis=0)).max() < 0.05 * rover.weight / 4  # continuous, sticking included
+    assert sum(c.fx for c in rover.contacts) > 0.25 * along  # held up the slope, not by the supports alone
+    for k, c in enumerate(rover.contacts):  # each held wheel: its servo's torque balances the soil's on it
+        assert rover.data.actuator_force[k] == pytest.approx(c.torque, abs=1e-3)
+        assert abs(c.fx) < rover.wheels[k].hold.ratio * c.load  # within what the soil's shear can hold
+
+
+def test_energy_ledger_closes_standing_on_the_slope(slope_run):
+    rover, _ = slope_run
+    gained = rover.mechanical_energy()
+    balance = rover.motor_energy + rover.soil_energy - gained
+    print(f"slope: motors and brakes {rover.motor_energy:.4f} J, soil {rover.soil_energy:.4f} J, "
+          f"kinetic + potential {gained:.4f} J, residual {balance:.2e} J")
+    assert gained > 0.0 and rover.soil_energy < 0.0
+    assert abs(balance) <= 1e-2 * rover.motor_energy
+
+
+def test_hold_force_is_janosi_hanamoto_with_its_exact_slope():
+    """The stick state's force: -F_max (1 - exp(-|x|/j0)) sgn x - c s at x = x0 + dt s, and its slope in the slip
+    speed s against a central difference; at the displacement of sticking it carries the force of the step
+    before."""
+    j0, ratio, mass, load, dt = 1.0 / 176.0, 0.29, 25.0, 250.0, 1e-3
+    hold = rover_module.Hold(j0, ratio, mass)
+    hold.displacement = -0.3 * j0
+    td, slope = hold.force(2e-4, load, dt)
+    limit, c = ratio * load, 2.0 * math.sqrt(ratio * load / j0 * mass)
+    x = -0.3 * j0 + dt * 2e-4
+    assert td == pytest.approx(limit * (1.0 - math.exp(x / j0)) - c * 2e-4, rel=1e-12)
+    h = 1e-7
+    numeric = (hold.force(2e-4 + h, load, dt)[0] - hold.force(2e-4 - h, load, dt)[0]) / (2 * h)
+    assert slope == pytest.approx(numeric, rel=1e-6)
+    # the displacement beyond SLIP_AT j0 (95 % of the shear strength): the wheel slips at commit
+    hold.active = True
+    hold.force(0.0, load, dt)
+    hold.commit()
+    assert hold.displacement == pytest.approx(x - dt * 2e-4)
+    hold.displacement = -3.01 * j0
+    hold.force(0.0, load, dt)
+    hold.commit()
+    assert hold.displacement is None
