@@ -224,3 +224,27 @@ def test_hold_force_is_janosi_hanamoto_with_its_exact_slope():
     hold.force(0.0, load, dt)
     hold.commit()
     assert hold.displacement is None
+
+
+def test_a_wheel_turning_against_its_travel_beyond_the_band_is_sent_as_locked():
+    """A wheel held on a pitching chassis can turn slowly backward while it travels forward: outside the model beyond
+    the low-speed band (the library refuses it, "opposite signs"), so the example sends the locked wheel
+    (omega = 0) and its omega-slopes are 0. On the paper's sand the locked wheel is past the braked branch's end
+    above 0.79 v_eps: the last forces are held, for the branch's reason."""
+    terrain = tw.presets.muro1993()[1]
+    share = 245.25
+    wheel = tw.Wheel(load=share, radius=rover_module.RADIUS, width=rover_module.WIDTH,
+                     peripheral_speed=rover_module.NO_LOAD_RIM_SPEED)
+    speed = 2.0 * tw.default_low_speed
+    direct = tw.Solver(wheel, terrain).try_solve_motion(speed, -1e-3, share)
+    assert not direct.converged and "opposite signs" in direct.reason
+    answers = []
+    for omega in (-1e-3, 0.0):
+        soil = rover_module.SoilWheel(wheel, terrain, 25.0, share)
+        c = soil.contact(speed, omega, 5e-3, 0.0)
+        answers.append((c.fx, c.torque, c.converged, soil.reason))
+    assert answers[0] == answers[1] and "opposite" not in answers[0][3]
+    # inside the band the library takes the wheel as it is (regularised slip), and answers
+    soil = rover_module.SoilWheel(wheel, terrain, 25.0, share)
+    c = soil.contact(0.5 * tw.default_low_speed, -1e-3, 5e-3, 0.0)
+    assert c.converged and c.dtd[1] != 0.0
