@@ -178,8 +178,9 @@ class Hold:
         return td, -(stiffness * math.exp(-abs(x) / self.j0) * dt + damping)
 
     def commit(self):
-        if self.active:
-            self.displacement = self.trial if abs(self.trial) <= self.SLIP_AT * self.j0 else None
+        """The step is taken: x at its velocity, or None if the wheel was not held or has slipped."""
+        held = self.active and abs(self.trial) <= self.SLIP_AT * self.j0
+        self.displacement = self.trial if held else None
 
 
 class SoilWheel:
@@ -230,6 +231,7 @@ class SoilWheel:
             c = self.rolling(0.0, 0.0, depth - self.hold.offset, sink_rate)
             force, slope = self.hold.force(travel_speed - rim, c.load, dt)
             c.fx, c.torque, c.slip, c.stuck = force, self.radius * force, 0.0, True
+            c.sinkage += self.hold.offset  # the wheel's own depth
             c.dtd = (slope, -self.radius * slope)  # the shear acts at the rim: Qd = R Td
             c.dqd = (self.radius * slope, -self.radius ** 2 * slope)
             c.dload = (0.0, 0.0)

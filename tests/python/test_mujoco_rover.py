@@ -224,6 +224,10 @@ def test_hold_force_is_janosi_hanamoto_with_its_exact_slope():
     hold.force(0.0, load, dt)
     hold.commit()
     assert hold.displacement is None
+    # a wheel no longer held forgets its displacement
+    hold.displacement, hold.active = -0.3 * j0, False
+    hold.commit()
+    assert hold.displacement is None
 
 
 def test_a_wheel_turning_against_its_travel_beyond_the_band_is_sent_as_locked():
