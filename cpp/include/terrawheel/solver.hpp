@@ -540,8 +540,16 @@ class Solver {
         return ContactStress(pb_.wheel, op, pb_.terrain, pb_.options, theta_f, tr, 0.0).exit_residual();
       };
       const double sw = ContactStress(pb_.wheel, op, pb_.terrain, pb_.options, theta_f, 0.0, 0.0).theta_switch();
-      const double lo = std::max(-sw, -theta_f) + tiny, hi = half_pi - tiny;
-      const double flo = exit(lo), fhi = exit(hi);
+      const double lo = std::max(-sw, -theta_f) + tiny;
+      double hi = half_pi - tiny, flo = exit(lo), fhi = exit(hi);
+      if (std::isnan(fhi) && std::isfinite(flo)) {  // the stress state ends before pi/2 (at the exit: stress.hpp)
+        double in = lo;
+        for (int it = 0; it < 60 && hi - in > 1e-12; ++it) {
+          const double mid = 0.5 * (in + hi);
+          (std::isnan(exit(mid)) ? hi : in) = mid;
+        }
+        hi = in, fhi = exit(hi);
+      }
       if (!(flo > 0.0) || !(fhi < 0.0)) return NAN;
       return detail::illinois(exit, lo, hi, flo, fhi, 1e-13);
     };
