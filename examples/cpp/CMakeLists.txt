@@ -31,7 +31,12 @@ if(TERRAWHEEL_BUILD_TESTS)
     COMMAND rover_on_sand --tabulated --duration 3 ${CMAKE_CURRENT_BINARY_DIR}/rover_on_sand_tabulated.csv)
   add_test(NAME example_rover_on_sand_too_steep
     COMMAND rover_on_sand --slope 25 --ramp 1 --duration 3 ${CMAKE_CURRENT_BINARY_DIR}/rover_on_sand_too_steep.csv)
-  # drive off and climb (the driving half of the branch); the whole cycle is run by tests/python/test_examples_motion.py
-  add_test(NAME example_rover_drive_cycle_climb
-    COMMAND rover_drive_cycle --duration 4 --coast 4 --brake 4 ${CMAKE_CURRENT_BINARY_DIR}/rover_drive_cycle.csv)
+  # the whole cycle (drive off, climb, coast, brake to a stop, stand), and braking on the hill at 200 Hz: the rover
+  # rolls back, is braked on locked wheels skidding past the end of their braked branch, and stops on level ground;
+  # the Python twin's test (tests/python/test_examples_motion.py) checks the stop and the ledger
+  add_test(NAME example_rover_drive_cycle
+    COMMAND rover_drive_cycle --duration 6 ${CMAKE_CURRENT_BINARY_DIR}/rover_drive_cycle.csv)
+  add_test(NAME example_rover_drive_cycle_steep_brake
+    COMMAND rover_drive_cycle --slope 20 --rate 200 --duration 6
+    ${CMAKE_CURRENT_BINARY_DIR}/rover_drive_cycle_steep.csv)
 endif()
