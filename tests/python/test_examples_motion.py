@@ -2,6 +2,7 @@
 """The drive-cycle rover and the towed roller of examples/python run, and what they report holds."""
 
 import importlib.util
+import math
 import pathlib
 
 import pytest
@@ -22,20 +23,34 @@ def braked_half():
     return tw.Solver(*tw.presets.muro1993()).try_solve(-0.02).status is not tw.Status.INVALID_INPUT
 
 
-def test_rover_drive_cycle_closes_its_energy_ledger():
+def phases(lines):
+    """The phases the cycle printed, in order, with the travel speed at each one's first step."""
+    out = {}
+    for line in lines:
+        if line.startswith("t = ") and ": " in line:
+            name = line.split(": ", 1)[1][:9].strip()
+            out[name] = float(line.split("V = ")[1].split()[0])
+    return out
+
+
+# on 10 degrees the rover is over the hill when it coasts; on 20 it coasts on the hill and rolls back down it
+@pytest.mark.parametrize("slope, rate, order", [
+    (10.0, 500.0, ["drive off", "climb", "drive", "coast", "brake", "stand"]),
+    (20.0, 200.0, ["drive off", "climb", "coast", "brake", "stand"])])
+def test_rover_drive_cycle_brakes_to_a_stop_and_stands_still(slope, rate, order):
     cycle = load("rover_drive_cycle")
     lines = []
-    if braked_half():  # the whole cycle: drive off, climb, coast to a stop (the soil stops it first), stand still
-        out = cycle.run(duration=8.0, rate=500.0, coast=5.0, brake=6.0, echo=lines.append)
-        assert abs(out["speed"]) < 1e-5 and max(abs(w) for w in out["omega"]) < 1e-3
-        assert any("stand" in line for line in lines)
-    else:  # the driving half only: drive off and climb
-        out = cycle.run(duration=5.0, rate=500.0, coast=5.0, brake=5.0, echo=lines.append)
-        assert out["speed"] > 0.01
-    assert out["x"] > 0.2  # over the hill
-    assert out["potential"] == pytest.approx(100.0 * 9.81 * 0.15 * 0.17364817766693033, rel=1e-2)
+    out = cycle.run(duration=6.0, rate=rate, slope=slope, echo=lines.append)  # brakes from 5.1 s
+    seen = phases(lines)
+    assert list(seen) == order
+    assert abs(seen["brake"]) > 0.01  # the brakes take a moving rover (on 20 degrees: rolling back down the hill)
+    assert out["brakes"] > 0.0  # and absorb work
+    # at rest: the wheels locked (never driven backward by their brakes) and the rover standing
+    assert out["speed"] == 0.0 and out["omega"] == [0.0] * 4
     assert abs(out["residual"]) <= 1e-2 * out["motors"]
-    assert any("climb" in line for line in lines)
+    if slope == 10.0:
+        assert out["x"] > 0.2  # over the hill
+        assert out["potential"] == pytest.approx(100.0 * 9.81 * 0.15 * math.sin(math.radians(slope)), rel=1e-2)
 
 
 def test_towed_roller():
