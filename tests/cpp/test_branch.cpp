@@ -317,6 +317,7 @@ TEST_CASE("census, driving half: every way of asking returns the branch of a fix
 }
 
 TEST_CASE("census, braking half: the same to the locked wheel") {
-  // case 972: the arclength continuation stalls near a steep part of the braked half (docs/robustness.md: open)
-  census_of(-1.0, {972});
+  // case 972 (docs/robustness.md) once stalled: the arclength continuation, past the steep part, could not step
+  // beyond the locked wheel (slip -1) to reach it
+  census_of(-1.0);
 }

@@ -1150,9 +1150,18 @@ class Solver {
         }
         ds = hi;  // not crossed within hi after all
       }
+      // the corrector in slip at the target from the arc point y below it
+      auto at_target = [&] {
+        Vec3 xp;
+        for (int k = 0; k < 3; ++k) xp[k] = y[k] + t[k] / t[3] * (target - y[3]);
+        return correct(op_at(target), xp, {y[0], y[1], y[2]}, half_->sign, (target - y[3]) / max_step, x, &p.fx);
+      };
       Vec4 yc, tc;
       detail::BranchPoint pc;
       if (!arc_correct(y, t, ds, yc) || !arc_tangent(yc, t, tc, pc)) {
+        // a step past the target may leave the slip range (the braked half ends at slip -1, the locked wheel): the
+        // arc point past it does not exist, so the target is met from y
+        if (t[3] > 0.0 && y[3] + ds * t[3] >= target && at_target()) return Status::Converged;
         ds *= 0.5;
         if (ds < 1e-12) {
           work_.reason = "the continuation in arclength stalled near a steep part of the branch";
@@ -1169,11 +1178,7 @@ class Solver {
         return Status::SolverFailure;
       }
       if (yc[3] >= target) {  // passed the target going forward: the corrector in slip from the arc point below
-        Vec3 xp;
-        for (int k = 0; k < 3; ++k) xp[k] = y[k] + t[k] / t[3] * (target - y[3]);
-        if (correct(op_at(target), xp, {y[0], y[1], y[2]}, half_->sign,
-                    (target - y[3]) / max_step, x, &p.fx))
-          return Status::Converged;
+        if (at_target()) return Status::Converged;
         ds *= 0.5;
         continue;
       }
