@@ -2,6 +2,7 @@
 """The measurements taken from Python (bench/run.py calls them): the package's sweep and per-call overhead, and
 the SciPy baseline's timings, accuracy and agreement with the engine."""
 
+import math
 import statistics
 import time
 
@@ -62,6 +63,13 @@ def package(repeats, cxx_invalid_s, cxx_warm_s):
     k = iter(range(10**9))
     warm = timed(lambda: solver.try_solve(flip[next(k) & 1]), repeats, 200)
     m["python.try_solve_warm_s"] = warm
+    # past the located end while the load moves by up to 2 % (BM_PastEndMovingLoad): the end tracked in load
+    mover = tw.Solver(wheel, terrain)
+    speed, spin = 0.1 * wheel.peripheral_speed, wheel.peripheral_speed / wheel.radius  # slip 0.9
+    mover.try_solve_motion(speed, spin, wheel.load)  # locates the end at the wheel's load
+    j = iter(range(10**9))
+    m["python.past_end_moving_load_s"] = timed(
+        lambda: mover.try_solve_motion(speed, spin, wheel.load * (1.0 + 0.02 * math.sin(0.1 * next(j)))), repeats, 2000)
     lines = [
         "`Solver(...).sweep(np.linspace(0, 0.6, 61), threads=1)`, optimum and Td_max read: %s with a new Solver each "
         "time, %s on the same Solver (median of %d); %d of the 61 points converge, the others lie past the branch end"
@@ -73,6 +81,8 @@ def package(repeats, cxx_invalid_s, cxx_warm_s):
         "`Solver.try_solve` warm (slip 0.100 <-> 0.101): %s per call; C++ BM_WarmSolve/step_1e-4:10: %s (their "
         "difference is the same overhead with a converged Result, but lost in the noise of two larger numbers)"
         % (fmt_s(warm), fmt_s(cxx_warm_s)),
+        "`Solver.try_solve_motion` at slip 0.9 (past the end) with the load moving by up to 2 %%: %s per call"
+        % fmt_s(m["python.past_end_moving_load_s"]),
     ]
     return m, lines, {"model": repr(tw.ModelOptions()), "numerics": repr(tw.NumericalOptions())}
 

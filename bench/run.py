@@ -193,15 +193,22 @@ def rover(bindir, outdir, repeats):
     """The drive-cycle rover (examples/cpp/rover_drive_cycle.cpp), 4 wheels solved per step at 1 kHz: p99 and
     median of the wall time per step, one value per run."""
     log("drive-cycle rover (%d runs)" % repeats)
-    p99, median = [], []
+    p99, median, cpu_p99 = [], [], []
+
+    def numbers(line):
+        return [float(w) for w in line.replace(",", " ").split() if w.replace(".", "", 1).isdigit()]
+
     for _ in range(repeats):
         out = run([bindir / "rover_cycle", outdir / "rover_cycle.csv"], capture_output=True).stdout
-        line = next(x for x in out.splitlines() if x.startswith("wall time per step"))
-        numbers = [float(w) for w in line.replace(",", " ").split() if w.replace(".", "", 1).isdigit()]
-        median.append(1e-6 * numbers[0]), p99.append(1e-6 * numbers[1])
-        log("  " + line)
+        wall = next(x for x in out.splitlines() if x.startswith("wall time per step"))
+        cpu = next(x for x in out.splitlines() if x.startswith("CPU time per step"))
+        median.append(1e-6 * numbers(wall)[0]), p99.append(1e-6 * numbers(wall)[1])
+        cpu_p99.append(1e-6 * numbers(cpu)[1])
+        log("  " + wall)
+        log("  " + cpu)
     (outdir / "rover_cycle.csv").unlink()
-    return {"rover.p99_step_s": python_side.summary(p99), "rover.median_step_s": python_side.summary(median)}
+    return {"rover.p99_step_s": python_side.summary(p99), "rover.median_step_s": python_side.summary(median),
+            "rover.p99_step_cpu_s": python_side.summary(cpu_p99)}
 
 
 def scipy_comparison(bindir, acc, meas, repeats):
