@@ -728,15 +728,10 @@ EARLY_FOLD = tw.Wheel(load=18989.307040366082, radius=0.13415222482453243, width
     c2=3.8890520930234693)
 
 
-#: The residuals' rounding floor at the end of STEEP_TRACTION_LIMIT (dTd/di_d = 32 W) is ~1.5e-11, just above the
-#: solver tolerance (1e-11): a corrector 1e-9 below the end stalls there (docs/robustness.md, "Open").
-ROUNDING_FLOOR = pytest.mark.xfail(strict=True, reason="open (docs/robustness.md): the residuals' rounding floor "
-                                   "1e-9 below this end lies just above the solver tolerance")
-
-
+# 1e-9 below the steep end of STEEP_TRACTION_LIMIT (dTd/di_d = 32 W) the corrector once stalled at the residuals'
+# rounding floor (docs/robustness.md)
 @pytest.mark.parametrize("case, below", [
-    (STEEP_TRACTION_LIMIT, 1e-4), (STEEP_TRACTION_LIMIT, 1e-6),
-    pytest.param(STEEP_TRACTION_LIMIT, END_ACCURACY, marks=ROUNDING_FLOOR),
+    (STEEP_TRACTION_LIMIT, 1e-4), (STEEP_TRACTION_LIMIT, 1e-6), (STEEP_TRACTION_LIMIT, END_ACCURACY),
     (EARLY_FOLD, 1e-4), (EARLY_FOLD, 1e-6), (EARLY_FOLD, END_ACCURACY)],
     ids=["traction_limit-1e-4", "traction_limit-1e-6", "traction_limit-accuracy", "fold-1e-4", "fold-1e-6",
          "fold-accuracy"])
