@@ -117,15 +117,19 @@ def test_the_rover_brakes_to_a_stop_and_stands_still(cycle_run):
         assert rover.data.actuator_force[k] == pytest.approx(c.torque, abs=1e-3)
 
 
-def test_energy_ledger_closes_over_the_drive_cycle(cycle_run):
-    rover, rows = cycle_run
+def assert_ledger_closes(rover, label):
+    """The work of the motors' torques (driving, then the braking servo) equals the soil's work plus the kinetic and
+    potential energy gained, within 1 %."""
     gained = rover.mechanical_energy()
-    # the work of the motors' torques (driving, then the braking servo) over the whole cycle
     balance = rover.motor_energy + rover.soil_energy - gained
-    print(f"cycle: motors and brakes {rover.motor_energy:.4f} J, soil {rover.soil_energy:.4f} J, "
+    print(f"{label}: motors and brakes {rover.motor_energy:.4f} J, soil {rover.soil_energy:.4f} J, "
           f"kinetic + potential {gained:.4f} J, residual {balance:.2e} J")
     assert gained > 0.0 and rover.soil_energy < 0.0
     assert abs(balance) <= 1e-2 * rover.motor_energy
+
+
+def test_energy_ledger_closes_over_the_drive_cycle(cycle_run):
+    assert_ledger_closes(cycle_run[0], "cycle")
 
 
 def test_millisecond_steps_are_converged_in_the_step_size():
@@ -192,13 +196,7 @@ def test_the_rover_brakes_to_a_stop_on_a_slope_and_stands(slope_run):
 
 
 def test_energy_ledger_closes_standing_on_the_slope(slope_run):
-    rover, _ = slope_run
-    gained = rover.mechanical_energy()
-    balance = rover.motor_energy + rover.soil_energy - gained
-    print(f"slope: motors and brakes {rover.motor_energy:.4f} J, soil {rover.soil_energy:.4f} J, "
-          f"kinetic + potential {gained:.4f} J, residual {balance:.2e} J")
-    assert gained > 0.0 and rover.soil_energy < 0.0
-    assert abs(balance) <= 1e-2 * rover.motor_energy
+    assert_ledger_closes(slope_run[0], "slope")
 
 
 def test_hold_force_is_janosi_hanamoto_with_its_exact_slope():
