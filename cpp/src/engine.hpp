@@ -706,12 +706,16 @@ class Solver {
   bool make_point(double slip, const Vec3& x, detail::BranchPoint& p) noexcept {
     const detail::Linearisation<6>& lin = linearised(op_at(slip), x);
     if (!lin.ok) return false;
+    point_from(lin, slip, x, p);
+    return true;
+  }
+  /// The branch point at (slip, x) from the linearisation there.
+  void point_from(const detail::Linearisation<6>& lin, double slip, const Vec3& x, detail::BranchPoint& p) noexcept {
     p.slip = slip;
     p.x = x;
     p.fx = lin.fx;
     for (int k = 0; k < 3; ++k) p.dx[k] = lin.dxdp(k, 0) * half_->dir;
     depth_along(lin, half_->dir, p);
-    return true;
   }
 
   void push(const detail::BranchPoint& p) noexcept {
@@ -933,11 +937,7 @@ class Solver {
         if (!lin.ok || !(lin.fx.determinant() * half_->sign > 0.0) || !(x[0] >= min_entry_angle - 1e-13) ||
             !(std::abs(lin.forces.ed.v) < pb_.wheel.radius))
           return false;
-        at.slip = slip;
-        at.x = x;
-        at.fx = lin.fx;
-        for (int k = 0; k < 3; ++k) at.dx[k] = lin.dxdp(k, 0) * half_->dir;
-        depth_along(lin, half_->dir, at);
+        point_from(lin, slip, x, at);
         return true;
       }
       const Eigen::Vector4d d = j.partialPivLu().solve(r);
