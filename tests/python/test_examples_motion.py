@@ -19,10 +19,6 @@ def load(name):
     return module
 
 
-def braked_half():
-    return tw.Solver(*tw.presets.muro1993()).try_solve(-0.02).status is not tw.Status.INVALID_INPUT
-
-
 def phases(lines):
     """The phases the cycle printed, in order, with the travel speed at each one's first step."""
     out = {}
@@ -55,10 +51,6 @@ def test_rover_drive_cycle_brakes_to_a_stop_and_stands_still(slope, rate, order)
 
 def test_towed_roller():
     roller = load("towed_roller")
-    if not braked_half():
-        with pytest.raises(ValueError, match="slip"):
-            roller.table()
-        return
     rows = roller.table()
     assert (rows[:, 2] < 0).all()  # in the braked half
     assert (rows[:, 3] > 0).all()  # a resistance

@@ -19,11 +19,6 @@ def solver():
     return tw.Solver(wheel, terrain)
 
 
-def braked_half(solver):
-    """True once the braked half of the branch is available (try_solve accepts slips below 0)."""
-    return solver.try_solve(-0.02).status is not tw.Status.INVALID_INPUT
-
-
 def test_signed_slip_ratio():
     assert tw.slip_ratio(0.9, 1.0) == pytest.approx(0.1, rel=1e-15)
     assert tw.slip_ratio(1.0, 0.9) == pytest.approx(-0.1, rel=1e-14)
@@ -149,8 +144,5 @@ def test_towed_wheel(solver):
     towed = solver.try_solve_towed()
     with pytest.raises(ValueError, match="travel_speed"):
         solver.solve_towed(travel_speed=-1.0)
-    if not braked_half(solver):
-        assert towed.status is tw.Status.INVALID_INPUT  # the towed state lies below slip 0 on this case
-        return
     assert towed.converged and towed.slip < 0 and towed.td < 0
     assert abs(towed.qd) <= 1e-10 * solver.wheel.load * solver.wheel.radius
