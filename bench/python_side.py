@@ -52,11 +52,13 @@ def package(repeats, cxx_invalid_s, cxx_warm_s):
     # The overhead: a call at an invalid slip does no C++ work beyond the input check (BM_InvalidInput), so the
     # Python time minus that C++ time is the binding's cost: the wrapper, argument conversion, the Result object.
     calls = 2000
-    invalid = timed(lambda: solver.try_solve(-1.0), repeats, calls)
+    if solver.try_solve(1.5).status is not tw.Status.INVALID_INPUT:  # slip -1, the locked wheel, is a solve
+        raise RuntimeError("slip 1.5 is not refused: the overhead would include a solve")
+    invalid = timed(lambda: solver.try_solve(1.5), repeats, calls)
     m["python.try_solve_invalid_s"] = invalid
     m["python.try_solve_overhead_s"] = {k: (v - cxx_invalid_s if k != "n" else v) for k, v in invalid.items()}
     core = solver._core  # the compiled object behind the Python wrapper
-    m["python.core_try_solve_invalid_s"] = timed(lambda: core.try_solve(-1.0, None, None, tw.Sensitivities.NONE),
+    m["python.core_try_solve_invalid_s"] = timed(lambda: core.try_solve(1.5, None, None, tw.Sensitivities.NONE),
                                                  repeats, calls)
     flip = [0.1, 0.101]
     solver.try_solve(0.1)
@@ -70,11 +72,22 @@ def package(repeats, cxx_invalid_s, cxx_warm_s):
     j = iter(range(10**9))
     m["python.past_end_moving_load_s"] = timed(
         lambda: mover.try_solve_motion(speed, spin, wheel.load * (1.0 + 0.02 * math.sin(0.1 * next(j)))), repeats, 2000)
+    # a user's loop: try_solve over 3001 slips in order to just below the branch end, on one Solver
+    walk = np.linspace(0.0, 0.5, 3001).tolist()
+    walker = tw.Solver(wheel, terrain)
+
+    def loop():
+        for x in walk:
+            walker.try_solve(x)
+    loop()
+    m["python.try_solve_walk_s"] = {k: (v / len(walk) if k != "n" else v) for k, v in timed(loop, repeats).items()}
+    m["python.cold_s"] = timed(lambda: tw.Solver(wheel, terrain).try_solve(0.1), repeats, 20)
+    table_lines = tabulated(m, repeats, tw, wheel, terrain)
     lines = [
         "`Solver(...).sweep(np.linspace(0, 0.6, 61), threads=1)`, optimum and Td_max read: %s with a new Solver each "
         "time, %s on the same Solver (median of %d); %d of the 61 points converge, the others lie past the branch end"
         % (fmt_s(m["python.sweep_61_new_solver_s"]), fmt_s(m["python.sweep_61_same_solver_s"]), repeats, converged),
-        "`Solver.try_solve(-1.0)` (invalid slip, no solve): %s per call, of which C++ %s: overhead %s; through the "
+        "`Solver.try_solve(1.5)` (invalid slip, no solve): %s per call, of which C++ %s: overhead %s; through the "
         "compiled object directly: %s" % (fmt_s(invalid), fmt_s(cxx_invalid_s),
                                           fmt_s(m["python.try_solve_overhead_s"]),
                                           fmt_s(m["python.core_try_solve_invalid_s"])),
@@ -83,8 +96,33 @@ def package(repeats, cxx_invalid_s, cxx_warm_s):
         % (fmt_s(warm), fmt_s(cxx_warm_s)),
         "`Solver.try_solve_motion` at slip 0.9 (past the end) with the load moving by up to 2 %%: %s per call"
         % fmt_s(m["python.past_end_moving_load_s"]),
-    ]
+        "`Solver.try_solve` over np.linspace(0, 0.5, 3001) in order on one Solver: %s per call; a cold solve "
+        "(`Solver(...)` + `try_solve(0.1)`): %s" % (fmt_s(m["python.try_solve_walk_s"]), fmt_s(m["python.cold_s"])),
+    ] + table_lines
     return m, lines, {"model": repr(tw.ModelOptions()), "numerics": repr(tw.NumericalOptions())}
+
+
+def tabulated(m, repeats, tw, wheel, terrain):
+    """TabulatedWheel.evaluate of the paper's table from Python: one point given as floats, and 100,000 points
+    as arrays (per point). Adds to `m`; returns the report lines."""
+    # the box and the points of bench_tabulated's BM_TableEvaluate: load and speed log-uniform, the slip uniform
+    # from 0 to the branch's end (driving half)
+    box = tw.TableBox(slip_max=0.6, load_min=0.9 * wheel.load, load_max=1.1 * wheel.load,
+                      speed_min=wheel.peripheral_speed / math.sqrt(2.0), speed_max=wheel.peripheral_speed * math.sqrt(2.0))
+    table = tw.TabulatedWheel.build(tw.Solver(wheel, terrain), box)
+    rng = np.random.default_rng(42)
+    n = 100_000
+    load = np.exp(rng.uniform(math.log(box.load_min), math.log(box.load_max), n))
+    speed = np.exp(rng.uniform(math.log(box.speed_min), math.log(box.speed_max), n))
+    slip = np.array([table.top_slip(w, v) for w, v in zip(load.tolist(), speed.tolist())]) * rng.uniform(0.0, 1.0, n)
+    points = list(zip(slip[:200].tolist(), load[:200].tolist(), speed[:200].tolist()))
+    k = iter(range(10**9))
+    m["python.table_evaluate_scalar_s"] = timed(lambda: table.evaluate(*points[next(k) % 200]), repeats, 2000)
+    vec = timed(lambda: table.evaluate(slip, load, speed), repeats)
+    m["python.table_evaluate_vector_per_point_s"] = {kk: (v / n if kk != "n" else v) for kk, v in vec.items()}
+    return ["`TabulatedWheel.evaluate` of the paper's table: one point given as floats %s per call; %d points as "
+            "arrays %s per point" % (fmt_s(m["python.table_evaluate_scalar_s"]), n,
+                                     fmt_s(m["python.table_evaluate_vector_per_point_s"]))]
 
 
 def fmt_s(x):

@@ -228,6 +228,9 @@ def scipy_comparison(bindir, acc, meas, repeats):
                    "gbench.bench_solver.BM_ColdSolve_Construct.real_time", "a new Solver")]
     sp["ratios"] = {key: report.median(meas[key]) / report.median(meas[c]) for _, key, c, _ in sp["rows"]
                     if meas.get(c)}
+    for _, key, c, _ in sp["rows"][:1]:
+        if key in sp["ratios"]:
+            meas["scipy.warm_ratio"] = sp["ratios"][key]
     sp["agreement"] = meas["scipy.agreement"]
     return sp
 

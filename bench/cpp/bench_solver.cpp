@@ -243,8 +243,10 @@ BENCHMARK(BM_PastEndMovingLoad);
 // An invalid slip: the input check and the Result, the floor of any call (the C++ side of the Python overhead).
 void BM_InvalidInput(benchmark::State& st) {
   tw::Solver solver(paper_wheel(), paper_terrain());
+  const double slip = 1.5;  // outside the slip range [-1, 1] (-1, the locked wheel, is a solve)
+  if (solver.try_solve(slip).status != tw::Status::InvalidInput) st.SkipWithError("slip 1.5 is not refused");
   for (auto _ : st) {
-    const tw::Result r = solver.try_solve(-1.0);
+    const tw::Result r = solver.try_solve(slip);
     benchmark::DoNotOptimize(r);
   }
 }
