@@ -1,15 +1,9 @@
 # SPDX-License-Identifier: MIT
-"""``terrawheel calibrate`` and ``terrawheel uncertainty``: terrain constants from wheel tests, and uncertainty
-bands over slip from the covariance of a fit.
+"""``terrawheel uncertainty``: uncertainty bands over slip from the covariance of a fit.
 
-    terrawheel calibrate wheel_tests.csv --terrain soil.toml --fit tan_phi,a,c0 -o fitted.toml --report fit.json
     terrawheel uncertainty --fit fit.json --draws 2000 --seed 1 --csv bands.csv --plot bands.png
 
-``calibrate`` names the wheel it uses and writes it into the calibrated TOML; a fit the data do not determine (a
-pinned branch end, a flagged constant) is written with its flags and warned, not refused. ``uncertainty`` uses the
-wheel and model options recorded in a calibration's report.
-
-Exit status: 0 when the command wrote its outputs, 2 for bad arguments, files or data.
+It uses the wheel and model options recorded in a calibration's report.
 """
 
 import csv
@@ -17,54 +11,27 @@ import enum
 import json
 import math
 import sys
-import warnings
 
 import numpy as np
 
-
-def _positive_int(text):
-    from .cli import _positive_int as positive
-
-    return positive(text)
+from .._core import BekkerSoil, ModelOptions, ReeceSoil, Terrain, Wheel, WongReeceOptions
+from . import args as shared
 
 
-def add_calibrate_arguments(parser):
-    """The arguments of ``terrawheel calibrate`` (besides the wheel, terrain and model options)."""
-    parser.add_argument("data", nargs="+", metavar="CSV",
-                        help="wheel tests: slip, load, and td / qd / s / wheel sinkage / theta_f with units in the "
-                             "header, optionally their sigmas (docs/identification.md)")
-    parser.add_argument("--fit", required=True, metavar="NAMES",
-                        help="comma-separated terrain constants to fit, e.g. tan_phi,a,c0")
-    parser.add_argument("-o", "--output", required=True, metavar="FILE",
-                        help="the fitted terrain file to write (TOML, SI)")
-    parser.add_argument("--report", metavar="FILE",
-                        help="write the fit as JSON: the terrain, its covariance (the input of terrawheel "
-                             "uncertainty), correlations, condition number")
-    parser.add_argument("--start", action="append", default=[], metavar="NAME=VALUE",
-                        help="starting value (SI) of a fitted constant instead of the terrain's; may repeat")
-    parser.add_argument("--bound", action="append", default=[], metavar="NAME=LOW:HIGH",
-                        help="bounds (SI) of a fitted constant instead of its plausible range "
-                             "(docs/identification.md, 'Bounds'); may repeat")
-    parser.add_argument("--starts", type=_positive_int, default=1, metavar="N",
-                        help="starts of the fit: the given one and N-1 drawn about it (default 1)")
-    parser.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the extra starts (default 0)")
-    parser.add_argument("--level", type=float, default=0.95, metavar="P",
-                        help="confidence level of the intervals (default 0.95)")
-    parser.add_argument("--threads", type=_positive_int, metavar="N", help="worker threads (default: all cores)")
-
-
-def add_uncertainty_arguments(parser):
-    """The arguments of ``terrawheel uncertainty`` (besides the wheel and model options)."""
+def register(subparsers):
+    parser = subparsers.add_parser(
+        "uncertainty", parents=[shared.problem_parser()],
+        help="uncertainty bands of Td, s and the efficiency over slip",
+        description="Propagate the covariance of a fit (fit.json of terrawheel fit --report, or the --report of "
+                    "terrawheel calibrate) to Td, s and the efficiency over slip, by Monte Carlo (seeded) and by "
+                    "linearisation (docs/identification.md, 'Uncertainty').")
     parser.add_argument("--fit", required=True, metavar="FILE",
                         help="JSON with the terrain and its covariance: fit.json of 'terrawheel fit --report' or "
                              "the --report of 'terrawheel calibrate' (whose wheel and model options are used)")
-    grid = parser.add_argument_group("slip range (fractions)")
-    grid.add_argument("--slip-min", type=float, default=0.0, metavar="I", help="first slip (default 0)")
-    grid.add_argument("--slip-max", type=float, default=0.3, metavar="I", help="last slip (default 0.3)")
-    grid.add_argument("--slip-step", type=float, default=0.02, metavar="I", help="slip step (default 0.02)")
+    shared.add_slip_range(parser, 0.3, 0.02)
     parser.add_argument("--method", choices=("both", "monte-carlo", "linearised"), default="both",
                         help="Monte Carlo, linearised with the sensitivities, or both (default)")
-    parser.add_argument("--draws", type=_positive_int, default=1000, metavar="N",
+    parser.add_argument("--draws", type=shared.positive_int, default=1000, metavar="N",
                         help="Monte Carlo draws (default 1000)")
     parser.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the draws (default 0)")
     parser.add_argument("--quantiles", default="0.05,0.5,0.95", metavar="P,...",
@@ -72,96 +39,13 @@ def add_uncertainty_arguments(parser):
     parser.add_argument("--outputs", metavar="NAMES",
                         help="comma-separated outputs (default td,s,efficiency; td,qd,wheel_sinkage for a "
                              "Wong-Reece calibration)")
-    parser.add_argument("--threads", type=_positive_int, metavar="N", help="worker threads (default: all cores)")
+    shared.add_threads(parser)
     parser.add_argument("--scheduler", metavar="ADDRESS",
                         help="solve the draws on the dask.distributed cluster of this scheduler, e.g. "
                              "tcp://host:8786 (needs terrawheel[cluster])")
     parser.add_argument("--csv", metavar="FILE", help="write the bands as CSV ('-': stdout)")
     parser.add_argument("--json", metavar="FILE", help="write the bands as JSON ('-': stdout)")
     parser.add_argument("--plot", metavar="FILE", help="draw the bands into FILE (.png, .pdf, .svg; needs matplotlib)")
-
-
-def _names(text, what):
-    names = [n.strip() for n in text.split(",") if n.strip()]
-    if not names:
-        raise ValueError(f"{what}: no names given")
-    return names
-
-
-def _start(items):
-    out = {}
-    for item in items:
-        name, sep, value = item.partition("=")
-        try:
-            out[name.strip()] = float(value)
-        except ValueError:
-            sep = ""
-        if not sep:
-            raise ValueError(f"--start {item!r}: expected NAME=VALUE with a number in SI")
-    return out
-
-
-def _bounds(items):
-    out = {}
-    for item in items:
-        name, sep, rest = item.partition("=")
-        low, colon, high = rest.partition(":")
-        try:
-            out[name.strip()] = (float(low), float(high))
-        except ValueError:
-            colon = ""
-        if not (sep and colon):
-            raise ValueError(f"--bound {item!r}: expected NAME=LOW:HIGH with numbers in SI")
-    return out
-
-
-def _wheel_notice(args, wheel):
-    """Which wheel a command uses, and where it comes from: a file, or the paper's wheel completed by options."""
-    from .cli import _tables
-
-    given = [f"--{o}" for o in ("radius", "width") if getattr(args, o, None) is not None]
-    source = ("the paper's wheel" + (f" completed by {' and '.join(given)}" if given else "")
-              if _tables(args)[0] is None else "the wheel of the parameter file")
-    return (f"the wheel: radius {wheel.radius:g} m, width {wheel.width:g} m ({source}; the load and peripheral "
-            f"speed of each data row are the data's)")
-
-
-def _calibrate(args, problem_of):
-    from .identify import NotIdentifiableWarning, calibrate
-    from .params import save_parameters
-
-    if not 0.0 < args.level < 1.0:
-        raise ValueError(f"--level = {args.level:g} is invalid: must be in (0, 1)")
-    wheel, terrain, options = problem_of(args)
-    print(f"terrawheel calibrate: {_wheel_notice(args, wheel)}", file=sys.stderr)
-    names = _names(args.fit, "--fit")
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", NotIdentifiableWarning)
-        result = calibrate(wheel, terrain, list(args.data), names, options, start=_start(args.start),
-                           threads=args.threads, bounds=_bounds(args.bound), starts=args.starts, seed=args.seed)
-    for warning in caught:
-        print(f"terrawheel calibrate: warning: {warning.message}", file=sys.stderr)
-    intervals = result.intervals(args.level)
-    notes = [f"calibrated by terrawheel.identify.calibrate on wheel tests {', '.join(result.table.sources)}: "
-             f"{result.residuals.size} values of {', '.join(result.outputs)}, {result.dof} dof, weighted residual "
-             f"std {result.residual_std:.4g}, condition number {result.condition_number:.3g}"
-             + ("" if result.identifiable else " (NOT identifiable: see the flags)")]
-    notes += [f"  {n} = {result[n]:.6g} +- {result.standard_errors[n]:.3g}, {args.level:.0%} interval "
-              f"[{intervals[n][0]:.6g}, {intervals[n][1]:.6g}]"
-              + (f" ({result.flags[n]})" if n in result.flags else "") for n in result.names]
-    notes += [f"  {end}" for end in result.branch_ends]
-    for column, name in (("load", "load"), ("peripheral_speed", "peripheral_speed")):  # the tests' operating point
-        values = np.unique(result.table.columns.get(column, []))
-        if values.size == 1:
-            setattr(wheel, name, float(values[0]))
-    save_parameters(args.output, wheel=wheel, terrain=result.terrain, units="si", notes=notes)
-    if args.report:
-        with open(args.report, "w", encoding="utf-8") as stream:
-            json.dump(result.to_dict(), stream, indent=1, allow_nan=False)
-            stream.write("\n")
-    print(result.summary(args.level))
-    print(f"\nwrote {args.output}" + (f" and {args.report}" if args.report else ""))
-    return 0
 
 
 def read_fit(path):
@@ -187,8 +71,6 @@ def read_fit_report(path):
     ValueError
         As `read_fit`.
     """
-    from ._core import BekkerSoil, ModelOptions, ReeceSoil, Terrain, Wheel, WongReeceOptions
-
     try:
         with open(path, encoding="utf-8") as stream:
             document = json.load(stream)
@@ -247,43 +129,41 @@ def _write_bands_csv(target, results):
             stream.close()
 
 
-def _uncertainty(args, problem_of):
-    from . import plot, uncertainty
-    from ._core import Terrain
-    from .cli import UsageError, _slips
-    from .solver import Solver
+def _run(args):
+    from .. import plot, uncertainty
+    from ..solver import Solver
 
     if args.terrain or args.params:
         print("terrawheel uncertainty: warning: the terrain is that of --fit; the terrain of --params/--terrain "
               "is not used", file=sys.stderr)
-    if args.csv == "-" and args.json == "-":
-        raise UsageError("--csv - and --json - would both write to stdout: give a file to one of them")
-    wheel, _, options = problem_of(args)
+    shared.check_outputs(args)
+    wheel, _, options = shared.problem(args)
     terrain, covariance, names, recorded = read_fit_report(args.fit)
     if recorded is not None:
         wheel, options = _recorded_problem(args, wheel, options, recorded)
-    slips = _slips(args)
-    levels = [float(q) for q in _names(args.quantiles, "--quantiles")]
-    outputs = _names(args.outputs, "--outputs") if args.outputs else None
+    slips = shared.slips(args)
+    levels = [float(q) for q in shared.names(args.quantiles, "--quantiles")]
+    outputs = shared.names(args.outputs, "--outputs") if args.outputs else None
     if isinstance(terrain, Terrain):
         solver = Solver(wheel, terrain, options)
     else:  # a Wong-Reece calibration: its soil, c1 and c2
-        from .wong_reece import WongReece
+        from ..wong_reece import WongReece
 
         o = options
         solver = WongReece(wheel, terrain, o.c1, o.c2, o.rear_angle_ratio, o.skid_transition, o.quadrature_nodes)
         if args.scheduler:
-            raise UsageError("--scheduler: the draws of a Wong-Reece calibration are solved locally")
+            raise shared.UsageError("--scheduler: the draws of a Wong-Reece calibration are solved locally")
     results = []
     if args.method in ("both", "monte-carlo"):
         solve = None
         if args.scheduler:
-            from . import cluster
+            from .. import cluster
 
             try:
                 from dask.distributed import Client
             except ImportError as error:
-                raise UsageError(f"--scheduler needs dask.distributed: pip install terrawheel[cluster] ({error})")
+                raise shared.UsageError(f"--scheduler needs dask.distributed: pip install terrawheel[cluster] "
+                                        f"({error})")
             solve = cluster.Runner(Client(args.scheduler))
         results.append(uncertainty.monte_carlo(solver, covariance, slips, names, args.draws, args.seed, levels,
                                                outputs, args.threads, solve))
@@ -304,7 +184,7 @@ def _uncertainty(args, problem_of):
         try:
             plot.save(plot.bands(*results), args.plot)
         except ImportError as error:
-            raise UsageError(f"--plot needs matplotlib: pip install terrawheel[plot] ({error})") from None
+            raise shared.UsageError(f"--plot needs matplotlib: pip install terrawheel[plot] ({error})") from None
     if "-" not in (args.csv, args.json):
         _print_bands(results, results[0].outputs)
     return 0
@@ -316,8 +196,6 @@ def _recorded_problem(args, wheel, options, recorded):
     fit_wheel, fit_options = recorded
     ignored = [f"--{o}" for o in ("radius", "width") if getattr(args, o, None) is not None]
     ignored += ["--params"] * bool(args.params) + ["--wheel"] * bool(getattr(args, "wheel", None))
-    from ._core import ModelOptions
-
     given = any(getattr(args, name, None) is not None for name in ModelOptions.fields)
     if given and options.to_dict() != fit_options.to_dict():
         ignored.append("the model options given")
@@ -350,27 +228,9 @@ def _print_bands(results, outputs):
                   f"slip {int(b.converged.min())}-{int(b.converged.max())}")
 
 
-def main(args):
-    """Run ``terrawheel calibrate`` or ``terrawheel uncertainty`` on parsed arguments.
-
-    Returns
-    -------
-    int
-        0 when the outputs were written, 2 for bad arguments, files or data.
-    """
-    from .cli import UsageError, _problem
-    from .identify import IdentificationError
-    from .params import ParameterFileError
-
-    run = _calibrate if args.command == "calibrate" else _uncertainty
-    try:
-        return run(args, _problem)
-    except (UsageError, IdentificationError, ParameterFileError, ValueError, ImportError) as error:
-        print(f"terrawheel {args.command}: error: {error}", file=sys.stderr)
-        return 2
-    except OSError as error:
-        print(f"terrawheel {args.command}: error: cannot write {error.filename}: {error.strerror}", file=sys.stderr)
-        return 2
+def run(args):
+    with shared.reported(ValueError, ImportError):
+        return _run(args)
 
 
-__all__ = ["add_calibrate_arguments", "add_uncertainty_arguments", "main", "read_fit", "read_fit_report"]
+__all__ = ["read_fit", "read_fit_report"]

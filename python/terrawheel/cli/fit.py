@@ -9,22 +9,19 @@ the terrain file is complete; otherwise the fitted constants are merged into ``-
 terrain file was written, 2 for bad arguments or data that cannot determine the constants.
 """
 
-import sys
-
-from .errors import IdentificationError
-from .table import parse_quantity
+from ..identify import IdentificationError
+from ..identify.table import parse_quantity
+from . import args as shared
 
 #: Test name -> the keyword of `assemble_terrain`.
 TESTS = {"plate": "plate", "dynamic": "dynamic", "traction": "traction", "slip-sinkage": "slip_sinkage"}
 
 
-def add_arguments(parser):
-    """Add the arguments of ``terrawheel fit`` to an argparse parser.
-
-    Parameters
-    ----------
-    parser : argparse.ArgumentParser
-    """
+def register(subparsers):
+    parser = subparsers.add_parser(
+        "fit", help="terrain constants from plate-test CSV files, into a terrain file",
+        description="Fit the plate tests (docs/identification.md) and write a terrain file: complete with all four "
+                    "tests, else merged into --base.")
     parser.add_argument("items", nargs="+", metavar="TEST FILE",
                         help=f"a test ({', '.join(TESTS)}) followed by its CSV files; several tests may follow")
     parser.add_argument("-o", "--output", required=True, metavar="FILE", help="the terrain file to write (TOML, SI)")
@@ -59,9 +56,9 @@ def _groups(items):
     return groups
 
 
-def run(args):
-    """Fit the tests of the arguments, write the terrain file (and the report); return the TerrainFit."""
-    from . import assemble_terrain, fit_dynamic, fit_plate, fit_slip_sinkage, fit_traction
+def _fit(args):
+    """Fit the tests of the arguments, write the terrain file; return the TerrainFit."""
+    from ..identify import assemble_terrain, fit_dynamic, fit_plate, fit_slip_sinkage, fit_traction
     from ..params import load_terrain
 
     if not 0.0 < args.level < 1.0:
@@ -89,35 +86,21 @@ def run(args):
     return terrain_fit
 
 
-def main(args):
-    """Run ``terrawheel fit`` on parsed arguments.
-
-    Parameters
-    ----------
-    args : argparse.Namespace
+def run(args):
+    """Fit, write the terrain file and the report, and print the constants.
 
     Returns
     -------
     int
-        0 when the terrain file was written, 2 for bad arguments, files or data.
+        0 when the terrain file was written (bad arguments, files or data raise `UsageError`).
     """
-    from ..params import ParameterFileError
-    from .report import constants_table, write_report
+    from ..identify.report import constants_table, write_report
 
-    try:
-        terrain_fit = run(args)
+    with shared.reported(IdentificationError, ImportError):
+        terrain_fit = _fit(args)
         report = write_report(args.report, terrain_fit, args.level) if args.report else None
-    except (IdentificationError, ParameterFileError, ImportError) as error:
-        print(f"terrawheel fit: error: {error}", file=sys.stderr)
-        return 2
-    except OSError as error:
-        print(f"terrawheel fit: error: cannot write {error.filename}: {error.strerror}", file=sys.stderr)
-        return 2
     for test, fit in terrain_fit.fits.items():
         print(f"## {test} test\n\n{constants_table(fit, args.level)}\n")
     print(f"wrote {args.output}" + (f" (merged into {terrain_fit.base})" if terrain_fit.base else "")
           + (f" and {report}" if report else ""))
     return 0
-
-
-__all__ = ["add_arguments", "main", "run"]
