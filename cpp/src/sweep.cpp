@@ -4,7 +4,9 @@
 #include "terrawheel/sweep.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
+#include <cstring>
 #include <exception>
 #include <memory>
 #include <mutex>
@@ -167,6 +169,59 @@ std::vector<Result> solve_cases(const std::vector<Problem>& problems, const std:
         }
       });
   return out;
+}
+
+namespace {
+/// The wheel fields a case may set, in the order of case_column_names (its load and peripheral speed are the
+/// operating point's).
+constexpr double Wheel::*case_wheel_members[] = {&Wheel::radius, &Wheel::width};
+constexpr std::size_t wheel_column = operating_parameter_count,
+                      terrain_column = wheel_column + std::size(case_wheel_members);
+static_assert(terrain_column + terrain_constant_count == case_column_count);
+}  // namespace
+
+CaseBatch cases_from_columns(const Problem& base,
+                             const std::vector<std::pair<std::string, std::vector<double>>>& columns) {
+  std::array<const std::vector<double>*, case_column_count> column{};  // null: not given
+  std::size_t n = 0;
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    const auto& [name, values] = columns[c];
+    const auto found = std::find_if(case_column_names.begin(), case_column_names.end(),
+                                    [&](const char* known) { return name == known; });
+    if (found == case_column_names.end()) {
+      std::string known;
+      for (const char* k : case_column_names) known += (known.empty() ? "'" : ", '") + std::string(k) + "'";
+      throw std::invalid_argument("cases: unknown column '" + name + "' (known: " + known + ")");
+    }
+    const auto j = static_cast<std::size_t>(found - case_column_names.begin());
+    if (column[j]) throw std::invalid_argument("cases: the column '" + name + "' is given twice");
+    if (c > 0 && values.size() != n)
+      throw std::invalid_argument("cases: column '" + name + "' has " + std::to_string(values.size()) +
+                                  " rows, the columns before it " + std::to_string(n));
+    column[j] = &values;
+    n = values.size();
+  }
+  if (!column[0]) throw std::invalid_argument("cases: the column 'slip' is required");
+  auto value = [&](std::size_t j, std::size_t k) { return (*column[j])[k]; };
+  CaseBatch batch;
+  batch.cases.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    bool same = k > 0;
+    for (std::size_t j = wheel_column; same && j < case_column_count; ++j)
+      same = !column[j] || std::memcmp(&(*column[j])[k], &(*column[j])[k - 1], sizeof(double)) == 0;
+    if (!same) {
+      Problem pb = base;
+      for (std::size_t j = 0; j < std::size(case_wheel_members); ++j)
+        if (column[wheel_column + j]) pb.wheel.*case_wheel_members[j] = value(wheel_column + j, k);
+      for (int j = 0; j < terrain_constant_count; ++j)
+        if (column[terrain_column + j]) pb.terrain.*terrain_constants<double>[j] = value(terrain_column + j, k);
+      batch.problems.push_back(pb);
+    }
+    batch.cases[k] = {batch.problems.size() - 1,
+                      {value(0, k), column[1] ? value(1, k) : base.wheel.load,
+                       column[2] ? value(2, k) : base.wheel.peripheral_speed}};
+  }
+  return batch;
 }
 
 std::vector<Result> solve_batch(const Problem& pb, const std::vector<double>& slips,

@@ -1,7 +1,5 @@
 // SPDX-License-Identifier: MIT
 // The core Solver, its sweeps and batches.
-#include <cstring>
-#include <iterator>
 #include <optional>
 #include <thread>
 
@@ -38,21 +36,20 @@ int thread_count(std::optional<int> threads) {
   return *threads;
 }
 
-/// Solves every operating point in chunks of whole sweep blocks (so the result is that of one call), reporting
-/// progress(done, total) between chunks and letting Ctrl-C through.
-std::vector<Result> solve_chunked(const Problem& pb, const std::vector<OperatingPoint>& ops, int threads,
-                                  Sensitivities want, const py::object& progress) {
-  const std::size_t n = ops.size(), chunk = sweep_block * 4 * static_cast<std::size_t>(threads);
+/// The results of n points solved by solve_part(begin, end) in chunks of whole sweep blocks (so the result is that
+/// of one call), reporting progress(done, total) between chunks and letting Ctrl-C through. solve_part must touch
+/// no Python object: it runs without the GIL.
+template <class SolvePart>
+std::vector<Result> solve_chunked(std::size_t n, int threads, const py::object& progress, SolvePart&& solve_part) {
+  const std::size_t chunk = sweep_block * 4 * static_cast<std::size_t>(threads);
   std::vector<Result> out;
   out.reserve(n);
   for (std::size_t begin = 0; begin < n; begin += chunk) {
     const std::size_t end = std::min(n, begin + chunk);
-    const std::vector<OperatingPoint> part_ops(ops.begin() + begin, ops.begin() + end);
     std::vector<Result> part;
     {
-      // Safe: the workers read only the C++ copies above and build their own Solvers; no Python object is touched.
-      py::gil_scoped_release release;
-      part = terrawheel::solve_batch(pb, part_ops, threads, want);
+      py::gil_scoped_release release;  // safe: solve_part reads C++ copies only; the workers build their own Solvers
+      part = solve_part(begin, end);
     }
     out.insert(out.end(), part.begin(), part.end());
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
@@ -168,84 +165,37 @@ py::dict solve_batch(const Solver& s, const py::object& slips, const py::object&
                           std::to_string(w.size()) + " and " + std::to_string(v.size()));
   std::vector<OperatingPoint> ops(x.size());
   for (std::size_t k = 0; k < ops.size(); ++k) ops[k] = {x[k], w[k], v[k]};
-  return result_arrays(solve_chunked(s.problem(), ops, thread_count(threads), want, progress),
-                       want != Sensitivities::None);
+  const Problem& pb = s.problem();
+  const int workers = thread_count(threads);
+  const std::vector<Result> out = solve_chunked(ops.size(), workers, progress, [&](std::size_t begin, std::size_t end) {
+    return terrawheel::solve_batch(pb, {ops.begin() + begin, ops.begin() + end}, workers, want);
+  });
+  return result_arrays(out, want != Sensitivities::None);
 }
-
-/// The wheel fields a case may set (its load and peripheral speed are the operating point's).
-constexpr std::pair<const char*, double Wheel::*> case_wheel_columns[] = {{"radius", &Wheel::radius},
-                                                                          {"width", &Wheel::width}};
 
 /// Names of the columns of a batch of cases: the operating point, the wheel's geometry, the terrain constants.
 py::tuple case_columns() {
   py::list names;
-  for (const char* name : operating_parameter_names) names.append(name);
-  for (const auto& [name, member] : case_wheel_columns) names.append(name);
-  for (const char* name : terrain_constant_names) names.append(name);
+  for (const char* name : case_column_names) names.append(name);
   return py::tuple(names);
 }
 
-/// Cases from columns: row k is the base problem with the row's wheel and terrain columns set, at the row's
-/// operating point. Consecutive rows with the same wheel and terrain share one problem.
+/// Cases from columns (cases_from_columns), solved in chunks (solve_chunked).
 py::dict solve_cases(const Wheel& wheel, const Terrain& terrain, const ModelOptions& options,
                      const NumericalOptions& numerics, const py::dict& columns, std::optional<int> threads,
                      Sensitivities want, const py::object& progress) {
-  const py::tuple known = case_columns();
-  std::vector<std::vector<double>> values(known.size());
-  std::vector<bool> given(known.size(), false);
-  std::size_t n = 0;
-  bool first = true;
+  std::vector<std::pair<std::string, std::vector<double>>> named;
   for (auto item : columns) {
     const std::string name = py::str(item.first);
-    std::size_t index = known.size();
-    for (std::size_t j = 0; j < known.size(); ++j)
-      if (known[j].cast<std::string>() == name) index = j;
-    if (index == known.size())
-      throw py::value_error("cases: unknown column '" + name + "' (known: " + std::string(py::str(known)) + ")");
-    values[index] = double_vector(item.second, ("cases['" + name + "']").c_str());
-    given[index] = true;
-    if (!first && values[index].size() != n)
-      throw py::value_error("cases: column '" + name + "' has " + std::to_string(values[index].size()) +
-                            " rows, the columns before it " + std::to_string(n));
-    n = values[index].size();
-    first = false;
+    named.emplace_back(name, double_vector(item.second, ("cases['" + name + "']").c_str()));
   }
-  if (!given[0]) throw py::value_error("cases: the column 'slip' is required");
-  const std::size_t wheel_begin = operating_parameter_count, terrain_begin = wheel_begin + std::size(case_wheel_columns);
-  Problem base{wheel, terrain, options, numerics};
-  std::vector<Problem> problems;
-  std::vector<Case> cases(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    bool same = k > 0;
-    for (std::size_t j = wheel_begin; same && j < known.size(); ++j)
-      same = !given[j] || std::memcmp(&values[j][k], &values[j][k - 1], sizeof(double)) == 0;
-    if (!same) {
-      Problem pb = base;
-      for (std::size_t j = 0; j < std::size(case_wheel_columns); ++j)
-        if (given[wheel_begin + j]) pb.wheel.*case_wheel_columns[j].second = values[wheel_begin + j][k];
-      for (int j = 0; j < terrain_constant_count; ++j)
-        if (given[terrain_begin + j]) pb.terrain.*terrain_constants<double>[j] = values[terrain_begin + j][k];
-      problems.push_back(pb);
-    }
-    cases[k] = {problems.size() - 1,
-                {values[0][k], given[1] ? values[1][k] : wheel.load, given[2] ? values[2][k] : wheel.peripheral_speed}};
-  }
+  const CaseBatch batch = cases_from_columns({wheel, terrain, options, numerics}, named);
   const int workers = thread_count(threads);
-  const std::size_t chunk = sweep_block * 4 * static_cast<std::size_t>(workers);
-  std::vector<Result> out;
-  out.reserve(n);
-  for (std::size_t begin = 0; begin < n; begin += chunk) {
-    const std::vector<Case> part_cases(cases.begin() + begin, cases.begin() + std::min(n, begin + chunk));
-    std::vector<Result> part;
-    {
-      // Safe: the workers read only the C++ copies above and build their own Solvers; no Python object is touched.
-      py::gil_scoped_release release;
-      part = terrawheel::solve_cases(problems, part_cases, workers, want);
-    }
-    out.insert(out.end(), part.begin(), part.end());
-    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-    if (!progress.is_none()) progress(out.size(), n);
-  }
+  const std::vector<Result> out =
+      solve_chunked(batch.cases.size(), workers, progress, [&](std::size_t begin, std::size_t end) {
+        return terrawheel::solve_cases(batch.problems, {batch.cases.begin() + begin, batch.cases.begin() + end},
+                                       workers, want);
+      });
   return result_arrays(out, want != Sensitivities::None);
 }
 

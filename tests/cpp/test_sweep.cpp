@@ -346,3 +346,69 @@ TEST_CASE("solve_cases: a problem index past the list is an error") {
   CHECK_THROWS_AS(solve_cases(problems, {{1, {0.1, 1520.0, 0.0707}}}), std::out_of_range);
   CHECK(solve_cases(problems, {}).empty());
 }
+
+TEST_CASE("cases_from_columns: one problem per run of equal rows, the solves those of the problems listed") {
+  const auto [problems, cases] = ensemble();
+  std::vector<double> slip, load, speed, width, tan_phi, c0, n1;
+  for (const Case& c : cases) {
+    const Problem& pb = problems[c.problem];
+    slip.push_back(c.point.slip);
+    load.push_back(c.point.load);
+    speed.push_back(c.point.speed);
+    width.push_back(pb.wheel.width);
+    tan_phi.push_back(pb.terrain.tan_phi);
+    c0.push_back(pb.terrain.c0);
+    n1.push_back(pb.terrain.n1);
+  }
+  const CaseBatch batch = cases_from_columns(
+      paper, {{"tan_phi", tan_phi}, {"slip", slip}, {"load", load}, {"peripheral_speed", speed},
+              {"width", width}, {"c0", c0}, {"n1", n1}});
+  REQUIRE(batch.problems.size() == problems.size());  // the ensemble's problems differ one from the next
+  REQUIRE(batch.cases.size() == cases.size());
+  for (std::size_t p = 0; p < problems.size(); ++p) {
+    CHECK(same_bits(batch.problems[p].wheel.width, problems[p].wheel.width));
+    CHECK(same_bits(batch.problems[p].wheel.radius, paper.wheel.radius));  // not given: the base's
+    for (int j = 0; j < terrain_constant_count; ++j)
+      CHECK(same_bits(batch.problems[p].terrain.*terrain_constants<double>[j],
+                      problems[p].terrain.*terrain_constants<double>[j]));
+  }
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    CHECK(batch.cases[k].problem == cases[k].problem);
+    CHECK(same_bits(batch.cases[k].point.load, cases[k].point.load));
+  }
+  const std::vector<Result> listed = solve_cases(problems, cases, 2), grouped = solve_cases(batch.problems,
+                                                                                           batch.cases, 2);
+  for (std::size_t k = 0; k < cases.size(); ++k)
+    CHECK_MESSAGE(first_difference(listed[k], grouped[k]) == "", "case ", k);
+
+  // a row equal to the one before shares its problem, one that differs (even by its last bit) starts a new one;
+  // the operating point not given is the base wheel's
+  const double nudged = std::nextafter(0.7, 1.0);
+  const CaseBatch runs = cases_from_columns(paper, {{"slip", {0.1, 0.2, 0.3, 0.4}}, {"a", {0.7, 0.7, nudged, 0.7}}});
+  REQUIRE(runs.problems.size() == 3);
+  CHECK(runs.cases[1].problem == 0);
+  CHECK(runs.cases[2].problem == 1);
+  CHECK(runs.cases[3].problem == 2);
+  CHECK(runs.problems[1].terrain.a == nudged);
+  CHECK(runs.cases[3].point.load == paper.wheel.load);
+  CHECK(runs.cases[3].point.speed == paper.wheel.peripheral_speed);
+  CHECK(cases_from_columns(paper, {{"slip", {}}}).cases.empty());
+}
+
+TEST_CASE("cases_from_columns: unknown, repeated, missing and ragged columns are errors naming the column") {
+  auto message = [](const std::vector<std::pair<std::string, std::vector<double>>>& columns) {
+    try {
+      cases_from_columns(paper, columns);
+    } catch (const std::invalid_argument& error) {
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  CHECK(message({{"slip", {0.1}}, {"tanphi", {0.5}}}).find("unknown column 'tanphi'") != std::string::npos);
+  CHECK(message({{"slip", {0.1}}, {"slip", {0.2}}}).find("'slip' is given twice") != std::string::npos);
+  CHECK(message({{"tan_phi", {0.5}}}).find("'slip' is required") != std::string::npos);
+  CHECK(message({{"slip", {0.1}}, {"c0", {1.0, 2.0}}}).find("column 'c0' has 2 rows") != std::string::npos);
+  CHECK(case_column_names.size() == case_column_count);
+  CHECK(std::string(case_column_names[3]) == "radius");
+  CHECK(std::string(case_column_names[case_column_count - 1]) == "c2");
+}

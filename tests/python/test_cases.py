@@ -117,3 +117,23 @@ def test_monte_carlo_on_a_cluster_is_the_local_one(paper, client):
     for out in local.outputs:
         np.testing.assert_array_equal(local.mean[out], remote.mean[out])
         np.testing.assert_array_equal(local.quantiles[out], remote.quantiles[out])
+
+
+def test_grouping_is_the_documented_one_bit_for_bit(paper):
+    """Consecutive rows with the same wheel and terrain share one Solver within a block of SWEEP_BLOCK cases, and
+    every block starts from new Solvers: the same solves one by one give the batch's results bit for bit."""
+    wheel, terrain = paper
+    table = ensemble(paper, draws=6)
+    table["tan_phi"][5] = np.nextafter(table["tan_phi"][5], 1.0)  # a problem of one row, by one bit
+    batch = cases.solve_cases(wheel, terrain, table, threads=2).to_dict()
+    keys = ("tan_phi", "c0", "width")
+    solver, previous = None, None
+    for k in range(table["slip"].size):
+        row = tuple(table[key][k] for key in keys)
+        if k % cases.SWEEP_BLOCK == 0 or row != previous:
+            t = tw.Terrain(**{**terrain.to_dict(), "tan_phi": row[0], "c0": row[1]})
+            solver, previous = tw.Solver(tw.Wheel(**{**wheel.to_dict(), "width": row[2]}), t), row
+        r = solver.try_solve(table["slip"][k], table["load"][k])
+        assert int(r.status) == int(batch["status"][k]), k
+        for name in ("td", "s", "theta_f", "theta_r", "efficiency"):
+            assert np.array_equal(getattr(r, name), batch[name][k], equal_nan=True), (k, name)

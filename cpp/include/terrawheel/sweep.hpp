@@ -4,8 +4,11 @@
 /// Sweeps over slip, batches of operating points and batches of cases (each with its own problem) on several
 /// threads, with results identical to a serial run, and the optimum slip (argmax E4) and the largest Td.
 
+#include <array>
 #include <cmath>
 #include <cstddef>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "terrawheel/solver.hpp"
@@ -63,6 +66,34 @@ inline constexpr const char* invalid_problem_reason = "the wheel, terrain or opt
 /// are solved. Throws std::out_of_range for a problem index past the list.
 std::vector<Result> solve_cases(const std::vector<Problem>& problems, const std::vector<Case>& cases,
                                 int threads = 1, Sensitivities want = Sensitivities::None);
+
+/// The columns of a batch of cases given as a table, in this order: the operating point (slip, load,
+/// peripheral_speed: operating_parameter_names), the wheel's geometry (radius, width), the terrain constants
+/// (terrain_constant_names).
+inline constexpr std::size_t case_column_count = operating_parameter_count + 2 + terrain_constant_count;
+inline constexpr std::array<const char*, case_column_count> case_column_names = [] {
+  std::array<const char*, case_column_count> names{};
+  std::size_t k = 0;
+  for (const char* name : operating_parameter_names) names[k++] = name;
+  names[k++] = "radius";
+  names[k++] = "width";
+  for (const char* name : terrain_constant_names) names[k++] = name;
+  return names;
+}();
+
+/// The problems and cases of a batch given as columns.
+struct CaseBatch {
+  std::vector<Problem> problems;
+  std::vector<Case> cases;
+};
+
+/// Cases from named columns (names of case_column_names, in any order, each at most once): case k is `base` with
+/// the given wheel and terrain columns set to their row k, at the row's slip and its load and peripheral speed
+/// (the base wheel's where not given). Consecutive rows whose given wheel and terrain values are the same bit for
+/// bit share one problem, so that solve_cases follows one branch for them. Throws std::invalid_argument for an
+/// unknown or repeated column, no slip column, or columns of different lengths, naming the column.
+CaseBatch cases_from_columns(const Problem& base,
+                             const std::vector<std::pair<std::string, std::vector<double>>>& columns);
 
 /// Solves independent (slip, load) pairs at the wheel's peripheral speed.
 std::vector<Result> solve_batch(const Problem& pb, const std::vector<double>& slips,
