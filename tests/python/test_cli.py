@@ -14,6 +14,7 @@ import struct
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 import terrawheel as tw
@@ -32,6 +33,11 @@ def run(capsys, *args):
 def data_lines(stream):
     """The lines of a CSV after its '# ' metadata."""
     return [line for line in stream if not line.startswith("#")]
+
+
+def unit_of(document, name):
+    """The unit of a column of a JSON output, from its Table Schema."""
+    return {field["name"]: field for field in document["schema"]["fields"]}[name].get("unit")
 
 
 def table_rows(out):
@@ -80,27 +86,27 @@ def test_csv_output(capsys, tmp_path):
     with open(path, newline="", encoding="utf-8") as stream:
         rows = list(csv.DictReader(data_lines(stream)))
     assert len(rows) == 61
-    assert list(rows[0]) == [f"{f.name} [{f.unit}]" for f in tw.result_fields] + ["status", "warnings"]
-    assert rows[10]["status"] == "converged" and float(rows[10]["slip [-]"]) == 0.1 and rows[10]["warnings"] == ""
+    assert list(rows[0]) == [f.name for f in tw.result_fields] + ["status", "warnings"]
+    assert rows[10]["status"] == "converged" and float(rows[10]["slip"]) == 0.1 and rows[10]["warnings"] == ""
     expected = tw.Solver(*tw.presets.muro1993()).solve(0.1)
-    assert float(rows[10]["td [N]"]) == pytest.approx(expected.td, rel=1e-8)
-    assert rows[-1]["status"] == "traction limit" and rows[-1]["td [N]"] == "" and rows[-1]["slip [-]"] == "0.6"
+    assert float(rows[10]["td"]) == pytest.approx(expected.td, rel=1e-8)
+    assert rows[-1]["status"] == "traction limit" and rows[-1]["td"] == "" and rows[-1]["slip"] == "0.6"
 
 
 def test_csv_to_stdout_replaces_the_table(capsys):
     status, out, _ = run(capsys, "sweep", "--csv", "-", "--slip-max", "0.05", "--paper-units")
     assert status == 0
     rows = list(csv.DictReader(data_lines(io.StringIO(out))))
-    assert len(rows) == 6 and float(rows[5]["slip [%]"]) == pytest.approx(5.0)
-    assert "td [kN]" in rows[0]
+    assert len(rows) == 6 and float(rows[5]["slip"]) == pytest.approx(5.0)
+    assert "td" in rows[0] and "# td [kN]: Td, " in out
 
 
 def test_json_output(capsys, tmp_path):
     path = tmp_path / "out.json"
     assert run(capsys, "sweep", "--json", str(path))[0] == 0
     document = json.loads(path.read_text(encoding="utf-8"))
-    assert document["units"] == "si" and document["fields"]["td"]["unit"] == "N"
-    points = document["points"]
+    assert document["units"] == "si" and unit_of(document, "td") == "N"
+    points = document["data"]
     assert len(points) == 61 and set(points[0]) == {"status", "warnings", *FIELDS} and points[0]["warnings"] == []
     assert points[10]["status"] == "converged" and points[10]["slip"] == 0.1
     assert points[-1]["status"] == "traction limit" and points[-1]["td"] is None and points[-1]["slip"] == 0.6
@@ -108,12 +114,36 @@ def test_json_output(capsys, tmp_path):
     assert document["td_max"]["td"] >= max(p["td"] for p in points if p["td"] is not None)
 
 
+def test_csv_json_and_the_dataframe_name_the_columns_alike_with_their_units_in_the_metadata(capsys, tmp_path):
+    import pandas as pd
+
+    slips = ["--slip-min", "0.3", "--slip-max", "0.6", "--slip-step", "0.05"]  # the last points fail
+    assert run(capsys, "sweep", *slips, "--csv", str(tmp_path / "out.csv"), "--json", str(tmp_path / "out.json"))[0] == 0
+    frame = tw.Solver(*tw.presets.muro1993()).sweep(np.round(0.3 + 0.05 * np.arange(7), 12)).to_dataframe()
+    from_csv = pd.read_csv(tmp_path / "out.csv", comment="#")
+    from_json = pd.read_json(tmp_path / "out.json", orient="table", precise_float=True)  # as the README shows
+    assert list(from_csv.columns) == list(from_json.columns) == [*FIELDS, "status", "warnings"]
+    assert set(from_csv.columns) <= set(frame.columns)
+    for name in FIELDS:
+        np.testing.assert_array_equal(from_csv[name], frame[name], err_msg=name)
+        np.testing.assert_array_equal(from_json[name], frame[name], err_msg=name)
+    assert from_json["td"].isna().any() and (from_json["status"] == frame["status"].astype(str)).all()
+    assert from_json["warnings"].map(len).sum() == 0
+    # the units: the CSV's '# name [unit]: ...' lines and the JSON's schema say what df.attrs["units"] says
+    meta = dict(re.match(r"# (\w+) \[([^]]*)\]:", line).groups()
+                for line in (tmp_path / "out.csv").read_text(encoding="utf-8").splitlines()
+                if re.match(r"# \w+ \[", line))
+    document = json.loads((tmp_path / "out.json").read_text(encoding="utf-8"))
+    assert {name: meta[name] for name in FIELDS} == {name: unit_of(document, name) for name in FIELDS} \
+        == {name: frame.attrs["units"][name] for name in FIELDS}
+
+
 def test_json_to_stdout_in_paper_units(capsys):
     status, out, _ = run(capsys, "sweep", "--json", "-", "--paper-units", "--slip-max", "0.02")
     assert status == 0
     document = json.loads(out)
-    assert document["units"] == "paper" and document["fields"]["td"]["unit"] == "kN"
-    assert [p["slip"] for p in document["points"]] == pytest.approx([0.0, 1.0, 2.0])
+    assert document["units"] == "paper" and unit_of(document, "td") == "kN"
+    assert [p["slip"] for p in document["data"]] == pytest.approx([0.0, 1.0, 2.0])
 
 
 def test_solve_prints_one_state(capsys):
@@ -130,7 +160,7 @@ def test_solve_prints_one_state(capsys):
 def test_solve_json(capsys):
     status, out, _ = run(capsys, "solve", "--slip", "0.1", "--json", "-", "--load", "2000")
     assert status == 0
-    point = json.loads(out)["points"][0]
+    point = json.loads(out)["data"][0]
     assert point["status"] == "converged" and point["load"] == 2000.0
 
 
@@ -147,12 +177,12 @@ def test_wheel_options_and_files(capsys, tmp_path):
     status, out, _ = run(capsys, "solve", "--slip", "0.1", "--wheel", str(tmp_path / "wheel.toml"),
                          "--terrain", str(tmp_path / "terrain.toml"), "--radius", "0.2", "--json", "-")
     assert status == 0
-    point = json.loads(out)["points"][0]
+    point = json.loads(out)["data"][0]
     wheel.radius = 0.2
     assert point["td"] == pytest.approx(tw.Solver(wheel, terrain).solve(0.1).td, rel=1e-9)
     status, out, _ = run(capsys, "sweep", "--load", "1000", "--width", "0.1", "--speed", "0.1", "--slip-max",
                          "0.02", "--json", "-", "--threads", "1")
-    assert status == 0 and json.loads(out)["points"][0]["load"] == 1000.0
+    assert status == 0 and json.loads(out)["data"][0]["load"] == 1000.0
 
 
 def test_warnings_are_shown(capsys, tmp_path):
@@ -168,7 +198,7 @@ def test_warnings_are_shown(capsys, tmp_path):
     assert status == 0 and "\nwarnings" in out and out.splitlines()[1].split(None, 1) == ["warnings",
                                                                                           "rate law extrapolated"]
     status, out, _ = run(capsys, "solve", "--terrain", str(path), "--slip", "0.1", "--json", "-")
-    assert json.loads(out)["points"][0]["warnings"] == ["rate law extrapolated"]
+    assert json.loads(out)["data"][0]["warnings"] == ["rate law extrapolated"]
     status, out, _ = run(capsys, "solve", "--slip", "0.1")  # the paper's terrain: the range is unknown
     assert "warnings" not in out
 
@@ -309,7 +339,7 @@ def test_outputs_record_inputs_options_and_version(capsys, tmp_path):
     assert document["options"]["rut_plate"] == "CONTACT_LENGTH"
     assert document["options"]["switch_point"] == "MAX_DEFORMATION"
     assert document["options"]["slip_sinkage_steps"] == 100
-    assert document["fields"]["efficiency"]["symbol"] == "Ed"
+    assert {f["name"]: f for f in document["schema"]["fields"]}["efficiency"]["symbol"] == "Ed"
     path = tmp_path / "out.csv"
     assert run(capsys, "sweep", "--slip-max", "0.02", "--csv", str(path), "--paper-units")[0] == 0
     meta = [line for line in path.read_text(encoding="utf-8").splitlines() if line.startswith("# ")]
@@ -321,7 +351,7 @@ def test_outputs_record_inputs_options_and_version(capsys, tmp_path):
     import pandas as pd
 
     df = pd.read_csv(path, comment="#")
-    assert len(df) == 3 and list(df.columns)[0] == "slip [%]"
+    assert len(df) == 3 and list(df.columns)[0] == "slip"
 
 
 # --- model options as flags
@@ -349,7 +379,7 @@ def test_option_flags_give_the_solver_those_options(capsys, name):
         assert status == 0
         document = json.loads(out)
         assert document["options"][name] == other.name
-        assert document["points"][0]["td"] == pytest.approx(expected.td, rel=1e-9)
+        assert document["data"][0]["td"] == pytest.approx(expected.td, rel=1e-9)
     else:
         assert status == 1
 
@@ -360,7 +390,7 @@ def test_literal_sum_steps_flag(capsys):
     assert status == 0
     options = tw.ModelOptions(slip_sinkage=tw.SlipSinkage.LITERAL_SUM, slip_sinkage_steps=10)
     expected = tw.Solver(*tw.presets.muro1993(), options).solve(0.1)
-    assert json.loads(out)["points"][0]["ss"] == pytest.approx(expected.ss, rel=1e-9)
+    assert json.loads(out)["data"][0]["ss"] == pytest.approx(expected.ss, rel=1e-9)
     status, _, err = run(capsys, "solve", "--slip", "0.1", "--slip-sinkage-steps", "0")
     assert status == 2 and "options.slip_sinkage_steps = 0 is invalid" in err
     status, _, err = run(capsys, "solve", "--slip", "0.1", "--switch-point", "middle")
@@ -379,7 +409,7 @@ def test_params_reads_both_tables(capsys, tmp_path):
     document = json.loads(out)
     assert document["wheel"]["radius"] == pytest.approx(0.2)
     assert document["terrain"]["kc1"] == pytest.approx(terrain.kc1)
-    assert document["points"][0]["td"] == pytest.approx(tw.Solver(wheel, terrain).solve(0.1).td, rel=1e-9)
+    assert document["data"][0]["td"] == pytest.approx(tw.Solver(wheel, terrain).solve(0.1).td, rel=1e-9)
 
 
 def test_an_ignored_table_is_warned_about(capsys, tmp_path):

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 """The outputs of ``terrawheel sweep`` and ``terrawheel solve``: the points as records in SI or paper units, and
-their CSV and JSON files."""
+their CSV and JSON files. Both name each column as `result_fields` and `SweepResult.to_dataframe` do ('td', not
+'td [N]') and carry the units in their metadata: CSV in its '# ' header lines, JSON in its Table Schema."""
 
 import csv
 import json
@@ -44,9 +45,9 @@ def format_number(x):
 
 
 def write_csv(target, rows, paper, problem):
-    """CSV: '# ' lines with the version, inputs, options and the meaning of each column, then a header
-    'name [unit]' per field, 'status' and 'warnings', then one row per point (empty where it failed; the warnings
-    joined by '; '). pandas reads it with ``read_csv(path, comment="#")``."""
+    """CSV: '# ' lines with the version, inputs, options and each column's unit and meaning, then a header of the
+    field names, 'status' and 'warnings', then one row per point (empty where it failed; the warnings joined by
+    '; '). pandas reads it with ``read_csv(path, comment="#")``, with the column names of `to_dataframe`."""
     unit = units(paper)
     inputs = describe_inputs(*problem)
     stream, close = open_output(target)
@@ -60,7 +61,7 @@ def write_csv(target, rows, paper, problem):
         for name in UNITS:
             stream.write(f"# {name} [{unit[name][0]}]: {FIELDS[name].symbol}, {FIELDS[name].description}\n")
         writer = csv.writer(stream)
-        writer.writerow([f"{name} [{unit[name][0]}]" for name in UNITS] + ["status", "warnings"])
+        writer.writerow([*UNITS, "status", "warnings"])
         for row in rows:
             writer.writerow(["" if math.isnan(row[name]) else repr(row[name]) for name in UNITS]
                             + [row["status"], "; ".join(row["warnings"])])
@@ -70,8 +71,10 @@ def write_csv(target, rows, paper, problem):
 
 
 def write_json(target, rows, paper, problem, optimum=None, td_max=None):
-    """JSON: the version, inputs and options, the unit system, each field's unit, symbol and description, the
-    points (null where failed, with their status and warnings), the optimum and Td_max."""
+    """JSON: the version, inputs and options, the unit system, the optimum and Td_max, and the points as a Table
+    Schema document ('schema': each field's name, type, unit, symbol and description; 'data': the points, null
+    where failed, with their status and warnings), so that ``pandas.read_json(path, orient="table")`` reads the
+    points with the column names of `to_dataframe`."""
     unit = units(paper)
 
     def number(x):
@@ -82,15 +85,18 @@ def write_json(target, rows, paper, problem, optimum=None, td_max=None):
             return None
         return {"slip": opt.slip * unit["slip"][1], "td": opt.td * unit["td"][1], "e4": opt.e4 * unit["e4"][1]}
 
+    fields = [{"name": name, "type": "number", "unit": unit[name][0], "symbol": FIELDS[name].symbol,
+               "description": FIELDS[name].description} for name in UNITS]
+    fields += [{"name": "status", "type": "string", "description": "how the solve ended"},
+               {"name": "warnings", "type": "any", "description": "the warnings of the point, as names"}]
     document = {
         **describe_inputs(*problem),
         "units": "paper" if paper else "si",
-        "fields": {name: {"unit": unit[name][0], "symbol": FIELDS[name].symbol,
-                          "description": FIELDS[name].description} for name in UNITS},
-        "points": [{"status": r["status"], "warnings": r["warnings"], **{name: number(r[name]) for name in UNITS}}
-                   for r in rows],
         "optimum": maximum(optimum),
         "td_max": maximum(td_max),
+        "schema": {"fields": fields},
+        "data": [{**{name: number(r[name]) for name in UNITS}, "status": r["status"], "warnings": r["warnings"]}
+                 for r in rows],
     }
     stream, close = open_output(target)
     try:
