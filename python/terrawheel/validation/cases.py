@@ -255,9 +255,10 @@ def _branch_end(problem, slips, sweep):
                                    f"(W = {wheel.load / kN:.3f} kN)")
 
 
-def _rapid_onset(slips, values, branch_end):
+def _rapid_onset(slips, values, branch_end, fall=False):
     """The first slip past RAPID_REFERENCE where the slope over a grid step exceeds RAPID_FACTOR x the mean slope
-    over RAPID_REFERENCE (the chord), interpolated between the midpoints of the steps.
+    over RAPID_REFERENCE (the chord), interpolated between the midpoints of the steps; with `fall`, where the
+    slope falls below -RAPID_FACTOR x the chord (a quantity that rises over RAPID_REFERENCE, then falls rapidly).
 
     Returns (slip or None, reference slope per unit slip, note).
     """
@@ -272,7 +273,7 @@ def _rapid_onset(slips, values, branch_end):
     reference = (x[j[-1]] - x[j[0]]) / (s[j[-1]] - s[j[0]])
     if not reference > 0.0:
         return None, reference, "does not rise over 0-20 %"
-    slope = np.diff(x) / np.diff(s)
+    slope = (-1.0 if fall else 1.0) * np.diff(x) / np.diff(s)
     middle = 0.5 * (s[1:] + s[:-1])
     threshold = RAPID_FACTOR * reference
     for k in range(len(slope)):
@@ -282,7 +283,7 @@ def _rapid_onset(slips, values, branch_end):
             t = (threshold - slope[k - 1]) / (slope[k] - slope[k - 1])
             return float(middle[k - 1] + t * (middle[k] - middle[k - 1])), reference, ""
     end = "" if branch_end is None else f" at {100 * branch_end:.1f} %"
-    return None, reference, f"no rapid rise before the branch ends{end}"
+    return None, reference, f"no rapid {'fall' if fall else 'rise'} before the branch ends{end}"
 
 
 def _eq5_fit(slips, ratio, branch_end, trim):
@@ -428,7 +429,9 @@ def solve_case(name="default", options=None, peripheral_speed=PaperSpeed.PRINTED
         put("branch_end", None, f"equilibrium at every slip up to {100 * slips[-1]:.0f} %",
             bound=100.0 * slips[-1])
     else:
-        put("branch_end", 100.0 * end, end_reason)
+        fall, _, _ = _rapid_onset(slips, grid("td") / kN, end, fall=True)
+        put("branch_end", 100.0 * end, end_reason + ("" if fall is None else
+                                                     f"; Td falls rapidly from {100 * fall:.1f} % (the chord rule)"))
     return Case(name, options, wheel.peripheral_speed, sweep, [rows[q.key] for q in QUANTITIES], end, end_reason,
                 fits, distribution, reference)
 

@@ -72,7 +72,7 @@ def _paper(key):
     return QUANTITY[key].paper
 
 
-def write_figures(case, output_dir, alternative=None):
+def write_figures(case, output_dir, alternative=None, other_speed=None):
     """Figures 10-17 of the paper for one case, as PNG files in output_dir.
 
     Parameters
@@ -82,6 +82,9 @@ def write_figures(case, output_dir, alternative=None):
     output_dir : str or os.PathLike
     alternative : Case, optional
         A second reading, overlaid (dashed) on Figs. 10, 14 and 15.
+    other_speed : Case, optional
+        The case's options at the other speed (the other resolution of the paper's numbers), overlaid (dotted) on
+        Figs. 10, 14, 15 and 17.
 
     Returns
     -------
@@ -99,24 +102,26 @@ def write_figures(case, output_dir, alternative=None):
         raise ImportError("the validation figures need matplotlib: pip install terrawheel[plot]") from error
     i, f = _branch(case)
     subtitle = f"({case.name}, Rω = {case.peripheral_speed / cm:.2f} cm/s)"
-    alt = None
-    if alternative is not None:
-        alt = _branch(alternative)
-        alt_label = f"{short_name(alternative.name)}, Rω = {alternative.peripheral_speed / cm:.2f} cm/s"
+    others = [(other, tag, style) for other, tag, style in ((alternative, "alternative", "--"),
+                                                             (other_speed, "other speed", ":")) if other is not None]
     files = []
 
     def out(name):
         return os.path.join(os.fspath(output_dir), name)
 
-    def overlay(ax, curves, scale):
-        """The alternative's curves: (field, colour, label) dashed, and its end of the branch."""
-        if alt is None:
-            return
-        ia, fa = alt
-        for k, (name, color, label) in enumerate(curves):
-            ax.plot(ia, fa(name) / scale(name), "--", color=color, linewidth=1.1,
-                    label=f"{label} ({alt_label})" if k == 0 else label)
-        _mark_branch_end(ax, alternative, "alternative", "-.")
+    def overlay(ax, curves, scale, which=("alternative", "other speed")):
+        """The other cases' curves: (field, colour, label) dashed (the alternative) or dotted (the other speed),
+        and their ends of the branch."""
+        for other, tag, style in others:
+            if tag not in which:
+                continue
+            ia, fa = _branch(other)
+            label = f"{short_name(other.name)}, Rω = {other.peripheral_speed / cm:.2f} cm/s"
+            for k, (name, color, text) in enumerate(curves):
+                text = text.replace("alternative", tag)
+                ax.plot(ia, fa(name) / scale(name), style, color=color, linewidth=1.1,
+                        label=f"{text} ({label})" if k == 0 else text)
+            _mark_branch_end(ax, other, tag, "-.")
 
     # Fig. 10
     fig = _figure()
@@ -228,14 +233,21 @@ def write_figures(case, output_dir, alternative=None):
     ratio = f("theta_n") / f("theta_f")
     upto = i <= 100 * EQ5_RANGE[1] + 1e-9
     ax.plot(i[upto], ratio[upto], ".", color="C0", label="model: θN/θf")
-    for tag, style, text in (("all", "-", "model fit"), ("trimmed", "-.", f"model fit without the last "
-                                                                         f"{EQ5_TRIM:g} pp before the branch end")):
-        fit = case.fits[tag]
+    fits = [(case.fits["all"], "-", "C0", "model fit"),
+            (case.fits["trimmed"], "-.", "C2", f"model fit without the last {EQ5_TRIM:g} pp before the branch end")]
+    if other_speed is not None:
+        io, fo = _branch(other_speed)
+        within = io <= 100 * EQ5_RANGE[1] + 1e-9
+        speed = f"Rω = {other_speed.peripheral_speed / cm:.2f} cm/s"
+        ax.plot(io[within], (fo("theta_n") / fo("theta_f"))[within], ".", color="C1",
+                label=f"other speed: θN/θf ({speed})")
+        fits.append((other_speed.fits["all"], ":", "C1", f"other speed: fit ({speed})"))
+    for fit, style, color, text in fits:
         if fit is None:
             continue
         a, b, first, last = fit
         x = np.linspace(100.0 * first, 100.0 * last, 2)
-        ax.plot(x, a + b * x, style, color="C0" if tag == "all" else "C2",
+        ax.plot(x, a + b * x, style, color=color,
                 label=f"{text} ({100 * first:.0f}-{100 * last:.0f} %): {a:.3f} {'+' if b >= 0 else '−'} "
                       f"{abs(b):.2e} i_d")
     line = np.linspace(0.0, 50.0, 2)

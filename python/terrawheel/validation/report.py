@@ -41,6 +41,9 @@ class ValidationReport:
         The ranked grid (None without the grid).
     alternative : Case or None
         The best-scoring reading other than the baseline, overlaid on Figs. 10, 14 and 15.
+    other_speed : Case or None
+        The baseline's options at the other of the paper's two speeds (the other resolution of its numbers,
+        docs/validation.md), overlaid on Figs. 10, 14, 15 and 17 and tabulated in table.md.
     files : list of str
         Every file written.
     figures : list of str
@@ -53,6 +56,7 @@ class ValidationReport:
     noticeable: Dict[str, List[str]]
     ranking: Optional[Ranking] = None
     alternative: Optional[Case] = None
+    other_speed: Optional[Case] = None
     files: List[str] = field(default_factory=list)
     figures: List[str] = field(default_factory=list)
 
@@ -292,7 +296,10 @@ def run(output_dir, options=None, peripheral_speed=PaperSpeed.PRINTED, readings=
         alternative = best and solve_case(best.name, best.options, best.peripheral_speed)
     elif single:
         alternative = min(single, key=lambda c: c.score().sort_key())
-    report = ValidationReport(baseline, single, changes, noticeable, ranking, alternative)
+    printed = peripheral_speed_of(PaperSpeed.PRINTED)
+    other = peripheral_speed_of(PaperSpeed.ENERGY_CONSISTENT) if speed == printed else printed
+    other_speed = solve_case(reading_name(options, other), options, other)
+    report = ValidationReport(baseline, single, changes, noticeable, ranking, alternative, other_speed)
 
     if figures is None:
         try:
@@ -304,13 +311,15 @@ def run(output_dir, options=None, peripheral_speed=PaperSpeed.PRINTED, readings=
     if figures:
         from .figures import write_figures
 
-        report.figures = write_figures(baseline, output_dir, alternative)
+        report.figures = write_figures(baseline, output_dir, alternative, other_speed)
     files = list(report.figures)
     header = (f"# Validation against Muro (1993): {baseline.name}, Rω = {speed / cm:.4g} cm/s\n\n"
               + definitions_markdown() + "\n")
     path = os.path.join(output_dir, "table.md")
     with open(path, "w", encoding="utf-8") as stream:
         stream.write(header + table_markdown(baseline) + "\n## Score\n\n" + score_markdown([baseline]))
+        stream.write(f"\n## The same options at Rω = {other / cm:.4g} cm/s (the other resolution)\n\n"
+                     + table_markdown(other_speed) + "\n" + score_markdown([other_speed]))
         stream.write("\n## What the paper's numbers imply about each other\n\n" + arithmetic_markdown())
     files.append(path)
     files.append(_write_table_csv(os.path.join(output_dir, "table.csv"), [baseline]))
