@@ -360,3 +360,11 @@ def test_the_committed_ranking_starts_with_the_defaults_of_a_fresh_run(report):
         value = report.baseline.value(q.key)
         if value is not None and best.get(q.key):
             assert float(best[q.key]) == pytest.approx(value, rel=1e-5), q.key
+
+
+def test_td_falls_rapidly_between_its_peak_and_its_root(report):
+    for case in (report.baseline, report.other_speed):
+        fall = 100 * validation.cases.td_fall_onset(case.sweep, case.branch_end)
+        assert case.value("td_max_slip") < fall < case.value("td_zero_slip") < 100 * case.branch_end
+    assert 100 * validation.cases.td_fall_onset(report.baseline.sweep, report.baseline.branch_end) == \
+        pytest.approx(37.5, abs=0.05)  # docs/validation.md

@@ -286,6 +286,12 @@ def _rapid_onset(slips, values, branch_end, fall=False):
     return None, reference, f"no rapid {'fall' if fall else 'rise'} before the branch ends{end}"
 
 
+def td_fall_onset(sweep, branch_end):
+    """Where Td starts falling rapidly (the rapid-rise rule on its fall: the slope below -RAPID_FACTOR x its chord
+    over RAPID_REFERENCE), as a slip fraction; None if it does not before the end of the branch."""
+    return _rapid_onset(np.asarray(sweep.slip), _field(sweep, "td") / kN, branch_end, fall=True)[0]
+
+
 def _eq5_fit(slips, ratio, branch_end, trim):
     """Least squares of eq. 5 over the converged slips of EQ5_RANGE (without the last `trim` pp before the end of
     the branch); (a, b, first, last) or None."""
@@ -429,7 +435,7 @@ def solve_case(name="default", options=None, peripheral_speed=PaperSpeed.PRINTED
         put("branch_end", None, f"equilibrium at every slip up to {100 * slips[-1]:.0f} %",
             bound=100.0 * slips[-1])
     else:
-        fall, _, _ = _rapid_onset(slips, grid("td") / kN, end, fall=True)
+        fall = td_fall_onset(sweep, end)
         put("branch_end", 100.0 * end, end_reason + ("" if fall is None else
                                                      f"; Td falls rapidly from {100 * fall:.1f} % (the chord rule)"))
     return Case(name, options, wheel.peripheral_speed, sweep, [rows[q.key] for q in QUANTITIES], end, end_reason,
@@ -437,4 +443,4 @@ def solve_case(name="default", options=None, peripheral_speed=PaperSpeed.PRINTED
 
 
 __all__ = ["Case", "EQ5_RANGE", "EQ5_TRIM", "FIG16_SLIP", "KN_CM_S", "RAPID_FACTOR",
-           "RAPID_REFERENCE", "Row", "SLIPS", "peripheral_speed_of", "solve_case"]
+           "RAPID_REFERENCE", "Row", "SLIPS", "peripheral_speed_of", "solve_case", "td_fall_onset"]

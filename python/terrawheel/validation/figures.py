@@ -13,7 +13,7 @@ import os
 import numpy as np
 
 from ..units import cm, kN, kPa
-from .cases import EQ5_RANGE, EQ5_TRIM, KN_CM_S
+from .cases import EQ5_RANGE, EQ5_TRIM, KN_CM_S, td_fall_onset
 from .paper import AXES, QUANTITY
 from .readings import short_name
 
@@ -133,6 +133,10 @@ def write_figures(case, output_dir, alternative=None, other_speed=None):
             [_paper("td_max"), _paper("td_opt"), 0.0], **PAPER_MARKER,
             label="paper: Td_max 0.127 kN at 21 %, Td_opt 0.097 kN at 10 %, Td = 0 at 43 %")
     ax.axvline(55.0, **PAPER_LINE, label="paper: Qd/R rises rapidly, cannot move (~55 %)")
+    fall = td_fall_onset(case.sweep, case.branch_end)
+    if fall is not None:
+        ax.axvline(100.0 * fall, color="C1", linestyle=(0, (1, 3)), linewidth=1.0,
+                   label=f"model: Td falls rapidly from {100 * fall:.1f} % (the chord rule)")
     _mark_branch_end(ax, case)
     ax.axhline(0.0, color="k", linewidth=0.6)
     ax.set_xlabel("slip ratio i_d (%)")
