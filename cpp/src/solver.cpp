@@ -17,9 +17,7 @@ void throw_if_failed(const Result& r) {
   switch (r.status) {
     case Status::Converged: return;
     case Status::InvalidInput:
-      detail::require(r.slip >= -1.0 && r.slip < 1.0, "slip", r.slip, "in [-1, 1)");
-      detail::require_positive("load", r.load);
-      detail::require_positive("peripheral_speed", r.peripheral_speed);
+      detail::invalid({r.slip, r.load, r.peripheral_speed}, /*raise=*/true);  // names the value where it can
       throw std::invalid_argument(r.reason);
     case Status::Fold:
     case Status::TractionLimit:
