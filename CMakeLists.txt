@@ -41,7 +41,8 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/terrawheel/ver
 # The library: the formulas (kinematics, laws, stress, forces) are header-only templates; the solver, the sweeps and
 # their dual-number instantiations are compiled here, so SUNDIALS stays out of the public headers. The FMU and the
 # fuzz targets compile the same sources into themselves (TERRAWHEEL_LIBRARY_SOURCES) with their own flags.
-set(TERRAWHEEL_LIBRARY_SOURCES ${PROJECT_SOURCE_DIR}/cpp/src/solver.cpp ${PROJECT_SOURCE_DIR}/cpp/src/sweep.cpp)
+set(TERRAWHEEL_LIBRARY_SOURCES ${PROJECT_SOURCE_DIR}/cpp/src/solver.cpp ${PROJECT_SOURCE_DIR}/cpp/src/sweep.cpp
+  ${PROJECT_SOURCE_DIR}/cpp/src/tabulated_build.cpp ${PROJECT_SOURCE_DIR}/cpp/src/tabulated_format.cpp)
 set(TERRAWHEEL_SOURCE_DIR ${PROJECT_SOURCE_DIR}/cpp/src)
 add_library(terrawheel ${TERRAWHEEL_LIBRARY_SOURCES})
 add_library(terrawheel::terrawheel ALIAS terrawheel)

@@ -209,8 +209,8 @@ class Continuation {
 
   /// The slip-0 equilibrium connected to the rest state, where Newton from the rest state does not reach it: the
   /// homotopy Td = h Td_model (eq. 35), h from 0 (the rest state: Td = 0, alpha = 0) to 1, in steps of h by Newton
-  /// with the exact Jacobian (at most numerics.max_iterations per step). Where the path leaves the domain there is no slip-0 equilibrium connected to rest
-  /// (Status::NoRestState); where it stalls inside, a SolverFailure.
+  /// with the exact Jacobian (at most numerics.max_iterations per step). Where the path leaves the domain there is
+  /// no slip-0 equilibrium connected to rest (Status::NoRestState); where it stalls inside, a SolverFailure.
   bool rest_homotopy(const Vec3& rest, Vec3& x) noexcept {
     const OperatingPoint op = half_->point(0.0);
     x = rest;

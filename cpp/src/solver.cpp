@@ -24,11 +24,6 @@ void throw_if_failed(const Result& r) {
     case Status::ContactVanishes:
     case Status::SinksPastRadius:
     case Status::NoRestState: {
-      const NoEquilibriumReason why = r.status == Status::Fold              ? NoEquilibriumReason::Fold
-                                      : r.status == Status::TractionLimit   ? NoEquilibriumReason::TractionLimit
-                                      : r.status == Status::ContactVanishes ? NoEquilibriumReason::ContactVanishes
-                                      : r.status == Status::SinksPastRadius ? NoEquilibriumReason::SinksPastRadius
-                                                                            : NoEquilibriumReason::NoRestState;
       if (std::isfinite(r.last_solved_slip))
         std::snprintf(buf, sizeof buf, "no equilibrium at slip %g (load %g N, peripheral speed %g m/s): %s; the "
                       "equilibrium branch ends at slip %.10g", r.slip, r.load, r.peripheral_speed, r.reason,
@@ -36,7 +31,7 @@ void throw_if_failed(const Result& r) {
       else
         std::snprintf(buf, sizeof buf, "no equilibrium at slip %g (load %g N, peripheral speed %g m/s): %s", r.slip,
                       r.load, r.peripheral_speed, r.reason);
-      throw NoEquilibriumError(why, r.slip, r.last_solved_slip, buf);
+      throw NoEquilibriumError(r.status, r.slip, r.last_solved_slip, buf);
     }
     case Status::WorkLimit:
     case Status::SolverFailure:

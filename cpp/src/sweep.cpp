@@ -20,35 +20,25 @@ namespace detail {
 namespace {
 
 /// Runs work(state, begin, end) for every block [begin, end) of n points on `threads` workers, each with the state
-/// make_state() builds for it.
+/// make_state() builds for it before its first block.
 template <class MakeState, class Work>
 void for_blocks_with(std::size_t n, int threads, MakeState&& make_state, Work&& work) {
   const std::size_t blocks = (n + sweep_block - 1) / sweep_block;
   std::atomic<std::size_t> next{0};
-  std::mutex error_mutex;
-  std::exception_ptr error;
-  auto run = [&]() noexcept {
+  auto run = [&](int) {
     try {
+      std::size_t b = next.fetch_add(1);
+      if (b >= blocks) return;
       auto state = make_state();
-      for (std::size_t b; (b = next.fetch_add(1)) < blocks;)
-        work(state, b * sweep_block, std::min(n, (b + 1) * sweep_block));
-    } catch (...) {  // e.g. std::bad_alloc building a Solver: stop all workers, report the first error
+      for (; b < blocks; b = next.fetch_add(1)) work(state, b * sweep_block, std::min(n, (b + 1) * sweep_block));
+    } catch (...) {  // e.g. std::bad_alloc building a Solver: the other workers stop at their next block
       next = blocks;
-      const std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
+      throw;
     }
   };
   const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)),
                                                      std::max<std::size_t>(blocks, 1));
-  std::vector<std::thread> pool;
-  pool.reserve(workers - 1);
-  try {
-    for (std::size_t t = 1; t < workers; ++t) pool.emplace_back(run);
-  } catch (...) {  // could not start a thread: the threads already running and this one do the work
-  }
-  run();
-  for (auto& th : pool) th.join();
-  if (error) std::rethrow_exception(error);
+  run_workers(static_cast<int>(workers), run);
 }
 
 /// Runs work(solver, begin, end) for every block of n points on `threads` workers, each with its own Solver.
@@ -104,6 +94,31 @@ std::vector<Result> solve_points_with(Solver& lead, const std::vector<double>& s
 }
 
 }  // namespace
+
+void run_workers(int workers, void (*work)(void* context, int k), void* context) {
+  std::mutex error_mutex;
+  std::exception_ptr error;
+  auto run = [&](int k) noexcept {
+    try {
+      work(context, k);
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error) error = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  int started = 1;  // workers 1 .. started-1 run on threads of their own
+  try {
+    pool.reserve(static_cast<std::size_t>(std::max(workers - 1, 0)));
+    for (; started < workers; ++started) pool.emplace_back(run, started);
+  } catch (...) {  // a thread could not be started (or its slot allocated): this thread does the rest
+  }
+  run(0);
+  for (int k = started; k < workers; ++k) run(k);
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
 }  // namespace detail
 
 std::vector<Result> solve_points(const Problem& pb, const std::vector<double>& slips, int threads,

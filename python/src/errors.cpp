@@ -3,6 +3,9 @@
 // std::invalid_argument becomes ValueError (pybind11's own translation).
 #include <pybind11/gil_safe_call_once.h>
 
+#include <algorithm>
+#include <string>
+
 #include "prelude.hpp"
 
 namespace terrawheel::python {
@@ -56,9 +59,8 @@ void register_errors(py::module_& m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const NoEquilibriumError& e) {
-      constexpr const char* names[] = {"fold", "traction_limit", "contact_vanishes", "sinks_past_radius",
-                                       "no_rest_state"};
-      const char* reason = names[static_cast<int>(e.reason())];
+      std::string reason = to_string(e.reason());  // "traction limit" -> 'traction_limit'
+      std::replace(reason.begin(), reason.end(), ' ', '_');
       raise(no_equilibrium_type.get_stored(), e.what(),
             py::dict(py::arg("reason") = reason, py::arg("slip") = e.slip(),
                      py::arg("last_solved_slip") = e.last_solved_slip()));

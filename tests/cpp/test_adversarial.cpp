@@ -292,7 +292,7 @@ TEST_CASE("absurd loads: 1e7 N sinks past the radius, 1e-6 N ends cleanly") {
       solver.solve(0.1, load);
       FAIL("solve() returned under an absurd load");
     } catch (const NoEquilibriumError& e) {
-      CHECK(e.reason() == NoEquilibriumReason::SinksPastRadius);
+      CHECK(e.reason() == Status::SinksPastRadius);
       CHECK(contains(e.what(), "sinks to its axle"));
     }
   }

@@ -323,7 +323,7 @@ TEST_CASE("a load the soil cannot carry: SinksPastRadius, and solve() throws NoE
     solver.solve(0.1);
     FAIL("solve() did not throw");
   } catch (const NoEquilibriumError& e) {
-    CHECK(e.reason() == NoEquilibriumReason::SinksPastRadius);
+    CHECK(e.reason() == Status::SinksPastRadius);
     CHECK(e.slip() == 0.1);
   }
   // the same through the per-call load of a solver built for the paper's wheel
@@ -367,7 +367,7 @@ TEST_CASE("past the end of the branch: TractionLimit, last_solved_slip, NoEquili
       solver.solve(slip);
       FAIL("solve() did not throw");
     } catch (const NoEquilibriumError& e) {
-      CHECK(e.reason() == NoEquilibriumReason::TractionLimit);
+      CHECK(e.reason() == Status::TractionLimit);
       CHECK(e.slip() == slip);
       CHECK(e.last_solved_slip() == r.last_solved_slip);
       CHECK(std::string(e.what()).find("no equilibrium") != std::string::npos);

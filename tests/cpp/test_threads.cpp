@@ -2,10 +2,17 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <array>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
+#include <stdexcept>
 #include <random>
 #include <string>
 #include <thread>
@@ -102,6 +109,48 @@ std::vector<std::vector<Result>> run_threaded(const Wheel& wheel, const Terrain&
 
 }  // namespace
 
+#if defined(__SANITIZE_ADDRESS__)
+#define TERRAWHEEL_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define TERRAWHEEL_TEST_ASAN 1
+#endif
+#endif
+
+// First in the file: no thread has run yet, so no stack of a finished thread is cached for a new one to reuse.
+TEST_CASE("the thread pool does the work of the threads it cannot start on the calling thread") {
+  std::array<std::atomic<int>, 4> done{};
+  std::array<std::atomic<bool>, 4> on_caller{};
+  const std::thread::id caller = std::this_thread::get_id();
+  auto work = [&](int k) {
+    on_caller[k] = std::this_thread::get_id() == caller;
+    done[k] += 1;
+  };
+  bool limited = false;
+#ifndef TERRAWHEEL_TEST_ASAN  // AddressSanitizer needs address space of its own for every thread
+  // no address space left for a thread's stack: starting a thread throws std::system_error
+  rlimit old{};
+  REQUIRE(getrlimit(RLIMIT_AS, &old) == 0);
+  long pages = 0;
+  if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%ld", &pages) != 1) pages = 0;
+    std::fclose(f);
+  }
+  REQUIRE(pages > 0);
+  rlimit tight = old;
+  tight.rlim_cur = static_cast<rlim_t>(pages) * static_cast<rlim_t>(sysconf(_SC_PAGESIZE)) + (1u << 20);
+  limited = setrlimit(RLIMIT_AS, &tight) == 0;
+#endif
+  detail::run_workers(4, work);
+#ifndef TERRAWHEEL_TEST_ASAN
+  if (limited) REQUIRE(setrlimit(RLIMIT_AS, &old) == 0);
+  CHECK(limited);
+  CHECK(on_caller[1]);  // no thread could be started: worker 1 ran on the calling thread
+#endif
+  for (int k = 0; k < 4; ++k) CHECK(done[k] == 1);
+  CHECK(on_caller[0]);
+}
+
 TEST_CASE("8 threads with one Solver each give bitwise the results of the same sequences solved serially") {
   const Wheel wheel = presets::muro1993_wheel();
   const Terrain terrain = presets::muro1993_terrain();
@@ -188,4 +237,16 @@ TEST_CASE("solve_batch gives identical results on 1 and 2 threads") {
     blocks.push_back(solver.try_solve(slips[k], loads[k]));
   }
   check_identical(one, blocks, "solve_batch vs blocks solved by hand");
+}
+
+TEST_CASE("the thread pool joins every thread before a worker's exception propagates") {
+  std::array<std::atomic<int>, 4> done{};
+  auto work = [&](int k) {
+    if (k == 2) throw std::runtime_error("worker 2 failed");
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // still running when worker 2 throws
+    done[k] = 1;
+  };
+  CHECK_THROWS_WITH_AS(detail::run_workers(4, work), "worker 2 failed", std::runtime_error);
+  CHECK(done[0] + done[1] + done[3] == 3);  // the others finished: their threads were joined, not abandoned
+  CHECK(done[2] == 0);
 }

@@ -11,27 +11,23 @@
 
 namespace terrawheel {
 
-/// Why no equilibrium exists at the requested operating point (the end of the equilibrium branch before it).
-enum class NoEquilibriumReason {
-  Fold,             ///< a turning point: the branch folds back in slip
-  TractionLimit,    ///< Td reaches -W or +W (the model's bound |Td| < W: the wheel cannot move without being pushed)
-  ContactVanishes,  ///< the entry angle falls to zero: the wheel lifts off the soil
-  SinksPastRadius,  ///< the wheel sinks to its axle
-  NoRestState,      ///< no rest state, or no slip-0 equilibrium connected to it: no branch at all
-};
+/// Outcome of a solve (results.hpp): how the equilibrium branch ends before the operating point, for
+/// NoEquilibriumError.
+enum class Status;
 
 /// A solve found that no equilibrium exists.
 class NoEquilibriumError : public std::runtime_error {
  public:
-  NoEquilibriumError(NoEquilibriumReason reason, double slip, double last_solved_slip, const std::string& what)
+  NoEquilibriumError(Status reason, double slip, double last_solved_slip, const std::string& what)
       : std::runtime_error(what), reason_(reason), slip_(slip), last_solved_slip_(last_solved_slip) {}
-  NoEquilibriumReason reason() const noexcept { return reason_; }
+  /// How the branch ends: Status::Fold, TractionLimit, ContactVanishes, SinksPastRadius or NoRestState.
+  Status reason() const noexcept { return reason_; }
   double slip() const noexcept { return slip_; }
   /// Slip where the equilibrium branch ends (NaN if there is no branch).
   double last_solved_slip() const noexcept { return last_solved_slip_; }
 
  private:
-  NoEquilibriumReason reason_;
+  Status reason_;
   double slip_;
   double last_solved_slip_;
 };

@@ -79,4 +79,20 @@ Optimum find_maximum(Solver& solver, const std::vector<Result>& points, Output y
 SweepResult sweep(const Problem& pb, const std::vector<double>& slips, int threads = 1,
                          Sensitivities want = Sensitivities::None);
 
+namespace detail {
+
+/// The library's thread pool (the sweeps, TabulatedWheel::build): runs work(context, k) for every k in [0, workers),
+/// k = 0 on the calling thread and every other k on a thread of its own, or on the calling thread after its own
+/// where a thread cannot be started. Every thread is joined before it returns; then the first exception a work
+/// threw is rethrown.
+void run_workers(int workers, void (*work)(void* context, int k), void* context);
+
+/// run_workers with work(k) a callable.
+template <class Work>
+void run_workers(int workers, Work& work) {
+  run_workers(workers, [](void* context, int k) { (*static_cast<Work*>(context))(k); }, &work);
+}
+
+}  // namespace detail
+
 }  // namespace terrawheel

@@ -32,14 +32,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstring>
-#include <exception>
-#include <fstream>
-#include <iterator>
 #include <string>
-#include <string_view>
-#include <thread>
 #include <vector>
 
 #include "terrawheel/errors.hpp"
@@ -154,19 +147,7 @@ class TabulatedWheel {
   /// slip_min above it); NoEquilibriumError where a load and speed of the box have no branch, SolverError if a
   /// solve fails. `threads` workers (1 = serial).
   static TabulatedWheel build(const Problem& problem, const TableBox& box, const TableResolution& resolution = {},
-                              int threads = 1) {
-    validate(problem);
-    check(box, resolution);
-    detail::require(threads >= 1 && threads <= 1024, "threads", threads, "an integer in [1, 1024]");
-    TabulatedWheel t;
-    t.problem_ = problem;
-    t.box_ = box;
-    t.resolution_ = resolution;
-    t.set_axes();
-    for (Half& h : t.halves_)
-      if (h.tabulated()) t.build_half(h, threads);
-    return t;
-  }
+                              int threads = 1);
 
   /// Td, Qd, s, s0 + s_s and their derivatives at (signed slip, load, reference speed): the driving half for
   /// slip >= +0, the braked half for slip <= -0.0 (-0.0 is the driving half's 0 where slip_min = 0). Never throws,
@@ -313,154 +294,26 @@ class TabulatedWheel {
   int slip_nodes() const noexcept { return static_cast<int>(halves_[0].z.size() + halves_[1].z.size()); }
 
   /// Writes the table (format in docs/model.md, "Tabulated wheel"). Throws TableFileError if it cannot.
-  void save(const std::string& path) const {
-    const std::string bytes = serialise();
-    std::ofstream f(path, std::ios::binary | std::ios::trunc);
-    f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    f.close();
-    if (!f) throw TableFileError("TabulatedWheel::save: cannot write '" + path + "'");
-  }
+  void save(const std::string& path) const;
 
   /// Reads a table written by save(). Throws TableFileError for a missing, truncated or corrupt file, another
   /// format version (version 1 files are not read: they lack the braked half and s0 + s_s; rebuild them), or a
   /// table whose problem or box is invalid.
-  static TabulatedWheel load(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw TableFileError("TabulatedWheel::load: cannot open '" + path + "'");
-    const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    return deserialise(bytes, path);
-  }
+  static TabulatedWheel load(const std::string& path);
 
   /// The file's bytes (save() writes them), and a table from them (load() reads them; `name` for the messages).
-  std::string serialise() const {
-    Writer w;
-    w.raw(magic, sizeof magic);
-    w.u32(file_version);
-    for (double v : {problem_.wheel.load, problem_.wheel.radius, problem_.wheel.width, problem_.wheel.peripheral_speed})
-      w.f64(v);
-    for (int k = 0; k < terrain_constant_count; ++k) w.f64(problem_.terrain.*terrain_constants<double>[k]);
-    w.f64(problem_.terrain.rate_speed_min), w.f64(problem_.terrain.rate_speed_max);
-    const ModelOptions& o = problem_.options;
-    for (int v : {int(o.switch_point), int(o.velocity_effect), int(o.slip_sinkage), o.slip_sinkage_steps,
-                  int(o.compaction_speed), int(o.compaction_factor), int(o.rut_plate), int(o.eccentricity_moment),
-                  int(o.resultant_angle), int(o.corrected_entry), int(o.skid_sinkage), int(o.braking_efficiency)})
-      w.i32(v);
-    const NumericalOptions& n = problem_.numerics;
-    w.i32(n.quadrature_nodes), w.f64(n.tolerance), w.i32(n.max_iterations), w.i32(n.max_evaluations);
-    for (double v : {box_.slip_min, box_.slip_max, box_.load_min, box_.load_max, box_.speed_min, box_.speed_max})
-      w.f64(v);
-    const TableResolution& res = resolution_;
-    for (int v : {res.slip_intervals, res.load_nodes, res.speed_nodes, res.load_panels, res.speed_panels}) w.i32(v);
-    for (const Half& h : halves_) {
-      w.i32(static_cast<int>(h.end)), w.i32(static_cast<int>(h.z.size()));
-      for (double v : h.z) w.f64(v);
-      for (double v : h.top) w.f64(v);
-      for (double v : h.coef) w.f64(v);
-    }
-    w.u64(fnv1a(w.bytes));
-    return w.bytes;
-  }
+  std::string serialise() const;
 
-  static TabulatedWheel deserialise(const std::string& bytes, const std::string& name = "<bytes>") {
-    Reader r{bytes, 0, name};
-    if (bytes.size() < sizeof magic + 12 || std::memcmp(bytes.data(), magic, sizeof magic) != 0)
-      throw TableFileError("TabulatedWheel::load: '" + name + "' is not a terrawheel table file");
-    r.at = sizeof magic;
-    const std::uint32_t version = r.u32();
-    if (version != file_version)
-      throw TableFileError("TabulatedWheel::load: '" + name + "' has format version " + std::to_string(version) +
-                           "; this terrawheel reads version " + std::to_string(file_version) +
-                           (version < file_version ? " (rebuild the table: an older file lacks the braked half)" : ""));
-    const std::size_t body = bytes.size() - 8;
-    Reader tail{bytes, body, name};
-    if (tail.u64() != fnv1a(std::string_view(bytes.data(), body)))
-      throw TableFileError("TabulatedWheel::load: '" + name + "' is corrupt (checksum mismatch)");
-    TabulatedWheel t;
-    Problem& p = t.problem_;
-    p.wheel.load = r.f64(), p.wheel.radius = r.f64(), p.wheel.width = r.f64(), p.wheel.peripheral_speed = r.f64();
-    for (int k = 0; k < terrain_constant_count; ++k) p.terrain.*terrain_constants<double>[k] = r.f64();
-    p.terrain.rate_speed_min = r.f64(), p.terrain.rate_speed_max = r.f64();
-    ModelOptions& o = p.options;
-    o.switch_point = SwitchPoint(r.i32()), o.velocity_effect = VelocityEffect(r.i32());
-    o.slip_sinkage = SlipSinkage(r.i32()), o.slip_sinkage_steps = r.i32();
-    o.compaction_speed = CompactionSpeed(r.i32()), o.compaction_factor = CompactionFactor(r.i32());
-    o.rut_plate = RutPlate(r.i32()), o.eccentricity_moment = EccentricityMoment(r.i32());
-    o.resultant_angle = ResultantAngle(r.i32()), o.corrected_entry = CorrectedEntry(r.i32());
-    o.skid_sinkage = SkidSinkage(r.i32()), o.braking_efficiency = BrakingEfficiency(r.i32());
-    NumericalOptions& n = p.numerics;
-    n.quadrature_nodes = r.i32(), n.tolerance = r.f64(), n.max_iterations = r.i32(), n.max_evaluations = r.i32();
-    TableBox& b = t.box_;
-    b.slip_min = r.f64(), b.slip_max = r.f64();
-    b.load_min = r.f64(), b.load_max = r.f64(), b.speed_min = r.f64(), b.speed_max = r.f64();
-    TableResolution& res = t.resolution_;
-    res.slip_intervals = r.i32(), res.load_nodes = r.i32(), res.speed_nodes = r.i32();
-    res.load_panels = r.i32(), res.speed_panels = r.i32();
-    try {
-      validate(p);
-      check(b, t.resolution_);
-    } catch (const std::invalid_argument& e) {
-      throw TableFileError("TabulatedWheel::load: '" + name + "' holds an invalid table: " + e.what());
-    }
-    t.set_axes();
-    const std::size_t columns = static_cast<std::size_t>(t.w_.count()) * t.v_.count();
-    for (Half& h : t.halves_) {
-      const int end = r.i32(), nz = r.i32();
-      try {
-        detail::require(end >= 0 && end < status_count, "end", end, "a Status value");
-        if (h.tabulated()) detail::require(nz >= 3 && nz <= 4096, "slip nodes", nz, "in [3, 4096]");
-        else detail::require(nz == 0 && end == 0, "slip nodes", nz, "0 without a braked half");
-      } catch (const std::invalid_argument& e) {
-        throw TableFileError("TabulatedWheel::load: '" + name + "' holds an invalid table: " + e.what());
-      }
-      if (!h.tabulated()) continue;
-      const std::size_t coefficients = static_cast<std::size_t>(t.panels()) * nz * t.cells() * fields2;
-      if (r.at + 8 * (nz + columns + coefficients) > body)
-        throw TableFileError("TabulatedWheel::load: '" + name + "' has the wrong size for its table");
-      h.end = Status(end);
-      h.fold = h.end == Status::Fold;
-      h.z.resize(static_cast<std::size_t>(nz));
-      for (double& v : h.z) v = r.f64();
-      h.top.resize(columns);
-      for (double& v : h.top) v = r.f64();
-      h.coef.resize(coefficients);
-      for (double& v : h.coef) v = r.f64();
-      h.top_coef = t.panel_coefficients(h.top.data(), 1, 1);
-    }
-    if (r.at != body) throw TableFileError("TabulatedWheel::load: '" + name + "' has the wrong size for its table");
-    return t;
-  }
+  static TabulatedWheel deserialise(const std::string& bytes, const std::string& name = "<bytes>");
 
  private:
   static constexpr int fields = 4, fields2 = 8;  // Td, Qd, s, s0 + s_s; and their z-derivatives
-  static constexpr char magic[8] = {'T', 'W', 'T', 'A', 'B', 'L', 'E', '\0'};
 
   TabulatedWheel() = default;
 
   static void check(const TableBox& b, const TableResolution& r) {
     validate(b);
     validate(r);
-  }
-
-  /// Runs work(solver, column) for every column on `threads` workers, each with its own Solver; rethrows the first
-  /// error.
-  template <class Work>
-  static void parallel(const Problem& pb, int columns, int threads, Work&& work) {
-    const int workers = std::clamp(threads, 1, std::max(columns, 1));
-    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(workers));
-    auto run = [&](int worker) {
-      try {
-        Solver solver(pb);
-        for (int c = worker; c < columns; c += workers) work(solver, c);
-      } catch (...) {
-        errors[worker] = std::current_exception();
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int k = 1; k < workers; ++k) pool.emplace_back(run, k);
-    run(0);
-    for (auto& th : pool) th.join();
-    for (const auto& e : errors)
-      if (e) std::rethrow_exception(e);
   }
 
   /// One half of the signed slip range, tabulated in |slip| = sign * slip: driving (sign +1, up to slip_max) or
@@ -560,59 +413,7 @@ class TabulatedWheel {
   }
 
   /// Tabulates one half (build()): the end of its branch at every (load, speed) point, its nodes, its samples.
-  void build_half(Half& h, int threads) {
-    const int columns = w_.count() * v_.count();
-    auto load_of = [&](int c) { return w_.value(c / v_.count()); };
-    auto speed_of = [&](int c) { return v_.value(c % v_.count()); };
-    std::vector<double> ends(static_cast<std::size_t>(columns));  // |slip| of the end
-    std::vector<Status> kinds(static_cast<std::size_t>(columns));
-    parallel(problem_, columns, threads, [&](Solver& solver, int c) {
-      const Result r = solver.try_solve(far_slip(h), load_of(c), speed_of(c));
-      if (r.converged()) {
-        kinds[c] = Status::Converged, ends[c] = INFINITY;
-      } else {
-        if (!no_equilibrium(r.status) || !std::isfinite(r.last_solved_slip)) throw_if_failed(r);
-        kinds[c] = r.status, ends[c] = h.sign * r.last_solved_slip;
-      }
-    });
-    const int low = static_cast<int>(std::min_element(ends.begin(), ends.end()) - ends.begin());
-    h.end = Status::Converged;
-    if (ends[low] <= h.limit) {  // the end bounds the slip somewhere: tabulate every point up to its end
-      h.end = kinds[low];
-      const bool driving = h.sign > 0.0;
-      for (int c = 0; c < columns; ++c) {
-        if (kinds[c] == h.end) continue;
-        const char* other = kinds[c] != Status::Converged ? to_string(kinds[c])
-                            : driving                    ? "no end before slip 1"
-                                                         : "no end before the locked wheel";
-        char buf[480];
-        std::snprintf(buf, sizeof buf,
-                      "TabulatedWheel: the equilibrium branch ends differently within the box (%s at slip %.6g, "
-                      "load %g N, speed %g m/s; %s at load %g N, speed %g m/s), and its end jumps between them. "
-                      "Take a smaller box, or box.%s %s %.6g, the end nearest slip 0",
-                      to_string(h.end), h.sign * ends[low], load_of(low), speed_of(low), other, load_of(c),
-                      speed_of(c), driving ? "slip_max" : "slip_min", driving ? "below" : "above",
-                      h.sign * ends[low]);
-        throw std::invalid_argument(buf);
-      }
-    }
-    h.fold = h.end == Status::Fold;
-    h.top.resize(static_cast<std::size_t>(columns));
-    for (int c = 0; c < columns; ++c) h.top[c] = h.end == Status::Converged ? h.limit : ends[c];
-
-    // slip nodes from the curvature of the branch at the box's corners and centre
-    make_nodes(h, threads, load_of, speed_of);
-    const int nz = static_cast<int>(h.z.size());
-    std::vector<double> values(static_cast<std::size_t>(columns) * nz * fields2);  // [m][column][field]
-    parallel(problem_, columns, threads, [&](Solver& solver, int c) {
-      h.top[c] = branch_top(h, solver, load_of(c), speed_of(c));
-      for (int m = 0; m < nz; ++m)
-        sample(h, solver, load_of(c), speed_of(c), h.top[c], h.z[m],
-               &values[(static_cast<std::size_t>(m) * columns + c) * fields2]);
-    });
-    h.top_coef = panel_coefficients(h.top.data(), 1, 1);
-    h.coef = panel_coefficients(values.data(), nz, fields2);
-  }
+  void build_half(Half& h, int threads);
 
   /// The slip past which a half has no branch: 1 (driving, up to max_slip_ratio), the locked wheel -1 (braked).
   static double far_slip(const Half& h) noexcept { return h.sign > 0.0 ? max_slip_ratio : -1.0; }
@@ -620,132 +421,23 @@ class TabulatedWheel {
   /// The half's slip range |i| of the column (load, speed) on the branch `solver` follows next: its limit, or the
   /// end as this solver locates it (a fold is located to about 1e-7 relative; the nodes near it must lie on the
   /// same following).
-  double branch_top(const Half& h, Solver& solver, double load, double speed) const {
-    if (h.end == Status::Converged) return h.limit;
-    const Result r = solver.try_solve(far_slip(h), load, speed);
-    if (r.status != h.end || !std::isfinite(r.last_solved_slip)) throw_if_failed(r);
-    return h.sign * r.last_solved_slip;
-  }
+  double branch_top(const Half& h, Solver& solver, double load, double speed) const;
 
   /// Td, Qd, s, s0 + s_s and their z-derivatives at node z of the half's column (load, speed) whose |slip| ends at
   /// top.
-  void sample(const Half& h, Solver& solver, double load, double speed, double top, double z, double* v) const {
-    const double m = std::min(h.u_of_z(z) * top, 1.0);  // a fine sample's last z may round past the locked wheel
-    const Result r = solver.try_solve(h.sign * m, load, speed, Sensitivities::OperatingParameters);
-    throw_if_failed(r);
-    const double dslip_dz = h.sign * top * h.du_dz(z);
-    auto slope = [&](Output o) { return r.derivative(o, 0); };
-    const double value[fields] = {r.td, r.qd, r.s, r.wheel_sinkage};
-    const double d[fields] = {slope(Output::Td), slope(Output::Qd), slope(Output::S),
-                              problem_.wheel.radius * std::sin(r.theta_f) * slope(Output::ThetaF) +
-                                  slope(Output::Ss)};  // s0 = R (1 - cos theta_f), eq. 12
-    for (int q = 0; q < fields; ++q) {
-      v[q] = value[q];
-      v[q + fields] = z == 0.0 ? 0.0 : d[q] * dslip_dz;  // at z = 0 unused (the first interval is not Hermite),
-    }                                                    // and infinite when c2 < 1
-  }
+  void sample(const Half& h, Solver& solver, double load, double speed, double top, double z, double* v) const;
 
   /// Nodes in z: 0, the graded nodes up to z_g = 2/slip_intervals, then slip_intervals - 2 intervals up to the end
   /// (before a fold at u = 1 - fold_margin) placed where the branch bends: the cubic Hermite error of an interval
   /// h is h^4 |f4| / 384 (f4 the fourth derivative), so the nodes equidistribute |f4|^(1/4), the largest over the
   /// four fields (each over its scale) at the box's corners and centre, from a fine sample (4 points per interval;
   /// f4 from the jumps of the third derivatives of its Hermite cubics).
-  template <class LoadOf, class SpeedOf>
-  void make_nodes(Half& hf, int threads, LoadOf load_of, SpeedOf speed_of) {
-    const int n = resolution_.slip_intervals, fine = 4 * (n - 2);
-    const double zg = 2.0 / n;
-    const double last =
-        hf.end == Status::Converged ? 1.0 : hf.z_of_u(1.0 - (hf.fold ? fold_margin : end_margin));
-    std::vector<double>& nodes = hf.z;
-    nodes.assign(1, 0.0);
-    std::vector<double> graded;
-    for (double g = zg / grading_ratio; g > first_node; g /= grading_ratio) graded.push_back(g);
-    nodes.insert(nodes.end(), graded.rbegin(), graded.rend());
-    // probe columns: the corners and the centre of the box
-    const int gw = w_.count(), gv = v_.count();
-    std::vector<int> probes;
-    for (int j : {0, gw / 2, gw - 1})
-      for (int k : {0, gv / 2, gv - 1}) {
-        const bool corner_or_centre = (j == gw / 2) == (k == gv / 2);
-        const int c = j * gv + k;
-        if (corner_or_centre && std::find(probes.begin(), probes.end(), c) == probes.end()) probes.push_back(c);
-      }
-    const double h = (last - zg) / fine;
-    std::vector<double> samples(probes.size() * (fine + 1) * fields2);
-    parallel(problem_, static_cast<int>(probes.size()), threads, [&](Solver& solver, int p) {
-      const int c = probes[p];
-      const double top = branch_top(hf, solver, load_of(c), speed_of(c));
-      for (int k = 0; k <= fine; ++k)
-        sample(hf, solver, load_of(c), speed_of(c), top, zg + h * k, &samples[(p * (fine + 1) + k) * fields2]);
-    });
-    // third derivative of the Hermite cubic on each fine interval, per probe and field over its scale
-    std::vector<double> density(static_cast<std::size_t>(fine), 0.0);
-    for (std::size_t p = 0; p < probes.size(); ++p) {
-      const double W = load_of(probes[p]), R = problem_.wheel.radius, scale[fields] = {W, W * R, R, R};
-      for (int q = 0; q < fields; ++q) {
-        std::vector<double> c3(static_cast<std::size_t>(fine));
-        for (int k = 0; k < fine; ++k) {
-          const double* a = &samples[(p * (fine + 1) + k) * fields2];
-          const double* b = a + fields2;
-          c3[k] = (6.0 * (a[q + fields] + b[q + fields]) / (h * h) - 12.0 * (b[q] - a[q]) / (h * h * h)) / scale[q];
-        }
-        for (int k = 0; k < fine; ++k) {
-          const double f4 = std::abs(c3[std::min(k + 1, fine - 1)] - c3[std::max(k - 1, 0)]) /
-                            (h * (std::min(k + 1, fine - 1) - std::max(k - 1, 0)));
-          density[k] = std::max(density[k], std::pow(f4, 0.25));
-        }
-      }
-    }
-    // a floor keeps the intervals of flat parts from growing without bound
-    double total = 0.0;
-    for (double d : density) total += d;
-    const double floor = 0.25 * total / fine;
-    std::vector<double> cumulative(static_cast<std::size_t>(fine) + 1, 0.0);
-    for (int k = 0; k < fine; ++k) cumulative[k + 1] = cumulative[k] + std::max(density[k], floor);
-    const int intervals = n - 2;
-    nodes.push_back(zg);
-    for (int i = 1; i < intervals; ++i) {
-      const double target = cumulative[fine] * i / intervals;
-      const int k = static_cast<int>(std::upper_bound(cumulative.begin(), cumulative.end(), target) -
-                                     cumulative.begin()) - 1;
-      const double frac = (target - cumulative[k]) / (cumulative[k + 1] - cumulative[k]);
-      nodes.push_back(zg + h * (k + frac));
-    }
-    nodes.push_back(last);
-  }
+template <class LoadOf, class SpeedOf>
+  void make_nodes(Half& hf, int threads, LoadOf load_of, SpeedOf speed_of);
 
   /// Chebyshev coefficients of every panel from values at the distinct points, `width` interleaved fields,
   /// `layers` layers (slip nodes): values [layer][column][field] in, [panel][layer][a][b][field] out.
-  std::vector<double> panel_coefficients(const double* values, int layers, int width) const {
-    auto transform = [](const Axis& axis) {  // M[a][j]: coefficient a from the panel's point j
-      const int n = axis.nodes;
-      std::vector<double> M(static_cast<std::size_t>(n) * n, 1.0);
-      if (n == 1) return M;
-      for (int a = 0; a < n; ++a)
-        for (int j = 0; j < n; ++j) {
-          const double w = (j == 0 || j == n - 1 ? 0.5 : 1.0) * (a == 0 || a == n - 1 ? 0.5 : 1.0);
-          M[a * n + j] = 2.0 / (n - 1) * w * std::cos(a * std::acos(axis.point(j)));
-        }
-      return M;
-    };
-    const std::vector<double> A = transform(w_), B = transform(v_);
-    const int nw = w_.nodes, nv = v_.nodes, gv = v_.count(), columns = w_.count() * gv;
-    std::vector<double> out(static_cast<std::size_t>(panels()) * layers * cells() * width, 0.0);
-    for (int pw = 0; pw < w_.panels; ++pw)
-      for (int pv = 0; pv < v_.panels; ++pv)
-        for (int m = 0; m < layers; ++m) {
-          double* o = &out[((static_cast<std::size_t>(pw) * v_.panels + pv) * layers + m) * cells() * width];
-          for (int a = 0; a < nw; ++a)
-            for (int b = 0; b < nv; ++b)
-              for (int j = 0; j < nw; ++j)
-                for (int k = 0; k < nv; ++k) {
-                  const int column = (pw * (nw - 1) + j) * gv + pv * (nv - 1) + k;
-                  const double* in = &values[(static_cast<std::size_t>(m) * columns + column) * width];
-                  for (int q = 0; q < width; ++q) o[(a * nv + b) * width + q] += A[a * nw + j] * B[b * nv + k] * in[q];
-                }
-        }
-    return out;
-  }
+  std::vector<double> panel_coefficients(const double* values, int layers, int width) const;
 
   /// T_a(x) and T_a'(x), a < n.
   static void basis(double x, int n, double* t, double* dt) noexcept {
@@ -810,49 +502,6 @@ class TabulatedWheel {
         if (a == 0) fs[q] = ((f1 - f0) + dphi * (D - (f1 - f0))) / (h.sign * u1 * top);  // slip = sign u top
       }
     }
-  }
-
-  struct Writer {
-    std::string bytes;
-    void raw(const char* p, std::size_t n) { bytes.append(p, n); }
-    void u64(std::uint64_t v) {
-      for (int k = 0; k < 8; ++k) bytes.push_back(static_cast<char>((v >> (8 * k)) & 0xff));
-    }
-    void u32(std::uint32_t v) {
-      for (int k = 0; k < 4; ++k) bytes.push_back(static_cast<char>((v >> (8 * k)) & 0xff));
-    }
-    void i32(int v) { u32(static_cast<std::uint32_t>(v)); }
-    void f64(double v) {
-      std::uint64_t u;
-      std::memcpy(&u, &v, 8);
-      u64(u);
-    }
-  };
-  struct Reader {
-    const std::string& bytes;
-    std::size_t at;
-    const std::string& name;
-    std::uint64_t take(int n) {
-      if (at + n > bytes.size()) throw TableFileError("TabulatedWheel::load: '" + name + "' is truncated");
-      std::uint64_t v = 0;
-      for (int k = 0; k < n; ++k) v |= std::uint64_t(static_cast<unsigned char>(bytes[at + k])) << (8 * k);
-      at += n;
-      return v;
-    }
-    std::uint64_t u64() { return take(8); }
-    std::uint32_t u32() { return static_cast<std::uint32_t>(take(4)); }
-    int i32() { return static_cast<int>(u32()); }
-    double f64() {
-      const std::uint64_t u = take(8);
-      double v;
-      std::memcpy(&v, &u, 8);
-      return v;
-    }
-  };
-  static std::uint64_t fnv1a(std::string_view s) noexcept {
-    std::uint64_t h = 1469598103934665603ull;
-    for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-    return h;
   }
 
   Problem problem_{};

@@ -317,7 +317,7 @@ class WongReeceModel {
     const WongReeceResult r = try_solve(slip, load, want);
     if (r.converged()) return r;
     if (r.status == Status::SinksPastRadius)
-      throw NoEquilibriumError(NoEquilibriumReason::SinksPastRadius, slip, NAN, r.reason);
+      throw NoEquilibriumError(Status::SinksPastRadius, slip, NAN, r.reason);
     throw SolverError(0, r.reason);
   }
 
