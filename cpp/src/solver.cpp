@@ -17,20 +17,13 @@ void throw_if_failed(const Result& r) {
   switch (r.status) {
     case Status::Converged: return;
     case Status::InvalidInput:
-      detail::require(r.slip >= -1.0 && r.slip < 1.0, "slip", r.slip, "in [-1, 1)");
-      detail::require_positive("load", r.load);
-      detail::require_positive("peripheral_speed", r.peripheral_speed);
+      detail::invalid({r.slip, r.load, r.peripheral_speed}, /*raise=*/true);  // names the value where it can
       throw std::invalid_argument(r.reason);
     case Status::Fold:
     case Status::TractionLimit:
     case Status::ContactVanishes:
     case Status::SinksPastRadius:
     case Status::NoRestState: {
-      const NoEquilibriumReason why = r.status == Status::Fold              ? NoEquilibriumReason::Fold
-                                      : r.status == Status::TractionLimit   ? NoEquilibriumReason::TractionLimit
-                                      : r.status == Status::ContactVanishes ? NoEquilibriumReason::ContactVanishes
-                                      : r.status == Status::SinksPastRadius ? NoEquilibriumReason::SinksPastRadius
-                                                                            : NoEquilibriumReason::NoRestState;
       if (std::isfinite(r.last_solved_slip))
         std::snprintf(buf, sizeof buf, "no equilibrium at slip %g (load %g N, peripheral speed %g m/s): %s; the "
                       "equilibrium branch ends at slip %.10g", r.slip, r.load, r.peripheral_speed, r.reason,
@@ -38,7 +31,7 @@ void throw_if_failed(const Result& r) {
       else
         std::snprintf(buf, sizeof buf, "no equilibrium at slip %g (load %g N, peripheral speed %g m/s): %s", r.slip,
                       r.load, r.peripheral_speed, r.reason);
-      throw NoEquilibriumError(why, r.slip, r.last_solved_slip, buf);
+      throw NoEquilibriumError(r.status, r.slip, r.last_solved_slip, buf);
     }
     case Status::WorkLimit:
     case Status::SolverFailure:
