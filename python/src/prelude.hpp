@@ -32,62 +32,31 @@ void register_tabulated(py::module_& m);
 /// (vertical force /W, exit condition /R, Td consistency /W) as a tuple.
 inline py::tuple residual_tuple(const std::array<double, 3>& r) { return py::make_tuple(r[0], r[1], r[2]); }
 
-/// One member of a record: its name, pointer, SI and paper units ("" for options) and docstring.
-template <class T, class M>
-struct Field {
-  using type = M;
-  const char* name;
-  M T::*ptr;
-  const char* unit;
-  const char* paper_unit;
-  const char* doc;
-};
-
-template <class T, class M>
-constexpr Field<T, M> field(const char* name, M T::*ptr, const char* doc) {
-  return {name, ptr, "", "", doc};
-}
-
-template <class T, class M>
-constexpr Field<T, M> quantity(const char* name, M T::*ptr, const char* unit, const char* paper_unit,
-                               const char* doc) {
-  return {name, ptr, unit, paper_unit, doc};
-}
-
-/// A quantity that may be omitted even in a record whose fields are required (it keeps the C++ default).
-template <class T, class M>
-struct OptionalField : Field<T, M> {};
-
-template <class T, class M>
-constexpr OptionalField<T, M> optional_quantity(const char* name, M T::*ptr, const char* unit,
-                                                const char* paper_unit, const char* doc) {
-  return {{name, ptr, unit, paper_unit, doc}};
-}
-
-template <class T, class M>
-constexpr bool is_optional(const Field<T, M>&) { return false; }
-template <class T, class M>
-constexpr bool is_optional(const OptionalField<T, M>&) { return true; }
-
-/// Specialised per record type: `name`, `doc` (a summary; the Parameters section is generated), `fields` (a
-/// tuple of Field) and `required` (true: the keyword constructor has no defaults; false: each keyword defaults to
-/// the C++ default).
-template <class T>
-struct Record;
-
 namespace records {
 
-template <class T, class F>
-void for_each_field(F&& f) {
-  std::apply([&](const auto&... fields) { (f(fields), ...); }, Record<T>::fields);
+using terrawheel::for_each_field;
+
+/// "Axle load W [N].": the docstring of a field, from its table.
+template <class Fld>
+std::string field_doc(const Fld& fld) {
+  std::string doc = fld.doc;
+  if (!doc.empty() && doc[0] >= 'a' && doc[0] <= 'z') doc[0] = static_cast<char>(doc[0] - 'a' + 'A');
+  if (*fld.unit) doc += std::string(" [") + fld.unit + "]";
+  return doc.back() == '.' ? doc : doc + ".";
+}
+
+/// May the field be omitted when building the record from names?
+template <class T, class Fld>
+constexpr bool may_omit(const Fld& fld) {
+  return !FieldTable<T>::required || fld.optional;
 }
 
 template <class T>
 std::string repr(const T& value) {
-  std::string out = std::string(Record<T>::name) + "(";
+  std::string out = std::string(FieldTable<T>::name) + "(";
   bool first = true;
   for_each_field<T>([&](const auto& fld) {
-    out += (first ? "" : ", ") + std::string(fld.name) + "=" + std::string(py::str(py::cast(value.*fld.ptr)));
+    out += (first ? "" : ", ") + std::string(fld.name) + "=" + std::string(py::str(py::cast(value.*fld.member)));
     first = false;
   });
   return out + ")";
@@ -96,7 +65,7 @@ std::string repr(const T& value) {
 template <class T>
 py::dict to_dict(const T& value) {
   py::dict out;
-  for_each_field<T>([&](const auto& fld) { out[fld.name] = py::cast(value.*fld.ptr); });
+  for_each_field<T>([&](const auto& fld) { out[fld.name] = py::cast(value.*fld.member); });
   return out;
 }
 
@@ -128,7 +97,7 @@ std::string suggestion(const py::handle& name) {
 /// Python; for `from_dict`, a ValueError. A value of the wrong type is a TypeError either way.
 template <class T>
 T from_mapping(const py::dict& d, bool keywords) {
-  const std::string call = std::string(Record<T>::name) + (keywords ? "()" : ".from_dict");
+  const std::string call = std::string(FieldTable<T>::name) + (keywords ? "()" : ".from_dict");
   const auto signature_error = [&](const std::string& message) {
     if (keywords) throw py::type_error(call + ": " + message);
     throw py::value_error(call + ": " + message);
@@ -143,14 +112,14 @@ T from_mapping(const py::dict& d, bool keywords) {
   for_each_field<T>([&](const auto& fld) {
     using M = typename std::decay_t<decltype(fld)>::type;
     if (!d.contains(fld.name)) {
-      if (Record<T>::required && !is_optional(fld))
+      if (!may_omit<T>(fld))
         signature_error("missing " + std::string(keywords ? "keyword" : "field") + " '" + fld.name + "'" +
                         (*fld.unit ? std::string(" [") + fld.unit + "]" : std::string()) + " (expected " + expected +
                         ")");
       return;
     }
     try {
-      value.*fld.ptr = d[fld.name].template cast<M>();
+      value.*fld.member = d[fld.name].template cast<M>();
     } catch (const py::cast_error&) {
       const std::string type = py::str(py::type::handle_of(py::cast(M{})).attr("__name__"));
       throw py::type_error(call + ": " + fld.name + " = " + std::string(py::repr(d[fld.name])) + " is not a " + type);
@@ -160,17 +129,17 @@ T from_mapping(const py::dict& d, bool keywords) {
   return value;
 }
 
-/// The class docstring: Record<T>::doc, then a numpydoc Parameters section from the field table (type, C++
+/// The class docstring: FieldTable<T>::doc, then a numpydoc Parameters section from the field table (type, C++
 /// default, field doc) and the ValueError of validate().
 template <class T>
 std::string class_doc() {
-  std::string doc = std::string(Record<T>::doc) + "\n\nParameters\n----------\n";
+  std::string doc = std::string(FieldTable<T>::doc) + "\n\nParameters\n----------\n";
   const T defaults{};
   for_each_field<T>([&](const auto& fld) {
-    const py::object value = py::cast(defaults.*fld.ptr);
+    const py::object value = py::cast(defaults.*fld.member);
     doc += std::string(fld.name) + " : " + std::string(py::str(py::type::handle_of(value).attr("__name__")));
-    if (!Record<T>::required || is_optional(fld)) doc += ", default " + std::string(py::str(value));
-    doc += "\n    " + std::string(fld.doc) + "\n";
+    if (may_omit<T>(fld)) doc += ", default " + std::string(py::str(value));
+    doc += "\n    " + field_doc(fld) + "\n";
   });
   return doc + "\nRaises\n------\nValueError\n    Naming the first invalid field, its value and its valid range.\n";
 }
@@ -179,26 +148,26 @@ std::string class_doc() {
 /// every keyword that may be omitted.
 template <class T>
 std::string signature() {
-  std::string out = std::string(Record<T>::name) + "(*";
+  std::string out = std::string(FieldTable<T>::name) + "(*";
   const T defaults{};
   for_each_field<T>([&](const auto& fld) {
-    const py::object value = py::cast(defaults.*fld.ptr);
+    const py::object value = py::cast(defaults.*fld.member);
     out += ", " + std::string(fld.name) + ": " + std::string(py::str(py::type::handle_of(value).attr("__name__")));
-    if (!Record<T>::required || is_optional(fld)) out += " = " + std::string(py::str(value));
+    if (may_omit<T>(fld)) out += " = " + std::string(py::str(value));
   });
   return out + ")";
 }
 
 }  // namespace records
 
-/// Binds an option's enum from its EnumTable (options.hpp): one member per value, with the value's doc as the
-/// member's __doc__, and a class docstring listing the values.
+/// Binds an enum from its EnumTable: one member per value, with the value's doc as the member's __doc__, and a
+/// class docstring listing the values. `kind`: "enum.Enum", "enum.IntEnum" or "enum.IntFlag".
 template <class E>
-void bind_enum(py::module_& m) {
+void bind_enum(py::module_& m, const char* kind = "enum.Enum") {
   using Table = EnumTable<E>;
   std::string doc = std::string(Table::doc) + "\n\nValues\n------\n";
   for (const auto& v : Table::values) doc += std::string(v.name) + "\n    " + v.doc + "\n";
-  py::native_enum<E> e(m, Table::name, "enum.Enum", doc.c_str());
+  py::native_enum<E> e(m, Table::name, kind, doc.c_str());
   for (const auto& v : Table::values) e.value(v.name, v.value, v.doc);
   e.finalize();
 }
@@ -208,21 +177,21 @@ void bind_enum(py::module_& m) {
 /// `paper_units` (name -> unit, for records of physical quantities).
 template <class T>
 py::class_<T> bind_record(py::module_& m) {
-  py::class_<T> cls(m, Record<T>::name, records::class_doc<T>().c_str());
+  py::class_<T> cls(m, FieldTable<T>::name, records::class_doc<T>().c_str());
   // one keyword constructor that names a wrong, missing or mistyped keyword (pybind11's typed overloads would
   // answer with their signature only)
   cls.def(py::init([](const py::args& args, const py::kwargs& kwargs) {
             if (!args.empty())
-              throw py::type_error(std::string(Record<T>::name) + "() takes keyword arguments only: " +
+              throw py::type_error(std::string(FieldTable<T>::name) + "() takes keyword arguments only: " +
                                    records::signature<T>());
             return records::from_mapping<T>(kwargs, true);
           }),
           (records::signature<T>() + "\n\nKeyword arguments only; see the class docstring.").c_str());
-  py::tuple names(std::tuple_size_v<decltype(Record<T>::fields)>);
+  py::tuple names(field_count<T>);
   py::dict units, paper_units;
   std::size_t k = 0;
   records::for_each_field<T>([&](const auto& fld) {
-    cls.def_readwrite(fld.name, fld.ptr, fld.doc);
+    cls.def_readwrite(fld.name, fld.member, records::field_doc(fld).c_str());
     names[k++] = fld.name;
     if (*fld.unit) {
       units[fld.name] = fld.unit;
@@ -230,6 +199,19 @@ py::class_<T> bind_record(py::module_& m) {
     }
   });
   cls.attr("fields") = names;
+  // inspect.signature(cls) and help(): keyword-only parameters, each of its field's type, with the C++ default where
+  // it may be omitted
+  const py::object parameter = py::module_::import("inspect").attr("Parameter");
+  py::list parameters;
+  const T defaults{};
+  records::for_each_field<T>([&](const auto& fld) {
+    const py::object value = py::cast(defaults.*fld.member);
+    py::dict options;
+    options["annotation"] = py::type::handle_of(value);
+    if (records::may_omit<T>(fld)) options["default"] = value;
+    parameters.append(parameter(fld.name, parameter.attr("KEYWORD_ONLY"), **options));
+  });
+  cls.attr("__signature__") = py::module_::import("inspect").attr("Signature")(parameters);
   if (py::len(units)) {
     cls.attr("units") = units;
     cls.attr("paper_units") = paper_units;
@@ -237,16 +219,19 @@ py::class_<T> bind_record(py::module_& m) {
   cls.def("__repr__", &records::repr<T>);
   cls.def("__eq__", [](const T& a, const T& b) {
     bool equal = true;
-    records::for_each_field<T>([&](const auto& fld) { equal = equal && records::same(a.*fld.ptr, b.*fld.ptr); });
+    records::for_each_field<T>([&](const auto& fld) { equal = equal && records::same(a.*fld.member, b.*fld.member); });
     return equal;
   }, py::is_operator());
   cls.def("to_dict", &records::to_dict<T>,
           "The fields as a dict.\n\nReturns\n-------\ndict\n    Field name -> value, in the order of `fields`.");
-  cls.def_static("from_dict", [](const py::dict& d) { return records::from_mapping<T>(d, false); }, py::arg("mapping"),
+  // a class method (help() names a static one's pybind11 function record as its class)
+  cls.attr("from_dict") = py::module_::import("builtins").attr("classmethod")(py::cpp_function(
+      [](const py::object&, const py::dict& d) { return records::from_mapping<T>(d, false); }, py::name("from_dict"),
+      py::arg("cls"), py::arg("mapping"),
                  "Build from a mapping of field names to values (the inverse of `to_dict`).\n\n"
                  "Parameters\n----------\nmapping : dict\n    Field name -> value; fields with a default may be "
                  "omitted.\n\nRaises\n------\nValueError\n    For a missing or unknown field or an invalid value.\n"
-                 "TypeError\n    For a value of the wrong type.");
+                 "TypeError\n    For a value of the wrong type."));
   cls.def("validate", [](const T& value) { validate(value); },
           "Check every field.\n\nRaises\n------\nValueError\n    Naming the first invalid field and its valid range.");
   cls.def(py::pickle(&records::to_dict<T>, [](const py::dict& d) { return records::from_mapping<T>(d, false); }));

@@ -121,30 +121,9 @@ std::string result_repr(const Result& r) {
 }  // namespace
 
 void register_result(py::module_& m) {
-  py::native_enum<Status>(m, "Status", "enum.IntEnum", "Outcome of a solve.")
-      .value("CONVERGED", Status::Converged, "the equilibrium on the branch")
-      .value("FOLD", Status::Fold, "past a turning point: the branch folds back in slip")
-      .value("TRACTION_LIMIT", Status::TractionLimit, "past where Td reaches -W or +W (the bound |Td| < W)")
-      .value("CONTACT_VANISHES", Status::ContactVanishes, "past where the entry angle falls to min_entry_angle")
-      .value("SINKS_PAST_RADIUS", Status::SinksPastRadius, "the wheel sinks to its axle")
-      .value("NO_REST_STATE", Status::NoRestState, "no rest state, or no slip-0 equilibrium connected to it: no branch")
-      .value("WORK_LIMIT", Status::WorkLimit, "the solve reached NumericalOptions.max_evaluations")
-      .value("SOLVER_FAILURE", Status::SolverFailure, "KINSOL failed otherwise (see Result.reason)")
-      .value("INVALID_INPUT", Status::InvalidInput, "slip, load or peripheral speed out of range")
-      .finalize();
-  py::native_enum<Domain>(m, "Domain", "enum.Enum", "Where a trial state lies relative to the physical domain.")
-      .value("INSIDE", Domain::Inside)
-      .value("SINKS_PAST_RADIUS", Domain::SinksPastRadius, "entry angle at or beyond pi/2, or sinkage to the axle")
-      .value("OUTSIDE", Domain::Outside, "any other impossible state")
-      .finalize();
-  py::native_enum<Warning>(m, "Warning", "enum.IntFlag", "Warnings of a converged Result (bits of Result.warnings).")
-      .value("RATE_LAW_EXTRAPOLATED", Warning::RateLawExtrapolated,
-             "the largest loading speed exceeds Terrain.rate_speed_max")
-      .value("NO_INPUT_POWER", Warning::NoInputPower, "Qd <= 0: efficiency reported as 0")
-      .value("NO_COMPACTION", Warning::NoCompaction, "Lcd = 0: ld (eq. 37) undefined, reported as 0")
-      .value("LOW_SPEED", Warning::LowSpeed,
-             "solve_motion below v_eps: the static state blended with the rolling state at v_eps")
-      .finalize();
+  bind_enum<Status>(m, "enum.IntEnum");
+  bind_enum<Domain>(m);
+  bind_enum<Warning>(m, "enum.IntFlag");
   m.def("status_text", [](Status s) { return to_string(s); }, py::arg("status"),
         "A short description of a status.\n\nParameters\n----------\nstatus : Status\n\n"
         "Returns\n-------\nstr\n    For example 'converged' or 'traction limit'.\n");

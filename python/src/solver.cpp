@@ -260,12 +260,7 @@ void register_solver(py::module_& m) {
         "the skid R omega/V - 1 in [-1, 0);\n    reversing: the mirrored motion's; 0 at rest (V = omega = 0, the "
         "static state); |i| > 1 for\n    speeds of opposite signs (outside the model).\n\n"
         "Raises\n------\nValueError\n    For a speed that is not finite (NaN or infinite).\n");
-  py::native_enum<Sensitivities>(m, "Sensitivities", "enum.Enum", "What a solve computes besides the equilibrium.")
-      .value("NONE", Sensitivities::None, "nothing")
-      .value("OPERATING_POINT", Sensitivities::OperatingParameters,
-             "derivatives with respect to slip, load and peripheral speed")
-      .value("ALL", Sensitivities::All, "and with respect to the 15 terrain constants")
-      .finalize();
+  bind_enum<Sensitivities>(m);
   m.attr("sweep_block") = sweep_block;
   m.attr("case_columns") = case_columns();
   m.def("solve_cases", &solve_cases, py::arg("wheel"), py::arg("terrain"), py::arg("options"), py::arg("numerics"),

@@ -5,43 +5,56 @@
 
 #include "prelude.hpp"
 
-namespace terrawheel::python {
+// The field tables of TableBox and TableResolution (tabulated_wheel.hpp validates them; the tables go next to the
+// structs when that header is split).
+namespace terrawheel {
 
 template <>
-struct Record<TableBox> {
+struct FieldTable<TableBox> {
+  using F = Field<TableBox, double>;
   static constexpr const char* name = "TableBox";
+  static constexpr const char* prefix = "box";
+  static constexpr const char* doc = "The box of signed slip x load x reference speed a TabulatedWheel covers, in SI.";
   static constexpr bool required = true;
   static constexpr auto fields = std::make_tuple(
-      optional_quantity("slip_min", &TableBox::slip_min, "-", "-",
-                        "Smallest slip tabulated, in [-1, 0]: -1 the locked wheel, 0 no braked half; the braked "
-                        "end of the branch bounds it where that is larger."),
-      optional_quantity("slip_max", &TableBox::slip_max, "-", "-",
-                        "Largest slip tabulated, in (0, 1); the branch's end bounds it where that is smaller."),
-      quantity("load_min", &TableBox::load_min, "N", "kN", "Smallest axle load W [N]."),
-      quantity("load_max", &TableBox::load_max, "N", "kN", "Largest axle load W [N] (= load_min: one load)."),
-      quantity("speed_min", &TableBox::speed_min, "m/s", "cm/s",
-               "Smallest reference speed u = max(V, R omega) [m/s] (the Solver's peripheral_speed)."),
-      quantity("speed_max", &TableBox::speed_max, "m/s", "cm/s",
-               "Largest reference speed u [m/s] (= speed_min: one speed)."));
-  static constexpr const char* doc =
-      "The box of signed slip x load x reference speed a TabulatedWheel covers, in SI.";
+      F{"slip_min", &TableBox::slip_min, "-", "-", closed(-1.0, 0.0, "in [-1, 0]"),
+        "smallest slip tabulated, in [-1, 0]: -1 the locked wheel, 0 no braked half; the braked end of the branch "
+        "bounds it where that is larger",
+        true},
+      F{"slip_max", &TableBox::slip_max, "-", "-", {0.0, 1.0, true, true, "in (0, 1)"},
+        "largest slip tabulated, in (0, 1); the branch's end bounds it where that is smaller", true},
+      F{"load_min", &TableBox::load_min, "N", "kN", positive, "smallest axle load W"},
+      F{"load_max", &TableBox::load_max, "N", "kN", positive, "largest axle load W (= load_min: one load)"},
+      F{"speed_min", &TableBox::speed_min, "m/s", "cm/s", positive,
+        "smallest reference speed u = max(V, R omega) (the Solver's peripheral_speed)"},
+      F{"speed_max", &TableBox::speed_max, "m/s", "cm/s", positive,
+        "largest reference speed u (= speed_min: one speed)"});
 };
 
 template <>
-struct Record<TableResolution> {
+struct FieldTable<TableResolution> {
+  using F = Field<TableResolution, int>;
   static constexpr const char* name = "TableResolution";
-  static constexpr bool required = false;
-  static constexpr auto fields = std::make_tuple(
-      field("slip_intervals", &TableResolution::slip_intervals,
-            "Slip intervals above the graded nodes near slip 0, placed by the branch's curvature, in [8, 1000]."),
-      field("load_nodes", &TableResolution::load_nodes, "Chebyshev points per load panel (log W), in [1, 16]."),
-      field("speed_nodes", &TableResolution::speed_nodes,
-            "Chebyshev points per speed panel (log R omega), in [1, 16]."),
-      field("load_panels", &TableResolution::load_panels, "Panels of equal width in log W, in [1, 64]."),
-      field("speed_panels", &TableResolution::speed_panels, "Panels of equal width in log R omega, in [1, 64]."));
+  static constexpr const char* prefix = "resolution";
   static constexpr const char* doc =
       "How finely a TabulatedWheel samples its box. The evaluation cost grows with load_nodes * speed_nodes.";
+  static constexpr bool required = false;
+  static constexpr auto fields = std::make_tuple(
+      F{"slip_intervals", &TableResolution::slip_intervals, "", "", closed(8, 1000, "an integer in [8, 1000]"),
+        "slip intervals above the graded nodes near slip 0, placed by the branch's curvature, in [8, 1000]"},
+      F{"load_nodes", &TableResolution::load_nodes, "", "", closed(1, 16, "an integer in [1, 16]"),
+        "Chebyshev points per load panel (log W), in [1, 16]"},
+      F{"speed_nodes", &TableResolution::speed_nodes, "", "", closed(1, 16, "an integer in [1, 16]"),
+        "Chebyshev points per speed panel (log R omega), in [1, 16]"},
+      F{"load_panels", &TableResolution::load_panels, "", "", closed(1, 64, "an integer in [1, 64]"),
+        "panels of equal width in log W, in [1, 64]"},
+      F{"speed_panels", &TableResolution::speed_panels, "", "", closed(1, 64, "an integer in [1, 64]"),
+        "panels of equal width in log R omega, in [1, 64]"});
 };
+
+}  // namespace terrawheel
+
+namespace terrawheel::python {
 
 namespace {
 

@@ -9,59 +9,6 @@
 
 namespace terrawheel::python {
 
-template <>
-struct Record<BekkerSoil> {
-  static constexpr const char* name = "BekkerSoil";
-  static constexpr bool required = true;
-  static constexpr auto fields = std::make_tuple(
-      quantity("n", &BekkerSoil::n, "-", "-", "Sinkage exponent n [-] (Chrono SCM: Bekker_n)."),
-      quantity("kc", &BekkerSoil::kc, "N/m^(n+1)", "kN/m^(n+1)",
-               "Cohesive modulus k_c [N/m^(n+1)] (Chrono SCM: Bekker_Kc)."),
-      quantity("kphi", &BekkerSoil::kphi, "N/m^(n+2)", "kN/m^(n+2)",
-               "Frictional modulus k_phi [N/m^(n+2)] (Chrono SCM: Bekker_Kphi)."),
-      quantity("cohesion", &BekkerSoil::cohesion, "Pa", "kPa",
-               "Mohr-Coulomb cohesion c [Pa] (Chrono SCM: Mohr_cohesion)."),
-      quantity("friction_angle", &BekkerSoil::friction_angle, "rad", "deg",
-               "Internal friction angle phi [rad] (Chrono SCM: Mohr_friction, in degrees there)."),
-      quantity("shear_deformation_modulus", &BekkerSoil::shear_deformation_modulus, "m", "cm",
-               "Janosi-Hanamoto shear deformation modulus K [m] (Chrono SCM: Janosi_shear)."));
-  static constexpr const char* doc =
-      "A Bekker-Wong soil: p = (kc/b + kphi) z^n, tau_max = c + sigma tan(phi), Janosi-Hanamoto K. SI units; "
-      "every field is required and validated (docs/soils.md).";
-};
-
-template <>
-struct Record<ReeceSoil> {
-  static constexpr const char* name = "ReeceSoil";
-  static constexpr bool required = true;
-  static constexpr auto fields = std::make_tuple(
-      quantity("n", &ReeceSoil::n, "-", "-", "Sinkage exponent n [-]."),
-      quantity("k1", &ReeceSoil::k1, "Pa", "kPa", "Cohesive modulus k1 of p = (k1 + b k2)(z/b)^n [Pa]."),
-      quantity("k2", &ReeceSoil::k2, "N/m^3", "kN/m^3", "Frictional modulus k2 [N/m^3]."),
-      quantity("cohesion", &ReeceSoil::cohesion, "Pa", "kPa", "Mohr-Coulomb cohesion c [Pa]."),
-      quantity("friction_angle", &ReeceSoil::friction_angle, "rad", "deg", "Internal friction angle phi [rad]."),
-      quantity("shear_deformation_modulus", &ReeceSoil::shear_deformation_modulus, "m", "cm",
-               "Janosi-Hanamoto shear deformation modulus K [m]."));
-  static constexpr const char* doc =
-      "A soil in Reece's form: p = (k1 + b k2)(z/b)^n, tau_max = c + sigma tan(phi), Janosi-Hanamoto K. SI units; "
-      "every field is required and validated (docs/soils.md).";
-};
-
-template <>
-struct Record<WongReeceOptions> {
-  static constexpr const char* name = "WongReeceOptions";
-  static constexpr bool required = false;
-  static constexpr auto fields = std::make_tuple(
-      field("c1", &WongReeceOptions::c1, "theta_m = (c1 + c2 i) theta_f: the constant part (Wong & Reece: 0.43)."),
-      field("c2", &WongReeceOptions::c2, "The slip coefficient of theta_m (Wong & Reece: 0.32)."),
-      field("rear_angle_ratio", &WongReeceOptions::rear_angle_ratio,
-            "theta_r / theta_f: the rear contact behind the bottom-dead-centre (0: none)."),
-      field("skid_transition", &WongReeceOptions::skid_transition, EnumTable<SkidTransition>::doc),
-      field("quadrature_nodes", &WongReeceOptions::quadrature_nodes,
-            "Gauss-Legendre nodes per smooth piece of every integral."));
-  static constexpr const char* doc = "The choices of the Wong-Reece model (docs/wong_reece.md).";
-};
-
 namespace {
 
 py::array_t<double> sensitivity_of(const WongReeceResult& r) {

@@ -46,13 +46,10 @@ from ._core import (
     Wheel,
     default_low_speed,
     min_entry_angle,
-    no_equilibrium,
     result_fields,
     sensitivity_outputs,
     sensitivity_parameters,
     motion_parameters,
-    slip_ratio,
-    status_text,
 )
 from .params import ParameterFileError, load_parameters, load_terrain, load_wheel, save_parameters
 from .solver import Solver
@@ -60,6 +57,12 @@ from .sweep import Optimum, SweepResult
 from .tabulated import TabulatedValues, TabulatedWheel
 from . import soils  # noqa: E402 (adds Terrain.from_bekker and Terrain.to_bekker)
 from .wong_reece import WongReece, WongReeceSweep
+from ._signatures import public
+
+# Python functions of this module (help() and the stubs read them as such), calling the core
+no_equilibrium = public(_core.no_equilibrium)
+slip_ratio = public(_core.slip_ratio)
+status_text = public(_core.status_text)
 
 __version__ = _core.__version__
 

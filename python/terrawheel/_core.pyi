@@ -50,10 +50,17 @@ class Wheel:
     radius: float
     width: float
     peripheral_speed: float
-    def __init__(self, *, load: float, radius: float, width: float, peripheral_speed: float) -> None: ...
+    def __init__(
+        self,
+        *,
+        load: float,
+        radius: float,
+        width: float,
+        peripheral_speed: float,
+    ) -> None: ...
     def to_dict(self) -> Dict[str, float]: ...
-    @staticmethod
-    def from_dict(mapping: Mapping[str, float]) -> Wheel: ...
+    @classmethod
+    def from_dict(cls, mapping: Mapping[str, float]) -> Wheel: ...
     def validate(self) -> None: ...
 
 class Terrain:
@@ -75,8 +82,8 @@ class Terrain:
     c0: float
     c1: float
     c2: float
-    rate_speed_min: float  # NaN: unknown
-    rate_speed_max: float  # NaN: unknown
+    rate_speed_min: float
+    rate_speed_max: float
     def __init__(
         self,
         *,
@@ -99,8 +106,8 @@ class Terrain:
         rate_speed_max: float = ...,
     ) -> None: ...
     def to_dict(self) -> Dict[str, float]: ...
-    @staticmethod
-    def from_dict(mapping: Mapping[str, float]) -> Terrain: ...
+    @classmethod
+    def from_dict(cls, mapping: Mapping[str, float]) -> Terrain: ...
     def validate(self) -> None: ...
 
 class SwitchPoint(enum.Enum):
@@ -181,8 +188,8 @@ class ModelOptions:
         braking_efficiency: BrakingEfficiency = ...,
     ) -> None: ...
     def to_dict(self) -> Dict[str, Any]: ...
-    @staticmethod
-    def from_dict(mapping: Mapping[str, Any]) -> ModelOptions: ...
+    @classmethod
+    def from_dict(cls, mapping: Mapping[str, Any]) -> ModelOptions: ...
     def validate(self) -> None: ...
 
 class NumericalOptions:
@@ -190,10 +197,18 @@ class NumericalOptions:
     quadrature_nodes: int
     tolerance: float
     max_iterations: int
-    def __init__(self, *, quadrature_nodes: int = ..., tolerance: float = ..., max_iterations: int = ...) -> None: ...
+    max_evaluations: int
+    def __init__(
+        self,
+        *,
+        quadrature_nodes: int = 24,
+        tolerance: float = 1e-11,
+        max_iterations: int = 30,
+        max_evaluations: int = 5000,
+    ) -> None: ...
     def to_dict(self) -> Dict[str, Any]: ...
-    @staticmethod
-    def from_dict(mapping: Mapping[str, Any]) -> NumericalOptions: ...
+    @classmethod
+    def from_dict(cls, mapping: Mapping[str, Any]) -> NumericalOptions: ...
     def validate(self) -> None: ...
 
 class PaperSpeed(enum.Enum):
@@ -415,8 +430,8 @@ class TableBox:
         speed_max: float,
     ) -> None: ...
     def to_dict(self) -> Dict[str, float]: ...
-    @staticmethod
-    def from_dict(mapping: Mapping[str, float]) -> TableBox: ...
+    @classmethod
+    def from_dict(cls, mapping: Mapping[str, float]) -> TableBox: ...
     def validate(self) -> None: ...
 
 class TableResolution:
@@ -436,8 +451,8 @@ class TableResolution:
         speed_panels: int = 1,
     ) -> None: ...
     def to_dict(self) -> Dict[str, int]: ...
-    @staticmethod
-    def from_dict(mapping: Mapping[str, int]) -> TableResolution: ...
+    @classmethod
+    def from_dict(cls, mapping: Mapping[str, int]) -> TableResolution: ...
     def validate(self) -> None: ...
 
 class TabulatedWheel:
@@ -497,11 +512,19 @@ class BekkerSoil:
     cohesion: float
     friction_angle: float
     shear_deformation_modulus: float
-    def __init__(self, *, n: float, kc: float, kphi: float, cohesion: float, friction_angle: float,
-                 shear_deformation_modulus: float) -> None: ...
+    def __init__(
+        self,
+        *,
+        n: float,
+        kc: float,
+        kphi: float,
+        cohesion: float,
+        friction_angle: float,
+        shear_deformation_modulus: float,
+    ) -> None: ...
     def to_dict(self) -> Dict[str, float]: ...
-    @staticmethod
-    def from_dict(mapping: Mapping[str, float]) -> BekkerSoil: ...
+    @classmethod
+    def from_dict(cls, mapping: Mapping[str, float]) -> BekkerSoil: ...
     def validate(self) -> None: ...
 
 class ReeceSoil:
@@ -514,11 +537,19 @@ class ReeceSoil:
     cohesion: float
     friction_angle: float
     shear_deformation_modulus: float
-    def __init__(self, *, n: float, k1: float, k2: float, cohesion: float, friction_angle: float,
-                 shear_deformation_modulus: float) -> None: ...
+    def __init__(
+        self,
+        *,
+        n: float,
+        k1: float,
+        k2: float,
+        cohesion: float,
+        friction_angle: float,
+        shear_deformation_modulus: float,
+    ) -> None: ...
     def to_dict(self) -> Dict[str, float]: ...
-    @staticmethod
-    def from_dict(mapping: Mapping[str, float]) -> ReeceSoil: ...
+    @classmethod
+    def from_dict(cls, mapping: Mapping[str, float]) -> ReeceSoil: ...
     def validate(self) -> None: ...
 
 class SkidTransition(enum.Enum):
@@ -532,11 +563,18 @@ class WongReeceOptions:
     rear_angle_ratio: float
     skid_transition: SkidTransition
     quadrature_nodes: int
-    def __init__(self, *, c1: float = 0.43, c2: float = 0.32, rear_angle_ratio: float = 0.0,
-                 skid_transition: SkidTransition = ..., quadrature_nodes: int = 32) -> None: ...
+    def __init__(
+        self,
+        *,
+        c1: float = 0.43,
+        c2: float = 0.32,
+        rear_angle_ratio: float = 0.0,
+        skid_transition: SkidTransition = ...,
+        quadrature_nodes: int = 32,
+    ) -> None: ...
     def to_dict(self) -> Dict[str, Any]: ...
-    @staticmethod
-    def from_dict(mapping: Mapping[str, Any]) -> WongReeceOptions: ...
+    @classmethod
+    def from_dict(cls, mapping: Mapping[str, Any]) -> WongReeceOptions: ...
     def validate(self) -> None: ...
 
 wong_reece_outputs: Tuple[str, ...]

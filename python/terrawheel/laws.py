@@ -10,14 +10,15 @@ each accepts floats or numpy arrays (broadcast as in numpy) by keyword:
 """
 
 from ._core import laws as _laws
+from ._signatures import public
 
-size_effect = _laws.size_effect
-velocity_factor = _laws.velocity_factor
-loading_pressure = _laws.loading_pressure
-unloading_pressure = _laws.unloading_pressure
-shear_fraction = _laws.shear_fraction
-shear_stress = _laws.shear_stress
-slip_sinkage = _laws.slip_sinkage
+size_effect = public(_laws.size_effect)
+velocity_factor = public(_laws.velocity_factor)
+loading_pressure = public(_laws.loading_pressure)
+unloading_pressure = public(_laws.unloading_pressure)
+shear_fraction = public(_laws.shear_fraction)
+shear_stress = public(_laws.shear_stress)
+slip_sinkage = public(_laws.slip_sinkage)
 
 __all__ = [
     "loading_pressure",

@@ -5,12 +5,13 @@ from importlib import resources
 
 from ._core import PaperSpeed
 from ._core import presets as _presets
+from ._signatures import public
 
 energy_consistent_speed_cm_s = _presets.energy_consistent_speed_cm_s
-muro1993_wheel = _presets.muro1993_wheel
-muro1993_terrain = _presets.muro1993_terrain
-muro1993_wheel_paper_units = _presets.muro1993_wheel_paper_units
-muro1993_terrain_paper_units = _presets.muro1993_terrain_paper_units
+muro1993_wheel = public(_presets.muro1993_wheel)
+muro1993_terrain = public(_presets.muro1993_terrain)
+muro1993_wheel_paper_units = public(_presets.muro1993_wheel_paper_units)
+muro1993_terrain_paper_units = public(_presets.muro1993_terrain_paper_units)
 
 
 def muro1993(peripheral_speed=PaperSpeed.PRINTED):

@@ -8,23 +8,24 @@ scalars or numpy arrays. The paper's slip-sinkage law (eq. 23) gives s_s in cm f
 import math
 
 from ._core import units as _units
+from ._signatures import public
 
 cm = _units.cm
 kN = _units.kN
 kPa = _units.kPa
 
-kc_from_paper = _units.kc_from_paper
-kc_to_paper = _units.kc_to_paper
-kphi_from_paper = _units.kphi_from_paper
-kphi_to_paper = _units.kphi_to_paper
-lam_from_paper = _units.lam_from_paper
-lam_to_paper = _units.lam_to_paper
-c0_from_paper = _units.c0_from_paper
-c0_to_paper = _units.c0_to_paper
-terrain_from_paper = _units.terrain_from_paper
-terrain_to_paper = _units.terrain_to_paper
-wheel_from_paper = _units.wheel_from_paper
-wheel_to_paper = _units.wheel_to_paper
+kc_from_paper = public(_units.kc_from_paper)
+kc_to_paper = public(_units.kc_to_paper)
+kphi_from_paper = public(_units.kphi_from_paper)
+kphi_to_paper = public(_units.kphi_to_paper)
+lam_from_paper = public(_units.lam_from_paper)
+lam_to_paper = public(_units.lam_to_paper)
+c0_from_paper = public(_units.c0_from_paper)
+c0_to_paper = public(_units.c0_to_paper)
+terrain_from_paper = public(_units.terrain_from_paper)
+terrain_to_paper = public(_units.terrain_to_paper)
+wheel_from_paper = public(_units.wheel_from_paper)
+wheel_to_paper = public(_units.wheel_to_paper)
 
 # How the paper shows each SI unit of `terrawheel.result_fields`: (unit, factor from SI).
 _PAPER_DISPLAY = {

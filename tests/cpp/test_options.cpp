@@ -5,7 +5,9 @@
 
 #include <cstring>
 #include <stdexcept>
+#include <cmath>
 #include <string>
+#include <type_traits>
 
 #include <terrawheel/terrawheel.hpp>
 
@@ -55,6 +57,83 @@ TEST_CASE("each option's table drives its names and its validation") {
   check_table(&ModelOptions::eccentricity_moment, "eccentricity_moment");
   check_table(&ModelOptions::resultant_angle, "resultant_angle");
   check_table(&ModelOptions::corrected_entry, "corrected_entry");
+  check_table(&ModelOptions::skid_sinkage, "skid_sinkage");
+  check_table(&ModelOptions::braking_efficiency, "braking_efficiency");
+}
+
+namespace {
+
+/// Every field of a valid record set just outside its range is refused by validate() with the message its table
+/// row gives; every enum field of ModelOptions is a reading whose table starts with its tag.
+template <class T>
+void check_fields(const T& valid) {
+  CHECK_NOTHROW(validate(valid));
+  int fields = 0;
+  for_each_field<T>([&](const auto& fld) {
+    using M = typename std::decay_t<decltype(fld)>::type;
+    ++fields;
+    CHECK(std::strlen(fld.doc) > 0);
+    T bad = valid;
+    std::string shown;
+    if constexpr (std::is_enum_v<M>) {
+      bad.*fld.member = static_cast<M>(enum_count<M>);
+      shown = std::to_string(enum_count<M>) + " is invalid: must be a value of " + EnumTable<M>::name;
+    } else if constexpr (std::is_integral_v<M>) {
+      bad.*fld.member = static_cast<M>(fld.range.lo) - 1;
+      shown = std::to_string(bad.*fld.member) + " is invalid: must be " + fld.range.text;
+    } else {
+      bad.*fld.member = fld.optional ? -1.0 : NAN;
+      shown = std::string(fld.optional ? "-1" : "nan") + " is invalid: must be " + fld.range.text;
+    }
+    const std::string expected = std::string(FieldTable<T>::prefix) + "." + fld.name + " = " + shown;
+    try {
+      validate(bad);
+      FAIL("validate accepted " << expected);
+    } catch (const std::invalid_argument& e) {
+      CHECK(std::string(e.what()).rfind(expected, 0) == 0);
+    }
+  });
+  CHECK(fields == field_count<T>);
+}
+
+}  // namespace
+
+TEST_CASE("each record's field table drives validate(): the field, the value and the range of its row") {
+  check_fields(presets::muro1993_wheel());
+  Terrain t = presets::muro1993_terrain();
+  t.rate_speed_min = 0.001;
+  t.rate_speed_max = 0.2;
+  check_fields(t);
+  check_fields(ModelOptions{});
+  check_fields(NumericalOptions{});
+  CHECK(field_count<NumericalOptions> == 4);  // max_evaluations included
+}
+
+TEST_CASE("the field table of Terrain starts with its 15 constants, in the order of terrain_constants") {
+  int k = 0;
+  for_each_field<Terrain>([&](const auto& fld) {
+    if (k < terrain_constant_count) CHECK(std::string(fld.name) == terrain_constant_names[k]);
+    ++k;
+  });
+  CHECK(k == terrain_constant_count + 2);  // and the rate-law speed range
+}
+
+TEST_CASE("Status, Warning, Sensitivities and Domain are each one table") {
+  CHECK(status_count == 9);
+  for (int k = 0; k < status_count; ++k) {
+    const auto& row = EnumTable<Status>::values[k];
+    CHECK(std::string(to_string(row.value)) == row.text);
+    CHECK(no_equilibrium(row.value) == row.no_equilibrium);
+    CHECK(std::string(enum_name(row.value)) == row.name);
+  }
+  CHECK(std::string(to_string(Status::TractionLimit)) == "traction limit");
+  CHECK(no_equilibrium(Status::Fold));
+  CHECK_FALSE(no_equilibrium(Status::WorkLimit));
+  CHECK(std::string(to_string(static_cast<Status>(status_count))) == "unknown");
+  CHECK(std::string(enum_name(NoCompaction)) == "NO_COMPACTION");  // flags: by bit
+  CHECK(enum_count<Warning> == 4);
+  CHECK(std::string(enum_name(Sensitivities::OperatingParameters)) == "OPERATING_POINT");
+  CHECK(std::string(enum_name(Domain::SinksPastRadius)) == "SINKS_PAST_RADIUS");
 }
 
 TEST_CASE("the defaults are values of the tables") {

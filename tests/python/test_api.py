@@ -2,8 +2,10 @@
 """The Python API: results, errors, input validation, sweeps, distributions, conversions to other containers."""
 
 import copy
+import enum
 import math
 import pickle
+import pydoc
 import sys
 
 import numpy as np
@@ -595,3 +597,27 @@ def test_type_stubs_match_the_module():
     result = classes["Result"][1]
     assert set(FIELDS) | {"status", "reason", "warnings", "end_state", "sensitivity", "derivative"} <= result
     assert {"solve", "try_solve", "sweep", "solve_batch", "distribution", "evaluate"} <= classes["Solver"][1]
+
+
+def test_every_numerical_option_is_a_keyword():
+    # the table of NumericalOptions drives the binding: max_evaluations, named by WORK_LIMIT's messages, is settable
+    numerics = tw.NumericalOptions(max_evaluations=10)
+    assert numerics.max_evaluations == 10 and "max_evaluations" in tw.NumericalOptions.fields
+    assert tw.NumericalOptions.from_dict(numerics.to_dict()) == numerics
+    with pytest.raises(ValueError, match=r"^numerics\.max_evaluations = 9 is invalid: must be an integer in \[10, "):
+        tw.NumericalOptions(max_evaluations=9)
+
+
+@pytest.mark.parametrize("record", [tw.Wheel, tw.Terrain, tw.ModelOptions, tw.NumericalOptions, tw.TableBox,
+                                    tw.TableResolution, tw.BekkerSoil, tw.ReeceSoil, tw.WongReeceOptions])
+def test_record_signature_names_every_field(record):
+    import inspect
+
+    parameters = inspect.signature(record).parameters
+    assert tuple(parameters) == record.fields
+    assert all(p.kind is inspect.Parameter.KEYWORD_ONLY for p in parameters.values())
+    assert all(p.annotation in (float, int) or issubclass(p.annotation, enum.Enum) for p in parameters.values())
+    defaults = {name: p.default for name, p in parameters.items() if p.default is not inspect.Parameter.empty}
+    if defaults and len(defaults) == len(parameters):  # a record of settings: the defaults build the default record
+        assert record(**defaults) == record()
+    assert "pybind11_detail" not in pydoc.render_doc(record, renderer=pydoc.plaintext)

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "terrawheel/errors.hpp"
+#include "terrawheel/tables.hpp"
 
 namespace terrawheel {
 
@@ -67,38 +68,62 @@ T pressure_coefficient(const BasicReeceSoil<T>& s, double b) {
   return (s.k1 + b * s.k2) / pow(T(b), s.n);
 }
 
-namespace detail {
+template <>
+struct FieldTable<BekkerSoil> {
+  using F = Field<BekkerSoil, double>;
+  static constexpr const char* name = "BekkerSoil";
+  static constexpr const char* prefix = "soil";
+  static constexpr const char* doc =
+      "A Bekker-Wong soil: p = (kc/b + kphi) z^n, tau_max = c + sigma tan(phi), Janosi-Hanamoto K. SI units; "
+      "every field is required and validated (docs/soils.md).";
+  static constexpr bool required = true;
+  static constexpr auto fields = std::make_tuple(
+      F{"n", &BekkerSoil::n, "-", "-", above_up_to(0.0, 2.0, "in (0, 2]"), "sinkage exponent n (Chrono SCM: Bekker_n)"},
+      F{"kc", &BekkerSoil::kc, "N/m^(n+1)", "kN/m^(n+1)", non_negative,
+        "cohesive modulus k_c (Chrono SCM: Bekker_Kc)"},
+      F{"kphi", &BekkerSoil::kphi, "N/m^(n+2)", "kN/m^(n+2)", non_negative,
+        "frictional modulus k_phi (Chrono SCM: Bekker_Kphi)"},
+      F{"cohesion", &BekkerSoil::cohesion, "Pa", "kPa", non_negative,
+        "Mohr-Coulomb cohesion c (Chrono SCM: Mohr_cohesion)"},
+      F{"friction_angle", &BekkerSoil::friction_angle, "rad", "deg",
+        closed(0.0, 1.4, "in [0, 1.4] rad (0 to 80 degrees; in radians, not degrees)"),
+        "internal friction angle phi (Chrono SCM: Mohr_friction, in degrees there)"},
+      F{"shear_deformation_modulus", &BekkerSoil::shear_deformation_modulus, "m", "cm",
+        above_up_to(0.0, 1.0, "in (0, 1] m (Janosi-Hanamoto K, in metres: typically 1 mm to 5 cm)"),
+        "Janosi-Hanamoto shear deformation modulus K (Chrono SCM: Janosi_shear)"});
+};
 
-/// The checks every form shares: the exponent and the shear constants.
-template <class S>
-void validate_shear_and_exponent(const S& s, const char* n, const char* c, const char* phi, const char* k) {
-  require_in(n, s.n, 0.0, 2.0, "in (0, 2]");
-  require_non_negative(c, s.cohesion);
-  require(std::isfinite(s.friction_angle) && s.friction_angle >= 0.0 && s.friction_angle <= 1.4, phi,
-          s.friction_angle, "in [0, 1.4] rad (0 to 80 degrees; in radians, not degrees)");
-  require(std::isfinite(s.shear_deformation_modulus) && s.shear_deformation_modulus > 0.0 &&
-              s.shear_deformation_modulus <= 1.0,
-          k, s.shear_deformation_modulus, "in (0, 1] m (Janosi-Hanamoto K, in metres: typically 1 mm to 5 cm)");
-}
-
-}  // namespace detail
+template <>
+struct FieldTable<ReeceSoil> {
+  using F = Field<ReeceSoil, double>;
+  static constexpr const char* name = "ReeceSoil";
+  static constexpr const char* prefix = "soil";
+  static constexpr const char* doc =
+      "A soil in Reece's form: p = (k1 + b k2)(z/b)^n, tau_max = c + sigma tan(phi), Janosi-Hanamoto K. SI units; "
+      "every field is required and validated (docs/soils.md).";
+  static constexpr bool required = true;
+  static constexpr auto fields = std::make_tuple(
+      F{"n", &ReeceSoil::n, "-", "-", above_up_to(0.0, 2.0, "in (0, 2]"), "sinkage exponent n"},
+      F{"k1", &ReeceSoil::k1, "Pa", "kPa", non_negative, "cohesive modulus k1 of p = (k1 + b k2)(z/b)^n"},
+      F{"k2", &ReeceSoil::k2, "N/m^3", "kN/m^3", non_negative, "frictional modulus k2"},
+      F{"cohesion", &ReeceSoil::cohesion, "Pa", "kPa", non_negative, "Mohr-Coulomb cohesion c"},
+      F{"friction_angle", &ReeceSoil::friction_angle, "rad", "deg",
+        closed(0.0, 1.4, "in [0, 1.4] rad (0 to 80 degrees; in radians, not degrees)"), "internal friction angle phi"},
+      F{"shear_deformation_modulus", &ReeceSoil::shear_deformation_modulus, "m", "cm",
+        above_up_to(0.0, 1.0, "in (0, 1] m (Janosi-Hanamoto K, in metres: typically 1 mm to 5 cm)"),
+        "Janosi-Hanamoto shear deformation modulus K"});
+};
 
 /// Throws std::invalid_argument naming the first invalid field.
 inline void validate(const BekkerSoil& s) {
-  using namespace detail;
-  require_non_negative("soil.kc", s.kc);
-  require_non_negative("soil.kphi", s.kphi);
-  require(s.kc + s.kphi > 0.0, "soil.kc + soil.kphi", s.kc + s.kphi, "> 0 (the soil must resist loading)");
-  validate_shear_and_exponent(s, "soil.n", "soil.cohesion", "soil.friction_angle", "soil.shear_deformation_modulus");
+  detail::validate_fields(s);
+  detail::require(s.kc + s.kphi > 0.0, "soil.kc + soil.kphi", s.kc + s.kphi, "> 0 (the soil must resist loading)");
 }
 
 /// Throws std::invalid_argument naming the first invalid field.
 inline void validate(const ReeceSoil& s) {
-  using namespace detail;
-  require_non_negative("soil.k1", s.k1);
-  require_non_negative("soil.k2", s.k2);
-  require(s.k1 + s.k2 > 0.0, "soil.k1 + soil.k2", s.k1 + s.k2, "> 0 (the soil must resist loading)");
-  validate_shear_and_exponent(s, "soil.n", "soil.cohesion", "soil.friction_angle", "soil.shear_deformation_modulus");
+  detail::validate_fields(s);
+  detail::require(s.k1 + s.k2 > 0.0, "soil.k1 + soil.k2", s.k1 + s.k2, "> 0 (the soil must resist loading)");
 }
 
 }  // namespace terrawheel

@@ -4,24 +4,10 @@
 /// Readings of the paper's ambiguities (docs/model.md, A1-A8) and numerical settings.
 
 #include <array>
-#include <string>
 
-#include "terrawheel/errors.hpp"
+#include "terrawheel/tables.hpp"
 
 namespace terrawheel {
-
-/// One value of an option's enum: the value, its name (the Python enum member) and its meaning.
-template <class E>
-struct EnumValue {
-  E value;
-  const char* name;
-  const char* doc;
-};
-
-/// The one table of an enum, specialised below for every option: `name`, `doc` and `values` in value order
-/// (0, 1, ...). It drives the names in C++ (enum_name) and Python (the bindings), the stubs and validate().
-template <class E>
-struct EnumTable;
 
 /// A1: where eq. 17 switches from loading to unloading. Values and meanings: EnumTable<SwitchPoint>.
 enum class SwitchPoint { MaxDeformation, BottomDeadCentre, MaxStress };
@@ -175,27 +161,6 @@ struct EnumTable<BrakingEfficiency> {
   }};
 };
 
-/// Number of values of an option's enum.
-template <class E>
-inline constexpr int enum_count = static_cast<int>(EnumTable<E>::values.size());
-
-namespace detail {
-template <class E>
-constexpr bool in_value_order() {
-  for (int k = 0; k < enum_count<E>; ++k)
-    if (static_cast<int>(EnumTable<E>::values[k].value) != k) return false;
-  return true;
-}
-}  // namespace detail
-
-/// The name of an option's value (e.g. "MAX_DEFORMATION"), or "invalid" for a value outside its table.
-template <class E>
-constexpr const char* enum_name(E e) noexcept {
-  static_assert(detail::in_value_order<E>(), "EnumTable values must be listed in value order");
-  const int k = static_cast<int>(e);
-  return k >= 0 && k < enum_count<E> ? EnumTable<E>::values[k].name : "invalid";
-}
-
 /// One reading of every ambiguity of the paper. The defaults are argued in docs/model.md.
 struct ModelOptions {
   SwitchPoint switch_point = SwitchPoint::MaxDeformation;
@@ -221,44 +186,56 @@ struct NumericalOptions {
 };
 
 namespace detail {
-/// Throws std::invalid_argument unless e is a value of its EnumTable.
+/// The field of a reading: an enum, described by its EnumTable.
 template <class E>
-void require_enum(E e, const char* option) {
-  static_assert(in_value_order<E>(), "EnumTable values must be listed in value order");
-  const int k = static_cast<int>(e);
-  if (k >= 0 && k < enum_count<E>) return;
-  const std::string range =
-      std::string("a value of ") + EnumTable<E>::name + " (0 to " + std::to_string(enum_count<E> - 1) + ")";
-  throw_invalid(option, k, range.c_str());
+constexpr Field<ModelOptions, E> reading(const char* name, E ModelOptions::*member) {
+  return {name, member, "", "", any_enum_value, EnumTable<E>::doc};
 }
 }  // namespace detail
 
-inline void validate(const ModelOptions& o) {
-  detail::require_enum(o.switch_point, "options.switch_point");
-  detail::require_enum(o.velocity_effect, "options.velocity_effect");
-  detail::require_enum(o.slip_sinkage, "options.slip_sinkage");
-  detail::require_enum(o.compaction_speed, "options.compaction_speed");
-  detail::require_enum(o.compaction_factor, "options.compaction_factor");
-  detail::require_enum(o.rut_plate, "options.rut_plate");
-  detail::require_enum(o.eccentricity_moment, "options.eccentricity_moment");
-  detail::require_enum(o.resultant_angle, "options.resultant_angle");
-  detail::require_enum(o.corrected_entry, "options.corrected_entry");
-  detail::require_enum(o.skid_sinkage, "options.skid_sinkage");
-  detail::require_enum(o.braking_efficiency, "options.braking_efficiency");
-  // the literal sum costs one stress evaluation per term in every residual evaluation
-  detail::require(o.slip_sinkage_steps >= 1 && o.slip_sinkage_steps <= 1000, "options.slip_sinkage_steps",
-                  o.slip_sinkage_steps, "an integer in [1, 1000]");
-}
+template <>
+struct FieldTable<ModelOptions> {
+  using O = ModelOptions;
+  static constexpr const char* name = "ModelOptions";
+  static constexpr const char* prefix = "options";
+  static constexpr const char* doc =
+      "One reading of every ambiguity of the paper (docs/model.md, A1-A8) and of its extension to braking (A9-A10).";
+  static constexpr bool required = false;
+  static constexpr auto fields = std::make_tuple(
+      detail::reading("switch_point", &O::switch_point), detail::reading("velocity_effect", &O::velocity_effect),
+      detail::reading("slip_sinkage", &O::slip_sinkage),
+      // the literal sum costs one stress evaluation per term in every residual evaluation
+      Field<O, int>{"slip_sinkage_steps", &O::slip_sinkage_steps, "", "", closed(1, 1000, "an integer in [1, 1000]"),
+                    "N of eq. 29 for SlipSinkage.LITERAL_SUM"},
+      detail::reading("compaction_speed", &O::compaction_speed), detail::reading("compaction_factor", &O::compaction_factor),
+      detail::reading("rut_plate", &O::rut_plate), detail::reading("eccentricity_moment", &O::eccentricity_moment),
+      detail::reading("resultant_angle", &O::resultant_angle), detail::reading("corrected_entry", &O::corrected_entry),
+      detail::reading("skid_sinkage", &O::skid_sinkage), detail::reading("braking_efficiency", &O::braking_efficiency));
+};
 
-inline void validate(const NumericalOptions& o) {
-  detail::require(o.quadrature_nodes >= 2 && o.quadrature_nodes <= 256, "numerics.quadrature_nodes",
-                  o.quadrature_nodes, "an integer in [2, 256]");
-  detail::require(o.tolerance >= 1e-15 && o.tolerance <= 1e-3, "numerics.tolerance", o.tolerance,
-                  "in [1e-15, 1e-3]");
-  detail::require(o.max_iterations >= 1 && o.max_iterations <= 10000, "numerics.max_iterations", o.max_iterations,
-                  "an integer in [1, 10000]");
-  detail::require(o.max_evaluations >= 10 && o.max_evaluations <= 1000000, "numerics.max_evaluations",
-                  o.max_evaluations, "an integer in [10, 1000000]");
-}
+template <>
+struct FieldTable<NumericalOptions> {
+  using N = NumericalOptions;
+  static constexpr const char* name = "NumericalOptions";
+  static constexpr const char* prefix = "numerics";
+  static constexpr const char* doc = "Numerical settings; the defaults give about 1e-12 relative accuracy.";
+  static constexpr bool required = false;
+  static constexpr auto fields = std::make_tuple(
+      Field<N, int>{"quadrature_nodes", &N::quadrature_nodes, "", "", closed(2, 256, "an integer in [2, 256]"),
+                    "Gauss-Legendre nodes per smooth piece of every integral"},
+      Field<N, double>{"tolerance", &N::tolerance, "", "", closed(1e-15, 1e-3, "in [1e-15, 1e-3]"),
+                       "max-norm of the scaled residuals (each relative to W or R)"},
+      Field<N, int>{"max_iterations", &N::max_iterations, "", "", closed(1, 10000, "an integer in [1, 10000]"),
+                    "Newton iterations per KINSOL call (continuation in slip takes over beyond)"},
+      Field<N, int>{"max_evaluations", &N::max_evaluations, "", "", closed(10, 1000000, "an integer in [10, 1000000]"),
+                    "dual-number residual passes per solve (one in doubles: a third): the work bound; past it the "
+                    "status is WORK_LIMIT"});
+};
+
+/// Throws std::invalid_argument naming the first invalid field.
+inline void validate(const ModelOptions& o) { detail::validate_fields(o); }
+
+/// Throws std::invalid_argument naming the first invalid field.
+inline void validate(const NumericalOptions& o) { detail::validate_fields(o); }
 
 }  // namespace terrawheel

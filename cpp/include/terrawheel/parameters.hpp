@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "terrawheel/errors.hpp"
+#include "terrawheel/tables.hpp"
 
 namespace terrawheel {
 
@@ -64,34 +65,79 @@ struct BasicOperatingPoint {
 };
 using OperatingPoint = BasicOperatingPoint<double>;
 
-/// Throws std::invalid_argument naming the first invalid field.
-inline void validate(const Wheel& w) {
-  detail::require_positive("wheel.load", w.load);
-  detail::require_positive("wheel.radius", w.radius);
-  detail::require_positive("wheel.width", w.width);
-  detail::require_positive("wheel.peripheral_speed", w.peripheral_speed);
+template <>
+struct FieldTable<Wheel> {
+  static constexpr const char* name = "Wheel";
+  static constexpr const char* prefix = "wheel";
+  static constexpr const char* doc = "A rigid wheel, in SI units. Every field is required and validated.";
+  static constexpr bool required = true;
+  static constexpr auto fields = std::make_tuple(
+      Field<Wheel, double>{"load", &Wheel::load, "N", "kN", positive, "axle load W"},
+      Field<Wheel, double>{"radius", &Wheel::radius, "m", "cm", positive, "wheel radius R"},
+      Field<Wheel, double>{"width", &Wheel::width, "m", "cm", positive, "wheel width B"},
+      Field<Wheel, double>{"peripheral_speed", &Wheel::peripheral_speed, "m/s", "cm/s", positive,
+                           "peripheral speed R omega"});
+};
+
+template <>
+struct FieldTable<Terrain> {
+  using F = Field<Terrain, double>;
+  static constexpr const char* name = "Terrain";
+  static constexpr const char* prefix = "terrain";
+  static constexpr const char* doc =
+      "Terrain constants from plate loading/unloading, plate traction and slip-sinkage tests, in SI units.\n"
+      "Every field but the rate-law speed range is required; all are validated.";
+  static constexpr bool required = true;
+  static constexpr auto fields = std::make_tuple(
+      F{"kc1", &Terrain::kc1, "N/m^(n1+1)", "N/cm^(n1+1)", non_negative, "loading cohesive modulus"},
+      F{"kphi1", &Terrain::kphi1, "N/m^(n1+2)", "N/cm^(n1+2)", non_negative, "loading frictional modulus"},
+      F{"n1", &Terrain::n1, "-", "-", above_up_to(0.0, 2.0, "in (0, 2]"), "loading exponent"},
+      F{"kc2", &Terrain::kc2, "N/m^(n2+1)", "N/cm^(n2+1)", non_negative, "unloading cohesive modulus"},
+      F{"kphi2", &Terrain::kphi2, "N/m^(n2+2)", "N/cm^(n2+2)", non_negative, "unloading frictional modulus"},
+      F{"n2", &Terrain::n2, "-", "-", above_up_to(0.0, 2.0, "in (0, 2]"), "unloading exponent"},
+      F{"lam", &Terrain::lam, "(m/s)^-kappa", "(cm/s)^-kappa", non_negative, "velocity-effect coefficient lambda"},
+      F{"kappa", &Terrain::kappa, "-", "-", above_up_to(0.0, 3.0, "in (0, 3]"), "velocity-effect exponent"},
+      F{"v0", &Terrain::v0, "m/s", "cm/s", positive, "quasi-static loading speed of the plate test"},
+      F{"ca", &Terrain::ca, "Pa", "kPa", non_negative, "adhesion"},
+      F{"tan_phi", &Terrain::tan_phi, "-", "-", above_up_to(0.0, 5.0, "in (0, 5] (friction angle below 79 degrees)"),
+        "tangent of the soil-wheel friction angle"},
+      F{"a", &Terrain::a, "1/m", "1/cm", positive, "shear-deformation coefficient of eq. 19"},
+      F{"c0", &Terrain::c0, "m Pa^-c1 m^-c2", "cm kPa^-c1 cm^-c2", non_negative,
+        "slip-sinkage coefficient of eq. 23"},
+      F{"c1", &Terrain::c1, "-", "-", above_up_to(0.0, 5.0, "in (0, 5]"), "slip-sinkage pressure exponent"},
+      F{"c2", &Terrain::c2, "-", "-", above_up_to(0.0, 5.0, "in (0, 5]"), "slip-sinkage slip exponent"},
+      F{"rate_speed_min", &Terrain::rate_speed_min, "m/s", "cm/s",
+        {0.0, INFINITY, false, true, "finite and >= 0, or NaN (unknown) together with rate_speed_max"},
+        "slowest loading speed of the dynamic plate tests behind lam and kappa; NaN: unknown", true},
+      F{"rate_speed_max", &Terrain::rate_speed_max, "m/s", "cm/s",
+        {0.0, INFINITY, true, true, "finite and > rate_speed_min, or NaN (unknown) together with rate_speed_min"},
+        "fastest loading speed of those tests; NaN: unknown. Results whose loading speed exceeds it carry the "
+        "warning RATE_LAW_EXTRAPOLATED",
+        true});
+};
+
+namespace detail {
+constexpr bool terrain_constants_lead_the_table() {
+  bool same = true;
+  int k = 0;
+  for_each_field<Terrain>([&](const auto& f) {
+    if (k < terrain_constant_count) same = same && same_text(f.name, terrain_constant_names[k]);
+    ++k;
+  });
+  return same;
 }
+static_assert(terrain_constants_lead_the_table(), "terrain_constant_names: the first fields of FieldTable<Terrain>");
+}  // namespace detail
+
+/// Throws std::invalid_argument naming the first invalid field.
+inline void validate(const Wheel& w) { detail::validate_fields(w); }
 
 /// Throws std::invalid_argument naming the first invalid field.
 inline void validate(const Terrain& t) {
   using namespace detail;
-  require_non_negative("terrain.kc1", t.kc1);
-  require_non_negative("terrain.kphi1", t.kphi1);
+  validate_fields(t);
   require(t.kc1 + t.kphi1 > 0.0, "terrain.kc1 + terrain.kphi1", t.kc1 + t.kphi1, "> 0 (the soil must resist loading)");
-  require_in("terrain.n1", t.n1, 0.0, 2.0, "in (0, 2]");
-  require_non_negative("terrain.kc2", t.kc2);
-  require_non_negative("terrain.kphi2", t.kphi2);
   require(t.kc2 + t.kphi2 > 0.0, "terrain.kc2 + terrain.kphi2", t.kc2 + t.kphi2, "> 0 (the soil must resist unloading)");
-  require_in("terrain.n2", t.n2, 0.0, 2.0, "in (0, 2]");
-  require_non_negative("terrain.lam", t.lam);
-  require_in("terrain.kappa", t.kappa, 0.0, 3.0, "in (0, 3]");
-  require_positive("terrain.v0", t.v0);
-  require_non_negative("terrain.ca", t.ca);
-  require_in("terrain.tan_phi", t.tan_phi, 0.0, 5.0, "in (0, 5] (friction angle below 79 degrees)");
-  require_positive("terrain.a", t.a);
-  require_non_negative("terrain.c0", t.c0);
-  require_in("terrain.c1", t.c1, 0.0, 5.0, "in (0, 5]");
-  require_in("terrain.c2", t.c2, 0.0, 5.0, "in (0, 5]");
   const bool no_range = std::isnan(t.rate_speed_min) && std::isnan(t.rate_speed_max);
   if (!no_range) {
     require(std::isfinite(t.rate_speed_min) && t.rate_speed_min >= 0.0, "terrain.rate_speed_min", t.rate_speed_min,

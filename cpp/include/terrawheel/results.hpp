@@ -25,32 +25,54 @@ enum class Status {
   InvalidInput,     ///< slip, load or peripheral speed out of range (see Result::reason)
 };
 
+/// One row of EnumTable<Status>: besides the name and meaning, a short text (to_string) and whether the status
+/// says that no equilibrium exists at the requested operating point.
+struct StatusValue {
+  Status value;
+  const char* name;
+  const char* doc;
+  const char* text;
+  bool no_equilibrium;
+};
+
+template <>
+struct EnumTable<Status> {
+  static constexpr const char* name = "Status";
+  static constexpr const char* doc = "Outcome of a solve.";
+  static constexpr std::array<StatusValue, 9> values{{
+      {Status::Converged, "CONVERGED", "the equilibrium on the branch", "converged", false},
+      {Status::Fold, "FOLD", "past a turning point: the branch folds back in slip", "fold", true},
+      {Status::TractionLimit, "TRACTION_LIMIT", "past where Td reaches -W or +W (the bound |Td| < W)",
+       "traction limit", true},
+      {Status::ContactVanishes, "CONTACT_VANISHES", "past where the entry angle falls to min_entry_angle",
+       "contact vanishes", true},
+      {Status::SinksPastRadius, "SINKS_PAST_RADIUS", "the wheel sinks to its axle", "sinks past radius", true},
+      {Status::NoRestState, "NO_REST_STATE", "no rest state, or no slip-0 equilibrium connected to it: no branch",
+       "no rest state", true},
+      {Status::WorkLimit, "WORK_LIMIT", "the solve reached NumericalOptions.max_evaluations", "work limit", false},
+      {Status::SolverFailure, "SOLVER_FAILURE", "KINSOL failed otherwise (see Result.reason)", "solver failure",
+       false},
+      {Status::InvalidInput, "INVALID_INPUT", "slip, load or peripheral speed out of range", "invalid input", false},
+  }};
+};
+
 /// Number of Status values.
-constexpr int status_count = 9;
+constexpr int status_count = enum_count<Status>;
 
 /// Entry angles below this [rad] count as a vanished contact (the end Status::ContactVanishes): the contact
 /// length is then below 0.1 % of the radius, where the plate's size effect kc/b dominates every stress.
 constexpr double min_entry_angle = 1e-3;
 
-inline const char* to_string(Status s) noexcept {
-  switch (s) {
-    case Status::Converged: return "converged";
-    case Status::Fold: return "fold";
-    case Status::TractionLimit: return "traction limit";
-    case Status::ContactVanishes: return "contact vanishes";
-    case Status::SinksPastRadius: return "sinks past radius";
-    case Status::NoRestState: return "no rest state";
-    case Status::WorkLimit: return "work limit";
-    case Status::SolverFailure: return "solver failure";
-    case Status::InvalidInput: return "invalid input";
-  }
-  return "unknown";
+/// A short description of a status, e.g. "traction limit".
+constexpr const char* to_string(Status s) noexcept {
+  const int k = static_cast<int>(s);
+  return k >= 0 && k < status_count ? EnumTable<Status>::values[k].text : "unknown";
 }
 
 /// True for the statuses that say no equilibrium exists at the requested operating point.
 constexpr bool no_equilibrium(Status s) noexcept {
-  return s == Status::Fold || s == Status::TractionLimit || s == Status::ContactVanishes ||
-         s == Status::SinksPastRadius || s == Status::NoRestState;
+  const int k = static_cast<int>(s);
+  return k >= 0 && k < status_count && EnumTable<Status>::values[k].no_equilibrium;
 }
 
 /// Warnings of a converged Result (bits of Result::warnings).
@@ -59,6 +81,19 @@ enum Warning : unsigned {
   NoInputPower = 2u,         ///< Qd <= 0 and no braking input (BrakingEfficiency, A10): efficiency reported as 0
   NoCompaction = 4u,         ///< Lcd = 0 (no rut): l_d of eq. 37 is undefined, reported as 0
   LowSpeed = 8u,             ///< try_solve_motion below v_eps: the static state blended with the rolling one
+};
+
+template <>
+struct EnumTable<Warning> {
+  static constexpr const char* name = "Warning";
+  static constexpr const char* doc = "Warnings of a converged Result (bits of Result.warnings).";
+  static constexpr bool flags = true;
+  static constexpr std::array<EnumValue<Warning>, 4> values{{
+      {RateLawExtrapolated, "RATE_LAW_EXTRAPOLATED", "the largest loading speed exceeds Terrain.rate_speed_max"},
+      {NoInputPower, "NO_INPUT_POWER", "Qd <= 0: efficiency reported as 0"},
+      {NoCompaction, "NO_COMPACTION", "Lcd = 0: ld (eq. 37) undefined, reported as 0"},
+      {LowSpeed, "LOW_SPEED", "solve_motion below v_eps: the static state blended with the rolling state at v_eps"},
+  }};
 };
 
 /// Outputs with sensitivities (rows of Result::sensitivity), and the parameters they are taken with respect to
@@ -81,6 +116,18 @@ enum class Sensitivities {
   None,            ///< nothing
   OperatingParameters,  ///< derivatives with respect to the operating parameters: slip, load, peripheral speed
   All,             ///< and with respect to the 15 terrain constants
+};
+
+template <>
+struct EnumTable<Sensitivities> {
+  static constexpr const char* name = "Sensitivities";
+  static constexpr const char* doc = "What a solve computes besides the equilibrium.";
+  static constexpr std::array<EnumValue<Sensitivities>, 3> values{{
+      {Sensitivities::None, "NONE", "nothing"},
+      {Sensitivities::OperatingParameters, "OPERATING_POINT",
+       "derivatives with respect to slip, load and peripheral speed"},
+      {Sensitivities::All, "ALL", "and with respect to the 15 terrain constants"},
+  }};
 };
 
 /// The inputs of a call that derivative(Output, Input) is taken with respect to, for solved and tabulated results

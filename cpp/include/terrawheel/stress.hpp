@@ -41,6 +41,17 @@ enum class Domain {
   Outside,          ///< any other impossible state (exit ahead of the switch, |Td| >= W, no stress state)
 };
 
+template <>
+struct EnumTable<Domain> {
+  static constexpr const char* name = "Domain";
+  static constexpr const char* doc = "Where a trial state lies relative to the physical domain.";
+  static constexpr std::array<EnumValue<Domain>, 3> values{{
+      {Domain::Inside, "INSIDE", "a physical state"},
+      {Domain::SinksPastRadius, "SINKS_PAST_RADIUS", "entry angle at or beyond pi/2, or sinkage to the axle"},
+      {Domain::Outside, "OUTSIDE", "any other impossible state"},
+  }};
+};
+
 namespace detail {
 }  // namespace detail
 

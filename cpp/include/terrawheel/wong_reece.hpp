@@ -51,15 +51,29 @@ struct WongReeceOptions {
   int quadrature_nodes = 32;      ///< Gauss-Legendre nodes per smooth piece of every integral
 };
 
+template <>
+struct FieldTable<WongReeceOptions> {
+  using O = WongReeceOptions;
+  static constexpr const char* name = "WongReeceOptions";
+  static constexpr const char* prefix = "options";
+  static constexpr const char* doc = "The choices of the Wong-Reece model (docs/wong_reece.md).";
+  static constexpr bool required = false;
+  static constexpr auto fields = std::make_tuple(
+      Field<O, double>{"c1", &O::c1, "", "", {0.0, 1.0, false, true, "in [0, 1)"},
+                       "theta_m = (c1 + c2 i) theta_f: the constant part (Wong & Reece: 0.43)"},
+      Field<O, double>{"c2", &O::c2, "", "", non_negative, "the slip coefficient of theta_m (Wong & Reece: 0.32)"},
+      Field<O, double>{"rear_angle_ratio", &O::rear_angle_ratio, "", "", closed(0.0, 1.0, "in [0, 1]"),
+                       "theta_r / theta_f: the rear contact behind the bottom-dead-centre (0: none)"},
+      Field<O, SkidTransition>{"skid_transition", &O::skid_transition, "", "", any_enum_value,
+                               EnumTable<SkidTransition>::doc},
+      Field<O, int>{"quadrature_nodes", &O::quadrature_nodes, "", "", closed(2, 256, "an integer in [2, 256]"),
+                    "Gauss-Legendre nodes per smooth piece of every integral"});
+};
+
 inline void validate(const WongReeceOptions& o) {
-  detail::require(std::isfinite(o.c1) && o.c1 >= 0.0 && o.c1 < 1.0, "options.c1", o.c1, "in [0, 1)");
-  detail::require(std::isfinite(o.c2) && o.c2 >= 0.0 && o.c1 + o.c2 < 1.0, "options.c2", o.c2,
+  detail::validate_fields(o);
+  detail::require(o.c1 + o.c2 < 1.0, "options.c2", o.c2,
                   ">= 0 with c1 + c2 < 1 (theta_m stays in front of the exit up to |i| = 1)");
-  detail::require(std::isfinite(o.rear_angle_ratio) && o.rear_angle_ratio >= 0.0 && o.rear_angle_ratio <= 1.0,
-                  "options.rear_angle_ratio", o.rear_angle_ratio, "in [0, 1]");
-  detail::require_enum(o.skid_transition, "options.skid_transition");
-  detail::require(o.quadrature_nodes >= 2 && o.quadrature_nodes <= 256, "options.quadrature_nodes",
-                  o.quadrature_nodes, "an integer in [2, 256]");
 }
 
 /// Outputs of a Wong-Reece solve with sensitivities (rows of WongReeceResult::sensitivity); the columns are slip,

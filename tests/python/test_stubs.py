@@ -1,0 +1,76 @@
+# SPDX-License-Identifier: MIT
+"""The stubs of the table-driven classes are generated (tools/gen_stubs.py), and every public callable has a
+signature with named arguments and a help() free of pybind11's internals."""
+
+import enum
+import importlib
+import importlib.util
+import inspect
+import pathlib
+import pydoc
+
+import pytest
+
+import terrawheel as tw
+from terrawheel import _core
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+SUBPACKAGES = ["terrawheel.laws", "terrawheel.units", "terrawheel.presets", "terrawheel.soils", "terrawheel.identify",
+               "terrawheel.validation", "terrawheel.plot"]
+
+
+def gen_stubs():
+    spec = importlib.util.spec_from_file_location("gen_stubs", ROOT / "tools" / "gen_stubs.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_committed_stubs_are_the_generated_ones():
+    gen = gen_stubs()
+    text = gen.STUBS.read_text(encoding="utf-8")
+    classes = gen.generated(_core)
+    assert {"Wheel", "Terrain", "ModelOptions", "NumericalOptions", "TableBox", "Status", "Warning"} <= set(classes)
+    assert gen.rewrite(text, classes) == text, "run: python tools/gen_stubs.py"
+
+
+RETURNED_ONLY = (tw.Result, tw.WongReeceResult)  # made by solves; their classes have no constructor to call
+
+
+def public_callables():
+    """(qualified name, object) of every public function, class and method of terrawheel and its subpackages."""
+    seen = set()
+    for module_name in ["terrawheel"] + SUBPACKAGES:
+        module = importlib.import_module(module_name)
+        for name in getattr(module, "__all__", None) or [n for n in dir(module) if not n.startswith("_")]:
+            obj = getattr(module, name)
+            if inspect.ismodule(obj) or not callable(obj) or id(obj) in seen:
+                continue
+            seen.add(id(obj))
+            if isinstance(obj, type) and issubclass(obj, (BaseException, enum.Enum)):
+                continue  # built by the library or by value: Python gives them no signature of their own
+            if obj not in RETURNED_ONLY:
+                yield f"{module_name}.{name}", obj
+            if isinstance(obj, type):
+                for attr, member in vars(obj).items():
+                    if not attr.startswith("_") and callable(getattr(obj, attr)):
+                        yield f"{module_name}.{name}.{attr}", getattr(obj, attr)
+
+
+CALLABLES = list(public_callables())
+
+
+@pytest.mark.parametrize("name, obj", CALLABLES, ids=[name for name, _ in CALLABLES])
+def test_every_public_callable_has_a_clean_signature(name, obj):
+    signature = str(inspect.signature(obj))
+    assert "Supports" not in signature and "pybind11" not in signature, signature
+    doc = pydoc.render_doc(obj, renderer=pydoc.plaintext)
+    assert "pybind11_detail" not in doc and "typing.Supports" not in doc
+
+
+def test_core_functions_and_record_classes_have_named_arguments():
+    assert str(inspect.signature(tw.slip_ratio)) == "(travel_speed, peripheral_speed)"
+    assert list(inspect.signature(tw.TableBox).parameters) == list(tw.TableBox.fields)
+    assert str(inspect.signature(tw.Result.derivative)) == "(self, output, wrt)"
+    help_text = pydoc.render_doc(tw.slip_ratio, renderer=pydoc.plaintext)
+    assert "slip_ratio(travel_speed, peripheral_speed)" in help_text and "\n--\n" not in help_text
