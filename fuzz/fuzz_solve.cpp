@@ -6,13 +6,11 @@
 /// Input format (read front to back; every byte past the end reads as 0, and 0 always means "the paper's value",
 /// so the empty input is the paper's case at 10 % slip):
 ///
-///   8 bytes   the enums of ModelOptions, in declaration order: switch_point, velocity_effect, slip_sinkage,
-///             compaction_speed, rut_plate, eccentricity_moment, resultant_angle, corrected_entry.
-///             b % count, except b == 255: the first value past the enum's range (not validated by the engine).
-///   3 ints    slip_sinkage_steps, quadrature_nodes, max_iterations, each an "int field" (below)
-///   1 double  numerics.tolerance
-///   4 doubles wheel: load, radius, width, peripheral_speed
-///  15 doubles terrain, in declaration order (kc1 ... c2)
+///   the fields of ModelOptions, NumericalOptions, Wheel and Terrain, each record in the order of its FieldTable
+///             (options.hpp, parameters.hpp): an enum is one byte b, read as b % count, except b == 255: the first
+///             value past the enum's range; an int is an "int field", a double a "double field" (below) whose
+///             nominal is the paper's value or the default, and whose wide range is the field's valid range where
+///             that is bounded, nominal * [1e-3, 1e3] where it is not
 ///   1 byte    number of solves: 1 + b % kMaxSolves
 ///   per solve: 1 control byte (kUseLoad, kReset, kSolve, kDistribution, kFreshSolver bits), slip, load
 ///
@@ -38,6 +36,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include <terrawheel/terrawheel.hpp>
 
@@ -111,7 +110,7 @@ struct Spec {
   double nominal;
   double near;  ///< log2 spread of "near" (for a zero nominal: fraction of hi)
   double lo, hi;
-  bool log_scale;  ///< wide values log-uniform in [nominal lo, nominal hi], else uniform in [lo, hi]
+  bool log_scale;  ///< wide values log-uniform in [lo, hi], else uniform
 };
 
 double decode(Reader& in, const Spec& s) {
@@ -123,11 +122,23 @@ double decode(Reader& in, const Spec& s) {
   }
   if (m < 192) {
     const double u = in.unit();
-    if (s.log_scale) return s.nominal * std::exp(std::log(s.lo) + (std::log(s.hi) - std::log(s.lo)) * u);
+    if (s.log_scale) return std::exp(std::log(s.lo) + (std::log(s.hi) - std::log(s.lo)) * u);
     return u >= 1.0 ? s.hi : s.lo + (s.hi - s.lo) * u;  // both ends reachable exactly
   }
   if (m < 240) return kSpecial[in.byte() % kSpecialCount];
   return in.raw();
+}
+
+/// The spec of a double field from its table row: its valid range where that is bounded (log-uniform when it spans
+/// decades), three decades either side of the nominal where it is not.
+template <class F>
+Spec spec_of(const F& field, double nominal) {
+  const Range& r = field.range;
+  if (std::isfinite(r.hi)) {
+    const bool decades = r.lo > 0.0 && r.hi / r.lo > 1e3;
+    return {nominal, decades ? 3.0 : 0.3, r.lo, r.hi, decades};
+  }
+  return {nominal, 1.0, nominal * 1e-3, nominal * 1e3, nominal > 0.0};
 }
 
 int decode_int(Reader& in, int fallback) {
@@ -141,6 +152,30 @@ template <class E>
 E decode_enum(Reader& in) {
   const uint8_t b = in.byte();
   return static_cast<E>(b == 255 ? enum_count<E> : b % enum_count<E>);
+}
+
+/// Every field of a record, in the order of its FieldTable, around the values of `nominal`.
+template <class T>
+T decode_record(Reader& in, const T& nominal) {
+  T out = nominal;
+  for_each_field(out, [&](const auto& field, auto& value) {
+    using M = std::decay_t<decltype(value)>;
+    if constexpr (std::is_enum_v<M>) value = decode_enum<M>(in);
+    else if constexpr (std::is_integral_v<M>) value = decode_int(in, nominal.*field.member);
+    else value = decode(in, spec_of(field, nominal.*field.member));
+  });
+  return out;
+}
+
+/// True if every enum field of the record holds a value of its table.
+template <class T>
+bool enums_in_range(const T& record) {
+  bool in = true;
+  for_each_field(record, [&](const auto&, const auto& value) {
+    using M = std::decay_t<decltype(value)>;
+    if constexpr (std::is_enum_v<M>) in = in && static_cast<int>(value) >= 0 && static_cast<int>(value) < enum_count<M>;
+  });
+  return in;
 }
 
 [[noreturn]] void fail(const char* what, const char* detail = "") {
@@ -162,6 +197,11 @@ bool in_range(double x, double lo, double hi) { return std::isfinite(x) && x > l
 bool positive(double x) { return std::isfinite(x) && x > 0.0; }
 bool non_negative(double x) { return std::isfinite(x) && x >= 0.0; }
 
+/// Both unknown (NaN), or 0 <= min < max, finite.
+bool valid_rate_speeds(double lo, double hi) {
+  return (std::isnan(lo) && std::isnan(hi)) || (non_negative(lo) && std::isfinite(hi) && hi > lo);
+}
+
 /// The documented validity of the inputs (parameters.hpp, options.hpp), written independently of validate().
 bool expected_valid(const Wheel& w, const Terrain& t, const ModelOptions& o, const NumericalOptions& n) {
   return positive(w.load) && positive(w.radius) && positive(w.width) && positive(w.peripheral_speed) &&
@@ -171,7 +211,8 @@ bool expected_valid(const Wheel& w, const Terrain& t, const ModelOptions& o, con
          in_range(t.tan_phi, 0.0, 5.0) && positive(t.a) && non_negative(t.c0) && in_range(t.c1, 0.0, 5.0) &&
          in_range(t.c2, 0.0, 5.0) && o.slip_sinkage_steps >= 1 && o.slip_sinkage_steps <= 1000 &&
          n.quadrature_nodes >= 2 && n.quadrature_nodes <= 256 && n.tolerance >= 1e-15 && n.tolerance <= 1e-3 &&
-         n.max_iterations >= 1 && n.max_iterations <= 10000;
+         n.max_iterations >= 1 && n.max_iterations <= 10000 && n.max_evaluations >= 10 &&
+         n.max_evaluations <= 1000000 && valid_rate_speeds(t.rate_speed_min, t.rate_speed_max);
 }
 
 bool valid_status(Status s) { return static_cast<int>(s) >= 0 && static_cast<int>(s) < status_count; }
@@ -322,58 +363,22 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const Wheel w0 = presets::muro1993_wheel();
   const Terrain t0 = presets::muro1993_terrain();
 
-  ModelOptions options;
-  options.switch_point = decode_enum<SwitchPoint>(in);
-  options.velocity_effect = decode_enum<VelocityEffect>(in);
-  options.slip_sinkage = decode_enum<SlipSinkage>(in);
-  options.compaction_speed = decode_enum<CompactionSpeed>(in);
-  options.rut_plate = decode_enum<RutPlate>(in);
-  options.eccentricity_moment = decode_enum<EccentricityMoment>(in);
-  options.resultant_angle = decode_enum<ResultantAngle>(in);
-  options.corrected_entry = decode_enum<CorrectedEntry>(in);
-  options.slip_sinkage_steps = decode_int(in, 100);
-  NumericalOptions numerics;
-  numerics.quadrature_nodes = decode_int(in, 24);
-  numerics.max_iterations = decode_int(in, 100);
-  numerics.tolerance = decode(in, {1e-11, 3.0, 1e-5, 1e9, true});
-
-  Wheel wheel;
-  wheel.load = decode(in, {w0.load, 1.0, 1e-3, 1e3, true});
-  wheel.radius = decode(in, {w0.radius, 1.0, 1e-2, 1e2, true});
-  wheel.width = decode(in, {w0.width, 1.0, 1e-2, 1e2, true});
-  wheel.peripheral_speed = decode(in, {w0.peripheral_speed, 2.0, 1e-3, 1e3, true});
-
-  Terrain terrain;
-  terrain.kc1 = decode(in, {t0.kc1, 1.0, 1e-3, 1e3, true});
-  terrain.kphi1 = decode(in, {t0.kphi1, 1.0, 1e-3, 1e3, true});
-  terrain.n1 = decode(in, {t0.n1, 0.3, 0.0, 2.0, false});
-  terrain.kc2 = decode(in, {t0.kc2, 1.0, 1e-3, 1e3, true});
-  terrain.kphi2 = decode(in, {t0.kphi2, 1.0, 1e-3, 1e3, true});
-  terrain.n2 = decode(in, {t0.n2, 0.3, 0.0, 2.0, false});
-  terrain.lam = decode(in, {t0.lam, 1.0, 1e-3, 1e3, true});
-  terrain.kappa = decode(in, {t0.kappa, 0.3, 0.0, 3.0, false});
-  terrain.v0 = decode(in, {t0.v0, 1.0, 1e-3, 1e3, true});
-  terrain.ca = decode(in, {t0.ca, 0.05, 0.0, 5e4, false});
-  terrain.tan_phi = decode(in, {t0.tan_phi, 0.5, 0.0, 5.0, false});
-  terrain.a = decode(in, {t0.a, 1.0, 1e-3, 1e3, true});
-  terrain.c0 = decode(in, {t0.c0, 2.0, 1e-4, 1e4, true});
-  terrain.c1 = decode(in, {t0.c1, 0.3, 0.0, 5.0, false});
-  terrain.c2 = decode(in, {t0.c2, 0.3, 0.0, 5.0, false});
+  NumericalOptions numerics0;
+  numerics0.max_iterations = 100;
+  const ModelOptions options = decode_record(in, ModelOptions{});
+  const NumericalOptions numerics = decode_record(in, numerics0);
+  const Wheel wheel = decode_record(in, w0);
+  const Terrain terrain = decode_record(in, t0);
 
   const bool valid = expected_valid(wheel, terrain, options, numerics);
-  // enum values past their ranges (b == 255 above) are not validated by the engine today; rejecting them (with an
-  // "options." message) is as acceptable as reading them as one of the readings
-  const bool enums_in_range =
-      static_cast<int>(options.switch_point) < 3 && static_cast<int>(options.velocity_effect) < 2 &&
-      static_cast<int>(options.slip_sinkage) < 2 && static_cast<int>(options.compaction_speed) < 3 &&
-      static_cast<int>(options.rut_plate) < 2 && static_cast<int>(options.eccentricity_moment) < 2 &&
-      static_cast<int>(options.resultant_angle) < 3 && static_cast<int>(options.corrected_entry) < 2;
+  // enum values past their ranges (b == 255 above) are refused with an "options." message
+  const bool enums_valid = enums_in_range(options);
   std::unique_ptr<Solver> solver;
   try {
     solver = std::make_unique<Solver>(wheel, terrain, options, numerics);
   } catch (const std::invalid_argument& e) {
     if (verbose()) std::fprintf(stderr, "  Solver: %s\n", e.what());
-    FUZZ_CHECK(!valid || (!enums_in_range && std::strncmp(e.what(), "options.", 8) == 0),
+    FUZZ_CHECK(!valid || (!enums_valid && std::strncmp(e.what(), "options.", 8) == 0),
                "valid input rejected: %s", e.what());
     FUZZ_CHECK(std::strstr(e.what(), " is invalid: must be ") != nullptr &&
                    (std::strncmp(e.what(), "wheel.", 6) == 0 || std::strncmp(e.what(), "terrain.", 8) == 0 ||
@@ -381,7 +386,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                "message does not name the field and its range: %s", e.what());
     return 0;
   }
-  FUZZ_CHECK(valid, "invalid input accepted (load %.17g radius %.17g n1 %.17g tolerance %.17g)", wheel.load,
+  FUZZ_CHECK(valid && enums_valid, "invalid input accepted (load %.17g radius %.17g n1 %.17g tolerance %.17g)", wheel.load,
              wheel.radius, terrain.n1, numerics.tolerance);
 
   const int solves = 1 + in.byte() % kMaxSolves;

@@ -20,8 +20,12 @@ SPECIAL_INT = {0: 0, -1: 1, 256: 4, 257: 5, 10000: 6, 100000: 8, 100001: 9, 1000
 # control bits of one solve
 USE_LOAD, RESET, SOLVE, DISTRIBUTION, FRESH = 1, 2, 4, 8, 16
 
+# the enum fields of ModelOptions in the order of its FieldTable (options.hpp); slip_sinkage_steps follows the third
+READINGS = ["switch_point", "velocity_effect", "slip_sinkage", "compaction_speed", "compaction_factor", "rut_plate",
+            "eccentricity_moment", "resultant_angle", "corrected_entry", "skid_sinkage", "braking_efficiency"]
 WHEEL = ["load", "radius", "width", "peripheral_speed"]
-TERRAIN = ["kc1", "kphi1", "n1", "kc2", "kphi2", "n2", "lam", "kappa", "v0", "ca", "tan_phi", "a", "c0", "c1", "c2"]
+TERRAIN = ["kc1", "kphi1", "n1", "kc2", "kphi2", "n2", "lam", "kappa", "v0", "ca", "tan_phi", "a", "c0", "c1", "c2",
+           "rate_speed_min", "rate_speed_max"]
 
 
 def raw(x):
@@ -50,12 +54,14 @@ def value(v):
     return raw(float(v))
 
 
-def case(enums=(0,) * 8, steps=None, nodes=None, iterations=None, tolerance=None, wheel=None, terrain=None,
-         solves=((0, 0.1, None),)):
-    """solves: (control bits, slip, load); None = the paper's value."""
+def case(enums=(0,) * len(READINGS), steps=None, nodes=None, iterations=None, tolerance=None, evaluations=None,
+         wheel=None, terrain=None, solves=((0, 0.1, None),)):
+    """enums: one byte per entry of READINGS; solves: (control bits, slip, load); None = the paper's value."""
+    assert len(enums) == len(READINGS)
     wheel = wheel or {}
     terrain = terrain or {}
-    out = bytes(enums) + integer(steps) + integer(nodes) + integer(iterations) + value(tolerance)
+    out = bytes(enums[:3]) + integer(steps) + bytes(enums[3:])
+    out += integer(nodes) + value(tolerance) + integer(iterations) + integer(evaluations)
     out += b"".join(value(wheel.get(k)) for k in WHEEL)
     out += b"".join(value(terrain.get(k)) for k in TERRAIN)
     assert 1 <= len(solves) <= 6
@@ -72,12 +78,12 @@ SEEDS = {
     # straight to the fold region from the rest state (continuation), then a reset
     "paper_fold": case(solves=[(FRESH, 0.3148, None), (RESET | SOLVE, 0.32, None), (RESET, 0.25, None)]),
     # every alternative reading (index 1 of each enum), literal sum with 100 steps
-    "options_alt": case(enums=(1,) * 8, steps=100,
+    "options_alt": case(enums=(1,) * len(READINGS), steps=100,
                         solves=[(SOLVE | FRESH, 0.05, None), (DISTRIBUTION, 0.15, None), (0, 0.25, None)]),
     # the third readings where there are three (MaxStress, None, Zero)
-    "options_third": case(enums=(2, 0, 0, 2, 0, 0, 2, 0),
+    "options_third": case(enums=(2, 0, 0, 2, 0, 0, 0, 2, 0, 0, 0),
                           solves=[(DISTRIBUTION | FRESH, 0.1, None), (SOLVE, 0.2, None)]),
-    "options_moment_balance": case(enums=(0, 0, 0, 1, 1, 0, 1, 1), solves=[(FRESH, 0.1, None), (0, 0.3, None)]),
+    "options_moment_balance": case(enums=(0, 0, 0, 1, 0, 1, 0, 1, 1, 0, 0), solves=[(FRESH, 0.1, None), (0, 0.3, None)]),
     # load changes between solves: heavy, tiny, absurd
     "loads": case(solves=[(USE_LOAD, 0.1, 1520.0), (USE_LOAD, 0.1, 3000.0), (USE_LOAD | SOLVE, 0.1, "1e7"),
                           (USE_LOAD, 0.1, "1e-6"), (USE_LOAD | SOLVE, 0.1, 800.0), (USE_LOAD, 0.1, "1")]),
@@ -102,8 +108,13 @@ SEEDS = {
     # coarse numerics: 2 nodes, 1 iteration, loose tolerance
     "coarse_numerics": case(nodes=2, iterations=1, tolerance=1e-3, solves=[(FRESH, 0.1, None), (0, 0.2, None)]),
     "fine_numerics": case(nodes=256, tolerance=1e-15, solves=[(0, 0.1, None)]),
-    # out-of-range enum values (not validated by the engine)
-    "enum_out_of_range": case(enums=(0, 255, 255, 255, 255, 255, 0, 255), solves=[(0, 0.1, None)]),
+    # out-of-range enum values (refused, naming the option)
+    "enum_out_of_range": case(enums=(0, 255, 255, 255, 255, 255, 255, 0, 255, 255, 255), solves=[(0, 0.1, None)]),
+    # the work bound: 10 evaluations per solve
+    "work_limit": case(evaluations=10, solves=[(SOLVE | FRESH, 0.1, None), (0, 0.3, None)]),
+    # a known rate-law range, and half of one (refused)
+    "rate_speeds": case(terrain={"rate_speed_min": 0.001, "rate_speed_max": 0.2}, solves=[(SOLVE, 0.1, None)]),
+    "rate_speed_half": case(terrain={"rate_speed_max": 0.2}),
     "empty": b"",
 }
 
