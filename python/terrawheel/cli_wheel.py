@@ -21,6 +21,8 @@ import warnings
 
 import numpy as np
 
+from ._core import __version__
+
 
 def _positive_int(text):
     from .cli import _positive_int as positive
@@ -157,7 +159,7 @@ def _calibrate(args, problem_of):
     save_parameters(args.output, wheel=wheel, terrain=result.terrain, units="si", notes=notes)
     if args.report:
         with open(args.report, "w", encoding="utf-8") as stream:
-            json.dump(result.to_dict(), stream, indent=1, allow_nan=False)
+            json.dump({"terrawheel": __version__, **result.to_dict()}, stream, indent=1, allow_nan=False)
             stream.write("\n")
     print(result.summary(args.level))
     print(f"\nwrote {args.output}" + (f" and {args.report}" if args.report else ""))
@@ -236,7 +238,7 @@ def _write_bands_csv(target, results):
     rows = [{"method": b.method, **row} for b in results for row in b.to_records()]
     stream = sys.stdout if target == "-" else open(target, "w", encoding="utf-8", newline="")
     try:
-        stream.write("# terrawheel uncertainty bands, SI units (td [N], s [m], efficiency [-]); "
+        stream.write(f"# terrawheel {__version__} uncertainty bands, SI units (td [N], s [m], efficiency [-]); "
                      "q<p>: the quantile of probability p\n")
         writer = csv.DictWriter(stream, fieldnames=list(rows[0]))
         writer.writeheader()
@@ -292,7 +294,7 @@ def _uncertainty(args, problem_of):
     if args.csv:
         _write_bands_csv(args.csv, results)
     if args.json:
-        document = {"fit": args.fit, "bands": [b.to_dict() for b in results]}
+        document = {"terrawheel": __version__, "fit": args.fit, "bands": [b.to_dict() for b in results]}
         stream = sys.stdout if args.json == "-" else open(args.json, "w", encoding="utf-8")
         try:
             json.dump(document, stream, indent=1, allow_nan=False)

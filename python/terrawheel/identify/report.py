@@ -5,7 +5,7 @@ import json
 import os
 
 from .. import units as _units
-from .._core import Terrain
+from .._core import Terrain, __version__
 
 #: Constant -> its value in the paper's units, from its SI value and the other constants of the fit.
 _TO_PAPER = {
@@ -78,7 +78,7 @@ def write_report(directory, terrain_fit, level=0.95, dpi=90):
     lines += ["", "The joint covariance of the terrain's constants (SI, rows in the order of `Terrain.fields`) is "
                   "in `fit.json`."]
     with open(os.path.join(directory, "fit.json"), "w", encoding="utf-8") as stream:
-        json.dump(terrain_fit.to_dict(), stream, indent=1, allow_nan=False)
+        json.dump({"terrawheel": __version__, **terrain_fit.to_dict()}, stream, indent=1, allow_nan=False)
         stream.write("\n")
     path = os.path.join(directory, "report.md")
     with open(path, "w", encoding="utf-8") as stream:
