@@ -16,8 +16,11 @@ PACKAGE_SOURCES := pyproject.toml CMakeLists.txt $(shell find cmake cpp/include 
 	-not -name '*.pyc' 2>/dev/null)
 
 FMU_BUILD ?= build/fmu
+# the documentation site: its Python packages (the docs extra) beside the installed package; Chromium for its check
+DOCS_STAMP := $(VENV)/terrawheel-docs.stamp
+DOCS_APT_PACKAGES := chromium
 
-.PHONY: deps venv install sweep validate examples test test-cpp test-python bench fmu check-headers clean
+.PHONY: deps venv install sweep validate examples test test-cpp test-python bench fmu check-headers docs dist clean
 
 $(DEPS_STAMP): Makefile  ## system packages: compiler, CMake, Eigen, SUNDIALS, doctest, Google Benchmark
 	@if ! dpkg -s $(APT_PACKAGES) >/dev/null 2>&1; then \
@@ -77,6 +80,23 @@ test-python: $(INSTALL_STAMP) fmu  ## pytest; the FMU and MuJoCo tests included 
 	$(PY) -m pytest -q tests/python
 
 test: test-cpp test-python  ## all tests, C++ and Python
+
+# the docs extra's packages, beside the installed package (its own metadata names them: no rebuild)
+$(DOCS_STAMP): $(INSTALL_STAMP)
+	$(PY) -m pip install -q "terrawheel[docs]"
+	@touch $@
+
+docs: $(DOCS_STAMP)  ## the documentation site into build/docs/html: warnings as errors, links checked, pages rendered
+	@if ! dpkg -s $(DOCS_APT_PACKAGES) >/dev/null 2>&1; then \
+	  $(SUDO) apt-get update -qq && \
+	  $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $(DOCS_APT_PACKAGES); \
+	fi
+	$(PY) -m sphinx -W --keep-going -q -b html -d build/docs/doctrees docs build/docs/html
+	$(PY) -m pytest -q tests/docs
+
+dist: $(INSTALL_STAMP)  ## the sdist and the wheel into dist/: twine check, contents, a smoke test of the installed wheel
+	$(PY) -m pip install -q "terrawheel[dist]"
+	PY=$(PY) JOBS=$(JOBS) bash tools/check_dist.sh
 
 bench: $(INSTALL_STAMP)  ## the benchmark suite against bench/targets.toml, results in bench/results/
 	$(PY) -m pip install -q scipy

@@ -32,6 +32,10 @@ if grep -rlE '#include *[<"](sundials|kinsol|nvector|sunmatrix|sunlinsol)' "$pre
   echo "an installed header includes SUNDIALS (above)" >&2
   exit 1
 fi
+# the version of pyproject.toml, generated into the installed terrawheel/version.hpp
+version="$(sed -n 's/^version = "\(.*\)"/\1/p' "$source_dir/pyproject.toml")"
+grep -qx "#define TERRAWHEEL_VERSION \"$version\"" "$prefix/include/terrawheel/version.hpp" \
+  || { echo "installed version.hpp is not version $version" >&2; exit 1; }
 ls "$prefix"/lib*/libterrawheel.* >/dev/null || { echo "not installed: lib/libterrawheel" >&2; exit 1; }
 
 echo "== build the consumer against $prefix"
@@ -46,5 +50,6 @@ esac
 cmake --build "$work/consumer" -j "$jobs"
 
 echo "== run"
-"$work/consumer/app"
+"$work/consumer/app" | tee "$work/app.out"
+grep -q "^terrawheel $version: " "$work/app.out" || { echo "the consumer does not report version $version" >&2; exit 1; }
 echo "packaging test passed"
