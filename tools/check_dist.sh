@@ -2,10 +2,10 @@
 # SPDX-License-Identifier: MIT
 # The distributions: `python -m build` makes the sdist, then the wheel from the unpacked sdist (so the sdist is
 # shown to hold everything a build needs), offline (no build isolation, no network when unshare can cut it off);
-# `twine check` on both; the sdist's and the wheel's contents checked; the wheel installed into a fresh venv and
-# tests/packaging/smoke_wheel.py run against it from outside the source tree.
-#   bash tools/check_dist.sh        (PY: the Python with build, twine, scikit-build-core, pybind11, ninja, cmake;
-#                                    default .venv/bin/python; OUT: where the distributions go, default dist/)
+# `twine check` on both; CITATION.cff validated by cffconvert; the sdist's and the wheel's contents checked; the
+# wheel installed into a fresh venv and tests/packaging/smoke_wheel.py run against it from outside the source tree.
+#   bash tools/check_dist.sh    (PY: a Python with the dist extra, build, twine, scikit-build-core and pybind11,
+#                                default .venv/bin/python; OUT: where the distributions go, default dist/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -33,6 +33,11 @@ echo "built $sdist ($(du -k "$sdist" | cut -f1) kB) and $wheel ($(du -k "$wheel"
 
 echo "== twine check"
 "$PY" -m twine check --strict "$sdist" "$wheel"
+
+echo "== cffconvert --validate (its own venv: it pins jsonschema < 4)"
+python3 -m venv "$work/cff"
+"$work/cff/bin/pip" install -q cffconvert
+"$work/cff/bin/cffconvert" --validate -i CITATION.cff
 
 echo "== contents"
 tar -tzf "$sdist" | sed "s|^terrawheel-$version/||" >"$work/sdist.txt"

@@ -23,9 +23,9 @@ print(f"terrawheel {tw.__version__} from {installed}")
 wheel, terrain = tw.presets.muro1993()
 solver = tw.Solver(wheel, terrain)
 r = solver.try_solve(0.10, sensitivities=tw.Sensitivities.OPERATING_POINT)
-assert r.ok() and r.td > 0.0 and math.isfinite(r.derivative("td", "slip")), r
+assert r.converged and r.td > 0.0 and math.isfinite(r.derivative("td", "slip")), r
 end = solver.try_solve(0.60)
-assert not end.ok() and 0.5 < end.last_solved_slip < 0.6, end
+assert not end.converged and 0.5 < end.last_solved_slip < 0.6, end
 print(f"paper's case: Td(10 %) = {r.td:.1f} N, the branch ends at slip {end.last_solved_slip:.4f}")
 
 # a fit from identify: ca, tan_phi and a from a synthetic plate traction test of the paper's sand
