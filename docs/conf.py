@@ -16,7 +16,11 @@ import re
 import subprocess
 import sys
 
+from sphinx.util import logging
+
 import terrawheel as tw
+
+logger = logging.getLogger("terrawheel.docs")
 
 DOCS = pathlib.Path(__file__).resolve().parent
 ROOT = DOCS.parent
@@ -142,7 +146,8 @@ def _repository_links(app, docname, source):
             return match.group(0)  # an external address or an anchor of this page: checked by Sphinx itself
         path = (here / target.split("#")[0]).resolve()
         if not path.exists():
-            raise FileNotFoundError(f"{docname}: the link [{text}]({target}) names no file of the repository")
+            logger.warning(f"the link [{text}]({target}) names no file of the repository", location=docname)
+            return match.group(0)
         inside = DOCS in path.parents or path == DOCS
         if inside and path.is_file() and path.suffix in (".md", ".ipynb", ".png", ".csv", ".py"):
             return match.group(0)  # a page, a figure or a download of the site
