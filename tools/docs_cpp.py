@@ -6,8 +6,8 @@
 
 Each header becomes a section: its `/// \\file` comment, then every documented declaration (the `///` block and
 the declaration that follows it, up to its body or its semicolon) inside its namespace and class. Nothing is
-written by hand, so the page cannot drift from the headers; tests/python/test_docs.py checks that every `///`
-line of every public header is on the page.
+written by hand, so the page cannot drift from the headers; tests/python/test_docs_cpp.py checks that every `///`
+line of every public header is read and every public one is on the page.
 """
 import pathlib
 import re
