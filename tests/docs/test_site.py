@@ -92,7 +92,8 @@ def test_page_renders_in_chromium(page, expected, tmp_path):
     _chromium(f"--screenshot={shot}", url)
     pixels = matplotlib.image.imread(shot)[..., :3]
     assert pixels.shape[:2] == (900, 1280)
-    # not blank: text and the theme's colours cover part of the page, not a uniform background
-    background = np.all(np.abs(pixels - pixels[-1, -1]) < 0.02, axis=-1)
-    assert 0.01 < 1.0 - background.mean() < 0.9, f"{page}: {1.0 - background.mean():.1%} of the page drawn"
     assert pixels.std() > 0.05, f"{page}: a uniform screenshot"
+    # not blank where the content is (right of the navigation): text covers part of it, not a uniform background
+    content = pixels[:, 400:]
+    drawn = 1.0 - np.all(np.abs(content - content[-1, -1]) < 0.02, axis=-1).mean()
+    assert 0.02 < drawn < 0.9, f"{page}: {drawn:.1%} of the content area drawn"
