@@ -3,14 +3,14 @@
 build (myst-nb), the Python API from the installed package's docstrings and signatures (autodoc, autosummary,
 numpydoc sections through napoleon) and the C++ API from the headers' `///` comments (tools/docs_cpp.py).
 
-    ./make.sh docs      # = sphinx-build -W --keep-going -b html docs build/docs/html, then the link check
+    ./make.sh docs      # sphinx-build -W --keep-going -b html docs build/docs/html, then tests/docs/test_site.py
 
 Warnings are errors. A Markdown link to a file of the repository outside the site (a script, a directory, a page
-of bench/) is shown as the file's path; a link to a file that does not exist stops the build.
+of bench/) is shown as the file's path; a link to a file that does not exist, or to an anchor that does not, is a
+warning, so an error.
 """
 
 import inspect
-import os
 import pathlib
 import re
 import subprocess
@@ -63,7 +63,6 @@ napoleon_google_docstring = False
 napoleon_numpy_docstring = True
 napoleon_use_rtype = False
 napoleon_use_ivar = True  # a docstring's Attributes section as fields: autodoc documents the attributes themselves
-napoleon_custom_sections = [("Units", "params_style")]
 # the headings of validation-real/table.md start at level 3: it is a generated table included by its chapter
 suppress_warnings = ["myst.header"]
 # a name in a docstring that several classes have (theta_f of Result and of WongReeceResult) links to the first
