@@ -14,6 +14,7 @@ import warnings
 
 import numpy as np
 
+from .._core import __version__
 from . import args as shared
 
 
@@ -114,7 +115,7 @@ def _run(args):
     save_parameters(args.output, wheel=wheel, terrain=result.terrain, units="si", notes=notes)
     if args.report:
         with open(args.report, "w", encoding="utf-8") as stream:
-            json.dump(result.to_dict(), stream, indent=1, allow_nan=False)
+            json.dump({"terrawheel": __version__, **result.to_dict()}, stream, indent=1, allow_nan=False)
             stream.write("\n")
     print(result.summary(args.level))
     print(f"\nwrote {args.output}" + (f" and {args.report}" if args.report else ""))

@@ -14,7 +14,7 @@ import sys
 
 import numpy as np
 
-from .._core import BekkerSoil, ModelOptions, ReeceSoil, Terrain, Wheel, WongReeceOptions
+from .._core import BekkerSoil, ModelOptions, ReeceSoil, Terrain, Wheel, WongReeceOptions, __version__
 from . import args as shared
 
 
@@ -118,7 +118,7 @@ def _write_bands_csv(target, results):
     rows = [{"method": b.method, **row} for b in results for row in b.to_records()]
     stream = sys.stdout if target == "-" else open(target, "w", encoding="utf-8", newline="")
     try:
-        stream.write("# terrawheel uncertainty bands, SI units (td [N], s [m], efficiency [-]); "
+        stream.write(f"# terrawheel {__version__} uncertainty bands, SI units (td [N], s [m], efficiency [-]); "
                      "q<p>: the quantile of probability p\n")
         writer = csv.DictWriter(stream, fieldnames=list(rows[0]))
         writer.writeheader()
@@ -172,7 +172,7 @@ def _run(args):
     if args.csv:
         _write_bands_csv(args.csv, results)
     if args.json:
-        document = {"fit": args.fit, "bands": [b.to_dict() for b in results]}
+        document = {"terrawheel": __version__, "fit": args.fit, "bands": [b.to_dict() for b in results]}
         stream = sys.stdout if args.json == "-" else open(args.json, "w", encoding="utf-8")
         try:
             json.dump(document, stream, indent=1, allow_nan=False)
