@@ -10,6 +10,8 @@
 
 #include <terrawheel/sweep.hpp>
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

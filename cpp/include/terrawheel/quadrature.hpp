@@ -9,11 +9,6 @@
 /// (x)^beta into t^(4 beta + 3): the error then falls roughly like n^(-8 beta - 8).
 
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
-#include <cmath>
-#include <map>
-#include <memory>
-#include <mutex>
 
 namespace terrawheel {
 
@@ -25,56 +20,15 @@ struct QuadratureRule {
 };
 
 /// Plain n-point Gauss-Legendre rule on [0, 1]: Golub-Welsch (eigenvalues of the Jacobi matrix), nodes then
-/// polished by Newton steps on P_n and weights from 2 / ((1 - x^2) P_n'(x)^2).
-inline QuadratureRule gauss_legendre(int n) {
-  Eigen::MatrixXd jacobi = Eigen::MatrixXd::Zero(n, n);
-  for (int k = 1; k < n; ++k) {
-    const double beta = k / std::sqrt(4.0 * k * k - 1.0);
-    jacobi(k, k - 1) = beta;
-    jacobi(k - 1, k) = beta;
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(jacobi, Eigen::EigenvaluesOnly);
-  QuadratureRule rule{Eigen::ArrayXd(n), Eigen::ArrayXd(n)};
-  for (int i = 0; i < n; ++i) {
-    double x = eig.eigenvalues()(i);
-    double dp = 1.0;
-    for (int it = 0; it < 3; ++it) {  // Newton on P_n with the three-term recurrence
-      double p0 = 1.0, p1 = x;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      const double pn = n == 1 ? x : p1;
-      const double pm = n == 1 ? 1.0 : p0;
-      dp = n * (x * pn - pm) / (x * x - 1.0);
-      x -= pn / dp;
-    }
-    rule.x(i) = 0.5 * (x + 1.0);
-    rule.w(i) = 1.0 / ((1.0 - x * x) * dp * dp);  // 2 / (...) on [-1, 1], halved for [0, 1]
-  }
-  return rule;
-}
+/// polished by Newton steps on P_n and weights from 2 / ((1 - x^2) P_n'(x)^2). Compiled in the library (cpp/src/
+/// quadrature.cpp), so that an embedder's translation units do not instantiate Eigen's eigensolver.
+QuadratureRule gauss_legendre(int n);
 
 /// The rule composed with the end-point-smoothing map phi.
-inline QuadratureRule smoothed(const QuadratureRule& plain) {
-  const Eigen::ArrayXd& t = plain.x;
-  const Eigen::ArrayXd t3 = t.cube(), u3 = (1.0 - t).cube();
-  QuadratureRule rule;
-  rule.x = t3 * t * (35.0 + t * (-84.0 + t * (70.0 - 20.0 * t)));
-  rule.w = plain.w * 140.0 * t3 * u3;
-  return rule;
-}
+QuadratureRule smoothed(const QuadratureRule& plain);
 
 /// The smoothed n-point rule, computed once per n and shared by all threads.
-inline const QuadratureRule& smoothed_gauss_legendre(int n) {
-  static std::mutex mutex;
-  static std::map<int, std::unique_ptr<const QuadratureRule>> cache;
-  std::lock_guard<std::mutex> lock(mutex);
-  auto& slot = cache[n];
-  if (!slot) slot = std::make_unique<const QuadratureRule>(smoothed(gauss_legendre(n)));
-  return *slot;
-}
+const QuadratureRule& smoothed_gauss_legendre(int n);
 
 /// Integral of f over [a, b] with the rule (a > b gives the negative). T is double or a dual number.
 template <class T, class F>
