@@ -1,7 +1,9 @@
 # SPDX-License-Identifier: MIT
-"""The stubs of the table-driven classes are generated (tools/gen_stubs.py), and every public callable has a
+"""The stubs of the table-driven classes are generated (tools/gen_stubs.py), the hand-written ones have the arguments
+of their bindings, and every public callable has a
 signature with named arguments and a help() free of pybind11's internals."""
 
+import ast
 import enum
 import importlib
 import importlib.util
@@ -74,3 +76,52 @@ def test_core_functions_and_record_classes_have_named_arguments():
     assert str(inspect.signature(tw.Result.derivative)) == "(self, output, wrt)"
     help_text = pydoc.render_doc(tw.slip_ratio, renderer=pydoc.plaintext)
     assert "slip_ratio(travel_speed, peripheral_speed)" in help_text and "\n--\n" not in help_text
+
+
+def stub_parameters(function):
+    """The parameter names of a function of the stubs, as inspect.signature names them (self and cls left out)."""
+    a = function.args
+    names = [x.arg for x in a.posonlyargs + a.args] + (["*" + a.vararg.arg] if a.vararg else [])
+    names += [x.arg for x in a.kwonlyargs] + (["**" + a.kwarg.arg] if a.kwarg else [])
+    return [n for n in names if n not in ("self", "cls")]
+
+
+def runtime_parameters(obj):
+    prefix = {inspect.Parameter.VAR_POSITIONAL: "*", inspect.Parameter.VAR_KEYWORD: "**"}
+    names = [prefix.get(p.kind, "") + p.name for p in inspect.signature(obj).parameters.values()]
+    return [n for n in names if n not in ("self", "cls")]
+
+
+def stubbed_callables():
+    """(name, stub function, compiled object) of every function and method the stubs of the core write out by
+    name: the hand-written ones included, so that a binding whose arguments change cannot leave its stub behind."""
+    tree = ast.parse((ROOT / "python" / "terrawheel" / "_core.pyi").read_text(encoding="utf-8"))
+    for node in tree.body:
+        if node.name.startswith("_") if hasattr(node, "name") else True:
+            continue  # typing helpers of the stubs alone
+        if isinstance(node, ast.FunctionDef):
+            yield node.name, node, getattr(_core, node.name)
+        elif isinstance(node, ast.ClassDef):
+            cls = getattr(_core, node.name)
+            for f in node.body:
+                decorators = [ast.unparse(d) for d in getattr(f, "decorator_list", [])]
+                if not isinstance(f, ast.FunctionDef) or "overload" in decorators or "property" in decorators \
+                        or any(d.endswith(".setter") for d in decorators):
+                    continue
+                # a record's constructor is read from the class's own signature (its __init__ takes the fields)
+                yield f"{node.name}.{f.name}", f, cls if f.name == "__init__" else getattr(cls, f.name)
+
+
+STUBBED = list(stubbed_callables())
+
+
+def test_the_stubs_name_the_core_s_public_names():
+    tree = ast.parse((ROOT / "python" / "terrawheel" / "_core.pyi").read_text(encoding="utf-8"))
+    named = [n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef)) and not n.name.startswith("_")]
+    assert named and [n for n in named if not hasattr(_core, n)] == []
+    assert len(STUBBED) > 60
+
+
+@pytest.mark.parametrize("name, stub, obj", STUBBED, ids=[name for name, _, _ in STUBBED])
+def test_every_stub_has_the_arguments_of_its_binding(name, stub, obj):
+    assert stub_parameters(stub) == runtime_parameters(obj), f"{name}: fix python/terrawheel/_core.pyi"
