@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 """The stubs of the table-driven classes are generated (tools/gen_stubs.py), the hand-written ones have the arguments
-of their bindings, and every public callable has a
-signature with named arguments and a help() free of pybind11's internals."""
+of their bindings, and every public callable has a signature with named arguments and a help() free of pybind11's
+internals."""
 
 import ast
 import enum
