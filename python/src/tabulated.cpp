@@ -106,6 +106,14 @@ void require_one_length(std::initializer_list<const array*> arrays, const char* 
       throw py::value_error(std::string(names) + " must be 1-D arrays of one length");
 }
 
+/// One point of the table as a tuple of Python numbers in the order of TabulatedValues' fields (the derivatives
+/// 3-tuples): the scalar calls build no array.
+py::tuple as_point(const TabulatedResult& r) {
+  const auto three = [](const std::array<double, 3>& d) { return py::make_tuple(d[0], d[1], d[2]); };
+  return py::make_tuple(static_cast<int>(r.status), r.slip, r.td, r.qd, r.s, r.wheel_sinkage, three(r.dtd),
+                        three(r.dqd), three(r.ds), three(r.dwheel_sinkage), r.last_solved_slip);
+}
+
 /// The table at n points (evaluate) and the towed states at n travel speeds and loads (towed).
 py::dict evaluate(const TabulatedWheel& t, const array& slips, const array& loads, const array& speeds) {
   require_one_length({&slips, &loads, &speeds}, "slips, loads and peripheral_speeds");
@@ -151,7 +159,16 @@ void register_tabulated(py::module_& m) {
       .def_static("from_bytes", [](const py::bytes& b) { return TabulatedWheel::deserialise(std::string(b)); },
                   py::arg("data"))
       .def("evaluate", &evaluate, py::arg("slips"), py::arg("loads"), py::arg("peripheral_speeds"))
+      .def(
+          "evaluate_point",
+          [](const TabulatedWheel& t, double slip, double load, double speed) {
+            return as_point(t.evaluate(slip, load, speed));
+          },
+          py::arg("slip"), py::arg("load"), py::arg("peripheral_speed"))
       .def("towed", &towed, py::arg("travel_speeds"), py::arg("loads"))
+      .def(
+          "towed_point", [](const TabulatedWheel& t, double speed, double load) { return as_point(t.towed(speed, load)); },
+          py::arg("travel_speed"), py::arg("load"))
       .def("top_slip", &TabulatedWheel::top_slip, py::arg("load"), py::arg("peripheral_speed"))
       .def("bottom_slip", &TabulatedWheel::bottom_slip, py::arg("load"), py::arg("peripheral_speed"))
       .def_property_readonly("wheel", [](const TabulatedWheel& t) { return t.problem().wheel; })

@@ -10,12 +10,16 @@ from . import _core
 from ._core import Status, TableBox, TableResolution
 
 
+_NUMBERS = frozenset({float, int, np.float64})  # the scalar types evaluate() answers without arrays
+
+
 @dataclass(frozen=True)
 class TabulatedValues:
     """Td, Qd, s and s0 + s_s of a TabulatedWheel at an array of operating points, with their derivatives.
 
     Every array has the broadcast shape of the inputs; the derivatives have one more axis of length 3: d/d(slip,
-    load, peripheral speed), the columns of `Result.sensitivity`. NaN where ``status`` is not CONVERGED.
+    load, peripheral speed), the columns of `Result.sensitivity`. NaN where ``status`` is not CONVERGED. At one
+    point given as three numbers, the fields are numbers and the derivatives 3-tuples.
     """
 
     status: np.ndarray  #: `Status` codes: CONVERGED, the branch's end past it, INVALID_INPUT outside the box
@@ -33,6 +37,13 @@ class TabulatedValues:
     @classmethod
     def _from_core(cls, out, shape):
         return cls(**{name: out[name].reshape(shape + out[name].shape[1:]) for name in cls.__dataclass_fields__})
+
+    @classmethod
+    def _from_point(cls, values):
+        """The values of one point, numbers in the order of the fields, set without the dataclass's __init__."""
+        out = object.__new__(cls)
+        out.__dict__.update(zip(cls.__dataclass_fields__, values))
+        return out
 
     @property
     def converged(self):
@@ -122,12 +133,16 @@ class TabulatedWheel:
 
     def evaluate(self, slip, load, peripheral_speed):
         """Td, Qd, s, s0 + s_s and their derivatives at operating points (numpy arrays or scalars, broadcast
-        together): signed slip, load and reference speed. The loop runs without the GIL.
+        together): signed slip, load and reference speed. The loop runs without the GIL. Given three numbers
+        (float, int or numpy.float64), the fields are numbers and the derivatives 3-tuples, and no array is built
+        (the call a simulator makes per wheel and time step).
 
         Returns
         -------
         TabulatedValues
         """
+        if type(slip) in _NUMBERS and type(load) in _NUMBERS and type(peripheral_speed) in _NUMBERS:
+            return TabulatedValues._from_point(self._core.evaluate_point(slip, load, peripheral_speed))
         x, w, v = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (slip, load, peripheral_speed)))
         flat = [np.ascontiguousarray(a).reshape(-1) for a in (x, w, v)]
         return TabulatedValues._from_core(self._core.evaluate(*flat), x.shape)
@@ -138,11 +153,14 @@ class TabulatedWheel:
         derivative, bracketed in [bottom_slip(W, V), 0] (Qd >= 0 at slip 0, so the state is braked and its
         reference speed is V). The table's answer at the root, the towed slip in ``slip``; the rolling resistance
         is ``-td``. Outside the box INVALID_INPUT; where Qd stays > 0 down to the braked end, that end's status.
+        Given two numbers, the fields are numbers, as in `evaluate`.
 
         Returns
         -------
         TabulatedValues
         """
+        if type(travel_speed) in _NUMBERS and type(load) in _NUMBERS:
+            return TabulatedValues._from_point(self._core.towed_point(travel_speed, load))
         v, w = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (travel_speed, load)))
         flat = [np.ascontiguousarray(a).reshape(-1) for a in (v, w)]
         return TabulatedValues._from_core(self._core.towed(*flat), v.shape)

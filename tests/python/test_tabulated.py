@@ -65,8 +65,41 @@ def test_broadcasting_and_scalars(table, paper):
     got = table.evaluate(slips, wheel.load, wheel.peripheral_speed)
     assert got.td.shape == (2, 3) and got.dtd.shape == (2, 3, 3) and got.status.shape == (2, 3)
     one = table.evaluate(float(slips[1, 2]), wheel.load, wheel.peripheral_speed)
-    assert one.td.shape == ()
-    assert one.td == got.td[1, 2]
+    assert type(one.td) is float and type(one.status) is int and one.dtd == tuple(got.dtd[1, 2])
+    assert one.td == got.td[1, 2] and one.converged
+    assert wheel.load == 1520.0  # an int load below: the paper's 1.52 kN
+    assert table.evaluate(np.float64(slips[1, 2]), 1520, wheel.peripheral_speed).td == one.td
+    zero_d = table.evaluate(np.array(slips[1, 2]), wheel.load, wheel.peripheral_speed)  # a 0-d array: arrays
+    assert zero_d.td.shape == () and zero_d.td == one.td
+
+
+def same(a, b):
+    return a == b or (isinstance(a, float) and math.isnan(a) and math.isnan(b))
+
+
+def test_a_point_given_as_numbers_is_the_array_answer_bit_for_bit(table, paper):
+    """The scalar calls (no arrays built) answer exactly what the arrays do, at values, past the ends, outside
+    the box and at NaN, for evaluate and for towed."""
+    wheel = paper[0]
+    W, V = wheel.load, wheel.peripheral_speed
+    slips, loads, speeds = random_points(table, 60, seed=11)
+    slips = np.concatenate([slips, [0.7, 0.9, -0.0, -0.5, -1.0, -1.1, math.nan, 0.1, 0.1]])
+    loads = np.concatenate([loads, [W] * 7 + [0.5 * W, W]])
+    speeds = np.concatenate([speeds, [V] * 8 + [3.0 * V]])
+    many = table.evaluate(slips, loads, speeds)
+    towed_many = table.towed(speeds, loads)
+    statuses = set()
+    for k, (i, w, v) in enumerate(zip(slips.tolist(), loads.tolist(), speeds.tolist())):
+        for one, arrays in ((table.evaluate(i, w, v), many), (table.towed(v, w), towed_many)):
+            for name in tw.TabulatedValues.__dataclass_fields__:
+                want = getattr(arrays, name)[k]
+                got = getattr(one, name)
+                if np.ndim(want):
+                    assert all(same(g, x) for g, x in zip(got, want.tolist())), (name, k)
+                else:
+                    assert same(got, want.item()), (name, k, got, want)
+        statuses.add(table.evaluate(i, w, v).status)
+    assert {int(tw.Status.CONVERGED), int(tw.Status.INVALID_INPUT)} < statuses  # and the end past slip 0.7
 
 
 def test_past_the_end_the_status_names_it_and_says_where(table, paper):
@@ -206,7 +239,7 @@ def test_towed_against_try_solve_towed_within_the_tables_error(paper, table):
         assert abs(got.td[k] - r.td) <= 1e-6 * w + abs(r.derivative("td", "slip")) * di
     # broadcasting, and a scalar
     one = table.towed(float(speeds[0]), float(loads[0]))
-    assert one.slip.shape == () and one.slip == got.slip[0]
+    assert type(one.slip) is float and one.slip == got.slip[0]
     assert table.towed(speeds[:3], wheel.load).td.shape == (3,)
     outside = table.towed(9.0 * wheel.peripheral_speed, wheel.load)
     assert outside.status == tw.Status.INVALID_INPUT
