@@ -9,6 +9,7 @@
 #include <iterator>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include "terrawheel/tabulated_wheel.hpp"
 
@@ -55,6 +56,24 @@ struct Reader {
     return v;
   }
 };
+/// Every field of an input record in the order of its FieldTable: numbers as f64, counts and readings as i32. A
+/// new field of the table is in the file without an edit here (and changes the format: bump file_version).
+template <class T>
+void write_record(Writer& w, const T& record) {
+  for_each_field(record, [&](const auto&, const auto& v) {
+    if constexpr (std::is_floating_point_v<std::decay_t<decltype(v)>>) w.f64(v);
+    else w.i32(static_cast<int>(v));
+  });
+}
+template <class T>
+void read_record(Reader& r, T& record) {
+  for_each_field(record, [&](const auto&, auto& v) {
+    using M = std::decay_t<decltype(v)>;
+    if constexpr (std::is_floating_point_v<M>) v = r.f64();
+    else v = static_cast<M>(r.i32());
+  });
+}
+
 std::uint64_t fnv1a(std::string_view s) noexcept {
   std::uint64_t h = 1469598103934665603ull;
   for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
@@ -82,17 +101,8 @@ std::string TabulatedWheel::serialise() const {
   Writer w;
   w.raw(magic, sizeof magic);
   w.u32(file_version);
-  for (double v : {problem_.wheel.load, problem_.wheel.radius, problem_.wheel.width, problem_.wheel.peripheral_speed})
-    w.f64(v);
-  for (int k = 0; k < terrain_constant_count; ++k) w.f64(problem_.terrain.*terrain_constants<double>[k]);
-  w.f64(problem_.terrain.rate_speed_min), w.f64(problem_.terrain.rate_speed_max);
-  const ModelOptions& o = problem_.options;
-  for (int v : {int(o.switch_point), int(o.velocity_effect), int(o.slip_sinkage), o.slip_sinkage_steps,
-                int(o.compaction_speed), int(o.compaction_factor), int(o.rut_plate), int(o.eccentricity_moment),
-                int(o.resultant_angle), int(o.corrected_entry), int(o.skid_sinkage), int(o.braking_efficiency)})
-    w.i32(v);
-  const NumericalOptions& n = problem_.numerics;
-  w.i32(n.quadrature_nodes), w.f64(n.tolerance), w.i32(n.max_iterations), w.i32(n.max_evaluations);
+  write_record(w, problem_.wheel), write_record(w, problem_.terrain);
+  write_record(w, problem_.options), write_record(w, problem_.numerics);
   for (double v : {box_.slip_min, box_.slip_max, box_.load_min, box_.load_max, box_.speed_min, box_.speed_max})
     w.f64(v);
   const TableResolution& res = resolution_;
@@ -123,18 +133,7 @@ TabulatedWheel TabulatedWheel::deserialise(const std::string& bytes, const std::
     throw TableFileError("TabulatedWheel::load: '" + name + "' is corrupt (checksum mismatch)");
   TabulatedWheel t;
   Problem& p = t.problem_;
-  p.wheel.load = r.f64(), p.wheel.radius = r.f64(), p.wheel.width = r.f64(), p.wheel.peripheral_speed = r.f64();
-  for (int k = 0; k < terrain_constant_count; ++k) p.terrain.*terrain_constants<double>[k] = r.f64();
-  p.terrain.rate_speed_min = r.f64(), p.terrain.rate_speed_max = r.f64();
-  ModelOptions& o = p.options;
-  o.switch_point = SwitchPoint(r.i32()), o.velocity_effect = VelocityEffect(r.i32());
-  o.slip_sinkage = SlipSinkage(r.i32()), o.slip_sinkage_steps = r.i32();
-  o.compaction_speed = CompactionSpeed(r.i32()), o.compaction_factor = CompactionFactor(r.i32());
-  o.rut_plate = RutPlate(r.i32()), o.eccentricity_moment = EccentricityMoment(r.i32());
-  o.resultant_angle = ResultantAngle(r.i32()), o.corrected_entry = CorrectedEntry(r.i32());
-  o.skid_sinkage = SkidSinkage(r.i32()), o.braking_efficiency = BrakingEfficiency(r.i32());
-  NumericalOptions& n = p.numerics;
-  n.quadrature_nodes = r.i32(), n.tolerance = r.f64(), n.max_iterations = r.i32(), n.max_evaluations = r.i32();
+  read_record(r, p.wheel), read_record(r, p.terrain), read_record(r, p.options), read_record(r, p.numerics);
   TableBox& b = t.box_;
   b.slip_min = r.f64(), b.slip_max = r.f64();
   b.load_min = r.f64(), b.load_max = r.f64(), b.speed_min = r.f64(), b.speed_max = r.f64();
