@@ -200,7 +200,8 @@ CaseBatch cases_from_columns(const Problem& base,
   std::array<const std::vector<double>*, case_column_count> column{};  // null: not given
   std::size_t n = 0;
   for (std::size_t c = 0; c < columns.size(); ++c) {
-    const auto& [name, values] = columns[c];
+    const std::string& name = columns[c].first;  // not a structured binding: C++17 lambdas cannot capture one
+    const std::vector<double>& values = columns[c].second;
     const auto found = std::find_if(case_column_names.begin(), case_column_names.end(),
                                     [&](const char* known) { return name == known; });
     if (found == case_column_names.end()) {
