@@ -14,6 +14,7 @@
 #include "corrector.hpp"
 #include "end_conditions.hpp"
 #include "linearisation.hpp"
+#include "rest_state.hpp"
 #include "terrawheel/detail/dual.hpp"
 #include "terrawheel/detail/search.hpp"
 #include "terrawheel/forces.hpp"
@@ -29,14 +30,8 @@ namespace detail {
 /// caller's (engine::Solver holds them), the continuation works on them.
 class Continuation {
  public:
-  static constexpr const char* no_exit_message =
-      "no rest state (slip 0, alpha 0): the unloading curve (kc2, kphi2, n2) does not bring the stress back to 0 "
-      "before the exit angle reaches pi/2";
-  static constexpr const char* work_limit_message =
-      "the solve reached numerics.max_evaluations residual evaluations";
-
   Continuation(Corrector& corrector, Branches& branches, TrackedEnd& tracked) noexcept
-      : c_(corrector), pb_(corrector.problem()), rule_(corrector.rule()), branches_(branches), tracked_(tracked) {}
+      : c_(corrector), pb_(corrector.problem()), branches_(branches), tracked_(tracked) {}
   Continuation(const Continuation&) = delete;
   Continuation& operator=(const Continuation&) = delete;
 
@@ -103,98 +98,18 @@ class Continuation {
   }
 
  private:
-  /// The rest state of the flow chart (i_d = 0, alpha = 0) at the branch's load and speed: theta_r from the exit
-  /// condition for each theta_f, theta_f from the vertical balance, both by bracketed root finding.
-  bool rest_state(Vec3& rest) noexcept {
-    const OperatingPoint op = half_->point(0.0);
-    constexpr double half_pi = 0.5 * M_PI, tiny = 1e-9;
-    auto theta_r_for = [&](double theta_f) -> double {
-      auto exit = [&](double tr) {
-        return ContactStress(pb_.wheel, op, pb_.terrain, pb_.options, theta_f, tr, 0.0).exit_residual();
-      };
-      const double sw = ContactStress(pb_.wheel, op, pb_.terrain, pb_.options, theta_f, 0.0, 0.0).theta_switch();
-      const double lo = std::max(-sw, -theta_f) + tiny;
-      double hi = half_pi - tiny, flo = exit(lo), fhi = exit(hi);
-      if (std::isnan(fhi) && std::isfinite(flo)) {  // the stress state ends before pi/2 (at the exit: stress.hpp)
-        double in = lo;
-        for (int it = 0; it < 60 && hi - in > 1e-12; ++it) {
-          const double mid = 0.5 * (in + hi);
-          (std::isnan(exit(mid)) ? hi : in) = mid;
-        }
-        hi = in, fhi = exit(hi);
-      }
-      if (!(flo > 0.0) || !(fhi < 0.0)) return NAN;
-      return illinois(exit, lo, hi, flo, fhi, 1e-13);
-    };
-    bool no_exit = false;  // at the last theta_f tried, no exit angle below pi/2 closes the unloading curve
-    auto vertical = [&](double theta_f) -> double {
-      const double theta_r = theta_r_for(theta_f);
-      no_exit = std::isnan(theta_r);
-      c_.count(false);
-      const ContactForces f = evaluate_forces<double, double>(pb_.wheel, op, pb_.terrain, pb_.options, rule_,
-                                                              theta_f, theta_r, 0.0);
-      return f.domain == Domain::Inside ? f.residual[0] : NAN;
-    };
-    // bracket the vertical balance from Bekker's rigid-wheel sinkage z0 = (3W / ((3 - n) B k sqrt(2R)))^(2/(2n+1))
-    // (front contact only, so somewhat deeper than this model's), stepping by 0.8x or 1.25x; a grid of shallow to
-    // deep contacts is the fallback.
-    double lo = NAN, flo = NAN, hi = NAN, fhi = NAN;
-    {
-      const double R = pb_.wheel.radius, B = pb_.wheel.width, n = pb_.terrain.n1;
-      const double k = pb_.terrain.kc1 / B + pb_.terrain.kphi1;
-      const double z0 = std::pow(3.0 * op.load / ((3.0 - n) * B * k * std::sqrt(2.0 * R)), 2.0 / (2.0 * n + 1.0));
-      double a = z0 < R ? 0.85 * std::acos(1.0 - z0 / R) : 1.0, fa = vertical(a);
-      for (int it = 0; it < 8 && std::isfinite(fa); ++it) {
-        const double b = fa > 0.0 ? 0.8 * a : std::min(1.25 * a, half_pi - 1e-6), fb = vertical(b);
-        if (!std::isfinite(fb)) break;
-        if ((fa > 0.0) != (fb > 0.0)) {
-          if (fa < 0.0) lo = a, flo = fa, hi = b, fhi = fb;
-          else lo = b, flo = fb, hi = a, fhi = fa;
-          break;
-        }
-        a = b, fa = fb;
-      }
-    }
-    if (!(flo < 0.0) || !(fhi > 0.0)) {
-      constexpr std::array<double, 9> grid{{1e-4, 0.05, 0.1, 0.2, 0.35, 0.6, 0.9, 1.25, half_pi - 1e-6}};
-      lo = grid[0], flo = vertical(lo), hi = lo, fhi = flo;
-      for (std::size_t k = 1; k < grid.size() && !(fhi > 0.0) && !std::isnan(fhi); ++k) {
-        lo = hi, flo = fhi;
-        hi = grid[k], fhi = vertical(hi);
-      }
-    }
-    if (!(flo < 0.0) || !(fhi > 0.0)) {  // at theta_f -> pi/2 the soil still cannot carry the load, or no state
-      if (fhi <= 0.0) {
-        half_->start = Status::SinksPastRadius;
-        half_->start_reason = "the wheel sinks to its axle at rest: the soil cannot carry the load";
-      } else {
-        half_->start = Status::NoRestState;
-        half_->start_reason = no_exit ? no_exit_message : "no rest state (slip 0, alpha 0): the vertical balance "
-                                                           "has no root";
-      }
-      return false;
-    }
-    const double tf = illinois(vertical, lo, hi, flo, fhi, 1e-10);
-    rest = {tf, theta_r_for(tf), 0.0};
-    if (std::isfinite(rest[1])) return true;
-    half_->start = Status::NoRestState;
-    half_->start_reason = no_exit_message;
-    return false;
-  }
-
-
   /// The driving half: the rest state, then Newton from it at slip 0 (the rest state is only a start: at slip 0
   /// the equilibrium has alpha != 0).
   void start_driving(const OperatingPoint& op) noexcept {
     half_->op = {0.0, op.load, op.speed};
     half_->start_reason = "";
     Vec3 rest{}, x{};
-    if (!rest_state(rest)) return;
+    if (!rest_state(c_, *half_, rest)) return;
     Prediction from_rest;
     from_rest.x = from_rest.from = rest;
     from_rest.iterations = pb_.numerics.max_iterations;
     if (!c_.correct(half_->op, from_rest, x) &&
-        !(c_.work().flag >= 0 && x[0] >= min_entry_angle) && !rest_homotopy(rest, x))
+        !(c_.work().flag >= 0 && x[0] >= min_entry_angle) && !rest_homotopy(c_, *half_, rest, x))
       return;
     BranchPoint p;
     if (!make_point(0.0, x, p)) {
@@ -205,66 +120,6 @@ class Continuation {
     half_->sign = p.fx.determinant() > 0.0 ? 1.0 : -1.0;
     half_->start = Status::Converged;
     push(p);
-  }
-
-  /// The slip-0 equilibrium connected to the rest state, where Newton from the rest state does not reach it: the
-  /// homotopy Td = h Td_model (eq. 35), h from 0 (the rest state: Td = 0, alpha = 0) to 1, in steps of h by Newton
-  /// with the exact Jacobian (at most numerics.max_iterations per step). Where the path leaves the domain there is
-  /// no slip-0 equilibrium connected to rest (Status::NoRestState); where it stalls inside, a SolverFailure.
-  bool rest_homotopy(const Vec3& rest, Vec3& x) noexcept {
-    const OperatingPoint op = half_->point(0.0);
-    x = rest;
-    bool boundary = false;  // a trial since the last accepted step left the domain
-    double h = 0.0, dh = tuning::first_homotopy_step;
-    while (h < 1.0) {
-      if (c_.out_of_work()) {
-        half_->start = Status::WorkLimit;
-        half_->start_reason = work_limit_message;
-        return false;
-      }
-      const double to = std::min(1.0, h + dh);
-      Vec3 y = x;
-      bool ok = false;
-      for (int it = 0; it < std::min(tuning::corrector_iterations, pb_.numerics.max_iterations) && !ok; ++it) {
-        c_.count(true);
-        const Dual3 td = Dual3::variable(y[2], 2) * op.load;
-        const BasicContactForces<Dual3> f = evaluate_forces<Dual3, double>(
-            pb_.wheel, op, pb_.terrain, pb_.options, rule_, Dual3::variable(y[0], 0), Dual3::variable(y[1], 1),
-            td);
-        if (f.domain != Domain::Inside) {
-          boundary = true;
-          break;
-        }
-        const std::array<Dual3, 3> r{f.residual[0], f.residual[1], (td - to * f.td_model) / op.load};
-        Eigen::Matrix3d j;
-        Eigen::Vector3d v;
-        for (int a = 0; a < 3; ++a) {
-          v[a] = r[a].v;
-          for (int b = 0; b < 3; ++b) j(a, b) = r[a].g[b];
-        }
-        ok = v.cwiseAbs().maxCoeff() <= pb_.numerics.tolerance;
-        if (ok) break;
-        const Eigen::Vector3d d = j.partialPivLu().solve(v);
-        if (!d.allFinite() || d.cwiseAbs().maxCoeff() > tuning::max_correction) break;  // a step off the path
-        for (int a = 0; a < 3; ++a) y[a] -= d[a];
-      }
-      if (ok && y[0] >= min_entry_angle) {
-        x = y, h = to;
-        dh = std::min(2.0 * dh, tuning::max_homotopy_step);
-        boundary = false;
-        continue;
-      }
-      dh *= 0.25;
-      if (dh < tuning::min_homotopy_step) {
-        half_->start = boundary ? Status::NoRestState : Status::SolverFailure;
-        half_->start_reason = boundary ? "no equilibrium at slip 0 connected to the rest state: raising Td from 0 "
-                                         "to the model's, the state leaves the domain"
-                                       : "no equilibrium at slip 0 near the rest state (KINSOL failed, and so "
-                                         "did the homotopy from rest)";
-        return false;
-      }
-    }
-    return true;
   }
 
   /// A branch point at a converged state: its tangent in slip and the depth.
@@ -680,11 +535,8 @@ class Continuation {
     return c_.correct(half_->point(slip), along(p, slip, half_->sign), x);
   }
 
-  using Dual3 = Dual<3>;
-
   Corrector& c_;
   const Problem& pb_;
-  const QuadratureRule& rule_;
   Branches& branches_;
   TrackedEnd& tracked_;
   Branch* half_ = &branches_.half[0];

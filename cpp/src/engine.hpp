@@ -303,7 +303,7 @@ class Solver {
       case Status::NoRestState:
         return half.start != Status::Converged ? half.start_reason
                                                 : "past where the wheel sinks to its axle (s0 + s_s reaches R)";
-      case Status::WorkLimit: return detail::Continuation::work_limit_message;
+      case Status::WorkLimit: return detail::work_limit_message;
       case Status::SolverFailure: return *failure ? failure : half.start_reason;
       default: return "";
     }
