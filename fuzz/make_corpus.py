@@ -3,6 +3,7 @@
 
 Usage: python3 fuzz/make_corpus.py [output directory]
 """
+import re
 import struct
 import sys
 from pathlib import Path
@@ -20,12 +21,34 @@ SPECIAL_INT = {0: 0, -1: 1, 256: 4, 257: 5, 10000: 6, 100000: 8, 100001: 9, 1000
 # control bits of one solve
 USE_LOAD, RESET, SOLVE, DISTRIBUTION, FRESH = 1, 2, 4, 8, 16
 
-# the enum fields of ModelOptions in the order of its FieldTable (options.hpp); slip_sinkage_steps follows the third
-READINGS = ["switch_point", "velocity_effect", "slip_sinkage", "compaction_speed", "compaction_factor", "rut_plate",
-            "eccentricity_moment", "resultant_angle", "corrected_entry", "skid_sinkage", "braking_efficiency"]
-WHEEL = ["load", "radius", "width", "peripheral_speed"]
-TERRAIN = ["kc1", "kphi1", "n1", "kc2", "kphi2", "n2", "lam", "kappa", "v0", "ca", "tan_phi", "a", "c0", "c1", "c2",
-           "rate_speed_min", "rate_speed_max"]
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def field_table(header, record):
+    """The fields of FieldTable<record> in header (cpp/include/terrawheel), in order, as (name, kind), kind one of
+    "enum", "int", "double": the byte layout fuzz_solve.cpp decodes (decode_record walks the same table)."""
+    text = (ROOT / "cpp/include/terrawheel" / header).read_text()
+    body = text[text.index(f"struct FieldTable<{record}> {{"):]
+    body = body[:body.index("\n};")]
+    aliases = dict(re.findall(r"using (\w+) = Field<\w+, (\w+)>;", body))
+    fields = []
+    for m in re.finditer(r'reading\("(\w+)"|Field<\w+, (\w+)>\{"(\w+)"|\b(\w+)\{"(\w+)"', body):
+        if m.group(1):
+            fields.append((m.group(1), "enum"))
+        elif m.group(3):
+            fields.append((m.group(3), m.group(2)))
+        elif m.group(4) in aliases:
+            fields.append((m.group(5), aliases[m.group(4)]))
+    assert fields and all(kind in ("enum", "int", "double") for _, kind in fields), (record, fields)
+    return fields
+
+
+# the records in the order fuzz_solve.cpp decodes them
+RECORDS = [("options", field_table("options.hpp", "ModelOptions")),
+           ("numerics", field_table("options.hpp", "NumericalOptions")),
+           ("wheel", field_table("parameters.hpp", "Wheel")),
+           ("terrain", field_table("parameters.hpp", "Terrain"))]
+READINGS = [name for name, kind in RECORDS[0][1] if kind == "enum"]
 
 
 def raw(x):
@@ -54,16 +77,27 @@ def value(v):
     return raw(float(v))
 
 
-def case(enums=(0,) * len(READINGS), steps=None, nodes=None, iterations=None, tolerance=None, evaluations=None,
-         wheel=None, terrain=None, solves=((0, 0.1, None),)):
-    """enums: one byte per entry of READINGS; solves: (control bits, slip, load); None = the paper's value."""
-    assert len(enums) == len(READINGS)
-    wheel = wheel or {}
-    terrain = terrain or {}
-    out = bytes(enums[:3]) + integer(steps) + bytes(enums[3:])
-    out += integer(nodes) + value(tolerance) + integer(iterations) + integer(evaluations)
-    out += b"".join(value(wheel.get(k)) for k in WHEEL)
-    out += b"".join(value(terrain.get(k)) for k in TERRAIN)
+def encode(fields, given):
+    """One record: each field from `given` (by name), the nominal value where absent (enum 0, int and double: the
+    fuzzer's nominal)."""
+    unknown = set(given) - {name for name, _ in fields}
+    assert not unknown, unknown
+    out = b""
+    for name, kind in fields:
+        v = given.get(name)
+        out += bytes([v or 0]) if kind == "enum" else integer(v) if kind == "int" else value(v)
+    return out
+
+
+def every_reading(index):
+    """Every enumerated reading of ModelOptions at the same index."""
+    return {name: index for name in READINGS}
+
+
+def case(options=None, numerics=None, wheel=None, terrain=None, solves=((0, 0.1, None),)):
+    """Each record a dict by field name (None or absent: the nominal value); solves: (control bits, slip, load)."""
+    given = {"options": options, "numerics": numerics, "wheel": wheel, "terrain": terrain}
+    out = b"".join(encode(fields, given[record] or {}) for record, fields in RECORDS)
     assert 1 <= len(solves) <= 6
     out += bytes([len(solves) - 1])
     for control, slip, load in solves:
@@ -78,12 +112,13 @@ SEEDS = {
     # straight to the fold region from the rest state (continuation), then a reset
     "paper_fold": case(solves=[(FRESH, 0.3148, None), (RESET | SOLVE, 0.32, None), (RESET, 0.25, None)]),
     # every alternative reading (index 1 of each enum), literal sum with 100 steps
-    "options_alt": case(enums=(1,) * len(READINGS), steps=100,
+    "options_alt": case(options={**every_reading(1), "slip_sinkage_steps": 100},
                         solves=[(SOLVE | FRESH, 0.05, None), (DISTRIBUTION, 0.15, None), (0, 0.25, None)]),
     # the third readings where there are three (MaxStress, None, Zero)
-    "options_third": case(enums=(2, 0, 0, 2, 0, 0, 0, 2, 0, 0, 0),
+    "options_third": case(options={"switch_point": 2, "compaction_speed": 2, "resultant_angle": 2},
                           solves=[(DISTRIBUTION | FRESH, 0.1, None), (SOLVE, 0.2, None)]),
-    "options_moment_balance": case(enums=(0, 0, 0, 1, 0, 1, 0, 1, 1, 0, 0), solves=[(FRESH, 0.1, None), (0, 0.3, None)]),
+    "options_moment_balance": case(options={"compaction_speed": 1, "rut_plate": 1, "resultant_angle": 1,
+                                             "corrected_entry": 1}, solves=[(FRESH, 0.1, None), (0, 0.3, None)]),
     # load changes between solves: heavy, tiny, absurd
     "loads": case(solves=[(USE_LOAD, 0.1, 1520.0), (USE_LOAD, 0.1, 3000.0), (USE_LOAD | SOLVE, 0.1, "1e7"),
                           (USE_LOAD, 0.1, "1e-6"), (USE_LOAD | SOLVE, 0.1, 800.0), (USE_LOAD, 0.1, "1")]),
@@ -96,7 +131,7 @@ SEEDS = {
     # invalid construction (the first invalid field is named)
     "invalid_n1": case(terrain={"n1": "2+"}),
     "invalid_load": case(wheel={"load": "nan"}),
-    "invalid_steps": case(steps=0),
+    "invalid_steps": case(options={"slip_sinkage_steps": 0}),
     # extreme but valid values
     "huge_radius": case(wheel={"radius": "1e300"}, solves=[(SOLVE, 0.1, None)]),
     "huge_stiffness": case(terrain={"kc1": "1e300", "kphi1": "1e300"}, solves=[(SOLVE, 0.1, None)]),
@@ -106,12 +141,14 @@ SEEDS = {
                           solves=[(FRESH, 0.1, None), (0, 0.5, None)]),
     "cohesive": case(terrain={"ca": 5000.0, "lam": "0", "c0": "0"}, solves=[(DISTRIBUTION, 0.2, None)]),
     # coarse numerics: 2 nodes, 1 iteration, loose tolerance
-    "coarse_numerics": case(nodes=2, iterations=1, tolerance=1e-3, solves=[(FRESH, 0.1, None), (0, 0.2, None)]),
-    "fine_numerics": case(nodes=256, tolerance=1e-15, solves=[(0, 0.1, None)]),
+    "coarse_numerics": case(numerics={"quadrature_nodes": 2, "max_iterations": 1, "tolerance": 1e-3},
+                             solves=[(FRESH, 0.1, None), (0, 0.2, None)]),
+    "fine_numerics": case(numerics={"quadrature_nodes": 256, "tolerance": 1e-15}, solves=[(0, 0.1, None)]),
     # out-of-range enum values (refused, naming the option)
-    "enum_out_of_range": case(enums=(0, 255, 255, 255, 255, 255, 255, 0, 255, 255, 255), solves=[(0, 0.1, None)]),
+    "enum_out_of_range": case(options={**every_reading(255), "switch_point": 0, "resultant_angle": 0},
+                              solves=[(0, 0.1, None)]),
     # the work bound: 10 evaluations per solve
-    "work_limit": case(evaluations=10, solves=[(SOLVE | FRESH, 0.1, None), (0, 0.3, None)]),
+    "work_limit": case(numerics={"max_evaluations": 10}, solves=[(SOLVE | FRESH, 0.1, None), (0, 0.3, None)]),
     # a known rate-law range, and half of one (refused)
     "rate_speeds": case(terrain={"rate_speed_min": 0.001, "rate_speed_max": 0.2}, solves=[(SOLVE, 0.1, None)]),
     "rate_speed_half": case(terrain={"rate_speed_max": 0.2}),

@@ -75,3 +75,29 @@ def test_stub_result_lists_every_field():
     annotated = [stmt.target.id for stmt in result.body if isinstance(stmt, ast.AnnAssign)]
     assert [name for name in annotated if name in {f.name for f in tw.result_fields}] == \
         [f.name for f in tw.result_fields]
+
+
+def test_fuzz_seeds_follow_the_tables(tmp_path):
+    """fuzz/make_corpus.py reads the records' byte layout from the engine's field tables: the same fields in the
+    same order as the bound records, and the committed seeds are what it writes now."""
+    import importlib.util
+    import subprocess
+    import sys
+    root = pathlib.Path(__file__).resolve().parents[2]
+    spec = importlib.util.spec_from_file_location("make_corpus", root / "fuzz" / "make_corpus.py")
+    corpus = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(corpus)
+    records = dict(corpus.RECORDS)
+    wheel, terrain = tw.presets.muro1993()
+    for prefix, cls in [("options", tw.ModelOptions), ("numerics", tw.NumericalOptions), ("wheel", tw.Wheel),
+                        ("terrain", tw.Terrain)]:
+        assert [name for name, _ in records[prefix]] == list(cls.fields)
+        example = {"wheel": wheel, "terrain": terrain}.get(prefix) or cls()
+        for name, kind in records[prefix]:
+            v = getattr(example, name)
+            assert kind == ("enum" if isinstance(v, enum.Enum) else "int" if isinstance(v, int) else "double"), name
+    subprocess.run([sys.executable, str(root / "fuzz" / "make_corpus.py"), str(tmp_path)], check=True,
+                   capture_output=True)
+    committed = {p.name: p.read_bytes() for p in (root / "fuzz" / "corpus").glob("*.bin")}
+    written = {p.name: p.read_bytes() for p in tmp_path.glob("*.bin")}
+    assert written == committed, "run python3 fuzz/make_corpus.py after a change of a record's fields"
