@@ -1,7 +1,9 @@
 # SPDX-License-Identifier: MIT
 """Rewrites the classes of python/terrawheel/_core.pyi that the engine's tables define: every record bound from a
 FieldTable (Wheel, Terrain, the options, TableBox, the soils; `bind_record`) and every enum bound from an EnumTable
-(`bind_enum`). The rest of the stubs (Result, Solver, TabulatedWheel, functions) is written by hand around them.
+(`bind_enum`), a new one appended after them; and the block of python/terrawheel/__init__.py that exports the enum
+of each reading of ModelOptions. The rest of the stubs (Result, Solver, TabulatedWheel, functions) is written by hand
+around them.
 
     python tools/gen_stubs.py           rewrite the stubs
     python tools/gen_stubs.py --check   exit 1 if they differ from what the installed module generates
@@ -17,7 +19,11 @@ import pathlib
 import re
 import sys
 
-STUBS = pathlib.Path(__file__).resolve().parents[1] / "python" / "terrawheel" / "_core.pyi"
+PACKAGE = pathlib.Path(__file__).resolve().parents[1] / "python" / "terrawheel"
+STUBS = PACKAGE / "_core.pyi"
+INIT = PACKAGE / "__init__.py"
+READINGS_BEGIN = "# the enum of each reading of ModelOptions, from its field table (written by tools/gen_stubs.py)"
+READINGS_END = "# end of the readings"
 ENUM_BASES = {enum.IntFlag: "enum.IntFlag", enum.IntEnum: "enum.IntEnum", enum.Enum: "enum.Enum"}
 
 
@@ -72,23 +78,41 @@ def generated(core):
 
 
 def rewrite(text, classes):
-    """The stubs with each top-level class of `classes` replaced in place (its header and indented body)."""
+    """The stubs with each top-level class of `classes` replaced in place (its header and indented body), and the
+    classes not yet in them after the last one replaced."""
     lines = text.split("\n")
-    out, missing, k = [], set(classes), 0
+    out, missing, k, last = [], dict(classes), 0, None
     while k < len(lines):
         match = re.match(r"class (\w+)\b", lines[k])
         if not match or match.group(1) not in classes:
             out.append(lines[k])
             k += 1
             continue
-        missing.discard(match.group(1))
+        del missing[match.group(1)]
         out.extend(classes[match.group(1)].split("\n"))
+        last = len(out)
         k += 1
         while k < len(lines) and lines[k].startswith((" ", "\t")):
             k += 1
-    if missing:
-        raise SystemExit(f"gen_stubs: no class {sorted(missing)} in {STUBS.name}: add a placeholder `class X: ...`")
-    return "\n".join(out)
+    if missing and last is None:
+        raise SystemExit(f"gen_stubs: no table-driven class in {STUBS.name} to place {sorted(missing)} after")
+    added = [line for name in sorted(missing) for line in ["", ""] + classes[name].split("\n")]
+    return "\n".join(out[:last] + added + out[last:])
+
+
+def reading_enums(core):
+    """The class names of the enum of each enumerated field of ModelOptions, in the table's order."""
+    options = core.ModelOptions()
+    return [type(getattr(options, name)).__name__ for name in core.ModelOptions.fields
+            if isinstance(getattr(options, name), enum.Enum)]
+
+
+def rewrite_init(text, names):
+    """__init__.py with its block of reading enums (an import and the additions to __all__) written for `names`."""
+    begin, end = text.index(READINGS_BEGIN), text.index(READINGS_END)
+    block = [READINGS_BEGIN, "from ._core import ("] + [f"    {n}," for n in names] + [")", "", "__all__ += ["]
+    block += [f'    "{n}",' for n in names] + ["]", ""]
+    return text[:begin] + "\n".join(block) + text[end:]
 
 
 def main():
@@ -97,14 +121,19 @@ def main():
     args = parser.parse_args()
     from terrawheel import _core
 
-    text = STUBS.read_text(encoding="utf-8")
-    new = rewrite(text, generated(_core))
-    if args.check:
+    files = {STUBS: lambda text: rewrite(text, generated(_core)),
+             INIT: lambda text: rewrite_init(text, reading_enums(_core))}
+    stale = []
+    for path, write in files.items():
+        text = path.read_text(encoding="utf-8")
+        new = write(text)
         if new != text:
-            print(f"{STUBS} is not current: run python tools/gen_stubs.py", file=sys.stderr)
-            return 1
-        return 0
-    STUBS.write_text(new, encoding="utf-8")
+            stale.append(path)
+            if not args.check:
+                path.write_text(new, encoding="utf-8")
+    if args.check and stale:
+        print(f"{', '.join(p.name for p in stale)} not current: run python tools/gen_stubs.py", file=sys.stderr)
+        return 1
     return 0
 
 

@@ -34,6 +34,29 @@ def test_committed_stubs_are_the_generated_ones():
     classes = gen.generated(_core)
     assert {"Wheel", "Terrain", "ModelOptions", "NumericalOptions", "TableBox", "Status", "Warning"} <= set(classes)
     assert gen.rewrite(text, classes) == text, "run: python tools/gen_stubs.py"
+    init = gen.INIT.read_text(encoding="utf-8")
+    assert gen.rewrite_init(init, gen.reading_enums(_core)) == init, "run: python tools/gen_stubs.py"
+
+
+def test_a_new_reading_needs_no_edit_of_the_stubs_or_the_exports():
+    """A class of the tables missing from the stubs is written after the generated ones, and the enum of a new
+    reading is exported by the package (here: SwitchPoint taken out of both and written back)."""
+    gen = gen_stubs()
+    text = gen.STUBS.read_text(encoding="utf-8")
+    start = text.index("class SwitchPoint(")
+    end = text.index("\nclass ", start + 1)
+    without = text[:start] + text[end + 1:]
+    classes = gen.generated(_core)
+    written = gen.rewrite(without, classes)
+    assert "class SwitchPoint(" in written and gen.rewrite(written, classes) == written
+    assert gen.rewrite(text, classes) == text
+    init = gen.INIT.read_text(encoding="utf-8")
+    names = gen.reading_enums(_core)
+    assert "SwitchPoint" in names and len(names) == len(tw.ModelOptions.fields) - 1  # all but slip_sinkage_steps
+    assert set(names) <= set(tw.__all__) and all(getattr(tw, n) is getattr(_core, n) for n in names)
+    stale = gen.rewrite_init(init, names[1:])
+    assert '"SwitchPoint"' not in stale.split(gen.READINGS_BEGIN)[1]
+    assert gen.rewrite_init(stale, names) == init
 
 
 RETURNED_ONLY = (tw.Result, tw.WongReeceResult)  # made by solves; their classes have no constructor to call

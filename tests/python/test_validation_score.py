@@ -100,6 +100,13 @@ def test_grid_stage1():
     assert {round(v, 6) for _, _, v in grid} == {0.0707, round(tw.presets.energy_consistent_speed_cm_s / 100, 6)}
 
 
+def test_every_reading_has_its_place_in_the_grid():
+    """A new field of ModelOptions fails here until it is an axis of the grid (stage 1 or 2) or a braking option."""
+    fields = set(tw.ModelOptions.fields)
+    assert readings.grid_fields() | set(readings.BRAKING_OPTIONS) == fields
+    assert not readings.grid_fields() & set(readings.BRAKING_OPTIONS)
+
+
 def test_grid_stage2():
     grid = readings.grid_stage1()
     literal = [g for g in grid if g[1].slip_sinkage == tw.SlipSinkage.LITERAL_SUM]

@@ -119,9 +119,10 @@ def alternative_readings(options=None, peripheral_speed=PaperSpeed.PRINTED):
             continue
         if name == "compaction_speed":
             factor = None if current == CompactionSpeed.NONE else options.compaction_factor
-            for a5, f in GRID_AXES["compaction"]:
+            for overrides in GRID_AXES["compaction"]:
+                a5, f = overrides["compaction_speed"], overrides["compaction_factor"]
                 if (a5, None if a5 == CompactionSpeed.NONE else f) != (current, factor):
-                    add(options_with(options, compaction_speed=a5, compaction_factor=f))
+                    add(options_with(options, **overrides))
             continue
         for value in type(current):
             if name == "slip_sinkage" and value == SlipSinkage.LITERAL_SUM:
@@ -137,25 +138,37 @@ def alternative_readings(options=None, peripheral_speed=PaperSpeed.PRINTED):
     return out
 
 
-#: The axes of the ranking's grid, stage 1: every reading that changes the equilibrium beyond ed (the literal sum of
+def _axis(name, values):
+    """One axis of the grid: each value of one option, as the overrides of `ModelOptions`."""
+    return tuple({name: v} for v in values)
+
+
+#: The axes of the ranking's grid, stage 1, each a tuple of overrides of ``ModelOptions()`` ("speed": of the
+#: peripheral speed, by name of `SPEEDS`): every reading that changes the equilibrium beyond ed (the literal sum of
 #: eq. 29 with N = 10 and 100; N = 1000, which costs seconds per reading, in stage 2).
 GRID_AXES = {
-    "switch_point": tuple(SwitchPoint),
-    "velocity_effect": tuple(VelocityEffect),
-    "slip_sinkage": ((SlipSinkage.INTEGRAL, 100),) + tuple((SlipSinkage.LITERAL_SUM, n)
-                                                           for n in LITERAL_SUM_STEPS[:-1]),
-    "compaction": ((CompactionSpeed.NONE, CompactionFactor.DIRECT),) + tuple(
-        (speed, factor) for speed in (CompactionSpeed.DEPTH_FROM_SURFACE, CompactionSpeed.LITERAL)
-        for factor in CompactionFactor),
-    "rut_plate": tuple(RutPlate),
-    "resultant_angle": tuple(ResultantAngle),
-    "speed": tuple(SPEEDS),
+    "switch_point": _axis("switch_point", SwitchPoint),
+    "velocity_effect": _axis("velocity_effect", VelocityEffect),
+    "slip_sinkage": ({"slip_sinkage": SlipSinkage.INTEGRAL, "slip_sinkage_steps": 100},) + tuple(
+        {"slip_sinkage": SlipSinkage.LITERAL_SUM, "slip_sinkage_steps": n} for n in LITERAL_SUM_STEPS[:-1]),
+    "compaction": ({"compaction_speed": CompactionSpeed.NONE, "compaction_factor": CompactionFactor.DIRECT},) + tuple(
+        {"compaction_speed": speed, "compaction_factor": factor}
+        for speed in (CompactionSpeed.DEPTH_FROM_SURFACE, CompactionSpeed.LITERAL) for factor in CompactionFactor),
+    "rut_plate": _axis("rut_plate", RutPlate),
+    "resultant_angle": _axis("resultant_angle", ResultantAngle),
+    "speed": _axis("speed", SPEEDS),
 }
 #: Stage 2 takes the best STAGE2_TOP readings of stage 1 with every other reading of eqs. 32 and 33 (A6, A8; they
 #: act on the equilibrium only through theta_ed = asin(ed/R) of A7), and the best STAGE2_TOP readings of stage 1
 #: with the literal sum of eq. 29 with N = 1000 instead of their N.
 STAGE2_AXES = {"eccentricity_moment": tuple(EccentricityMoment), "corrected_entry": tuple(CorrectedEntry)}
 STAGE2_TOP = 20
+
+
+def grid_fields():
+    """The options of `ModelOptions` that the grid varies (stage 1 or 2): with `BRAKING_OPTIONS`, every field."""
+    stage1 = {name for axis in GRID_AXES.values() for overrides in axis for name in overrides}
+    return (stage1 - {"speed"}) | set(STAGE2_AXES)
 
 
 def grid_stage1():
@@ -167,11 +180,10 @@ def grid_stage1():
         Name, options and R omega [m/s].
     """
     out = []
-    for a1, a2, (a4, steps), (speed_a5, factor), plate, a7, speed in itertools.product(*GRID_AXES.values()):
-        o = options_with(ModelOptions(), switch_point=a1, velocity_effect=a2, slip_sinkage=a4,
-                         slip_sinkage_steps=steps, compaction_speed=speed_a5, compaction_factor=factor,
-                         rut_plate=plate, resultant_angle=a7)
-        v = peripheral_speed_of(SPEEDS[speed])
+    for combination in itertools.product(*GRID_AXES.values()):
+        overrides = {k: v for part in combination for k, v in part.items()}
+        v = peripheral_speed_of(SPEEDS[overrides.pop("speed")])
+        o = options_with(ModelOptions(), **overrides)
         out.append((reading_name(o, v), o, v))
     return out
 
