@@ -107,4 +107,31 @@ __all__ = [
 ]
 
 # the enum of each reading of ModelOptions, from its field table (written by tools/gen_stubs.py)
+from ._core import (
+    SwitchPoint,
+    VelocityEffect,
+    SlipSinkage,
+    CompactionSpeed,
+    CompactionFactor,
+    RutPlate,
+    EccentricityMoment,
+    ResultantAngle,
+    CorrectedEntry,
+    SkidSinkage,
+    BrakingEfficiency,
+)
+
+__all__ += [
+    "SwitchPoint",
+    "VelocityEffect",
+    "SlipSinkage",
+    "CompactionSpeed",
+    "CompactionFactor",
+    "RutPlate",
+    "EccentricityMoment",
+    "ResultantAngle",
+    "CorrectedEntry",
+    "SkidSinkage",
+    "BrakingEfficiency",
+]
 # end of the readings
