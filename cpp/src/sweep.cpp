@@ -249,7 +249,7 @@ std::vector<Result> solve_batch(const Problem& pb, const std::vector<double>& sl
 }
 
 Optimum find_maximum(Solver& solver, const std::vector<Result>& points, Output y) {
-  const auto member = output_members[static_cast<int>(y)];
+  const auto member = output_members[static_cast<int>(y)].member;
   Optimum best;
   const std::size_t none = points.size();
   std::size_t k = none;

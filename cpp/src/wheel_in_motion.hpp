@@ -42,7 +42,8 @@ Result in_motion(const MotionPoint& m, const Result& roll, RestState&& rest_stat
       if (sens) {
         const double ve = m.ue;
         for (int i = 0; i < output_count; ++i) {
-          const double fr = roll.*output_members[i], fs = rest.*output_members[i], fi = roll.sensitivity[i][0];
+          const double Result::*y = output_members[i].member;
+          const double fr = roll.*y, fs = rest.*y, fi = roll.sensitivity[i][0];
           out.motion_sensitivity[i][0] = m.du_dv / ve * (fr - fs) - w * fi / ve;       // d/dV
           out.motion_sensitivity[i][1] = R * (m.du_dr / ve * (fr - fs) + w * fi / ve);  // d/d omega
           out.sensitivity[i].fill(NAN);

@@ -145,7 +145,7 @@ void register_result(py::module_& m) {
   }
   m.attr("result_fields") = fields;
   py::tuple outputs(output_count), parameters(parameter_count);
-  for (int i = 0; i < output_count; ++i) outputs[i] = output_names[i];
+  for (int i = 0; i < output_count; ++i) outputs[i] = output_name(static_cast<Output>(i));
   for (int j = 0; j < operating_parameter_count; ++j) parameters[j] = operating_parameter_names[j];
   for (int j = 0; j < terrain_constant_count; ++j)
     parameters[operating_parameter_count + j] = terrain_constant_names[j];

@@ -193,7 +193,7 @@ TEST_CASE("the slip derivatives step at 0: each side's exact derivative is its o
   for (const Field& f : {Field{Output::Td, &Result::td, W}, Field{Output::Qd, &Result::qd, W * R},
                          Field{Output::ThetaF, &Result::theta_f, 1.0}, Field{Output::ThetaR, &Result::theta_r, 1.0},
                          Field{Output::S, &Result::s, R}}) {
-    INFO("output " << output_names[static_cast<int>(f.y)]);
+    INFO("output " << output_name(f.y));
     const double right = 2.0 * (r2.*f.m - a.*f.m) / (0.5 * h) - (r1.*f.m - a.*f.m) / h;
     const double left = 2.0 * (a.*f.m - l2.*f.m) / (0.5 * h) - (a.*f.m - l1.*f.m) / h;
     CHECK(std::abs(a.derivative(f.y, 0) - right) <= 1e-5 * f.scale);

@@ -180,8 +180,8 @@ TEST_CASE("the speed derivatives are exact: central differences of try_solve_mot
     REQUIRE(r.converged());
     const double hv = 1e-6 * std::abs(c.V), hw = 1e-6 * std::abs(omega), hl = 1e-5 * W;
     for (int i : {0, 1, 4, 6}) {  // Td, Qd, theta_f, s
-      CAPTURE(output_names[i]);
-      double Result::*y = output_members[i];
+      CAPTURE(output_name(static_cast<Output>(i)));
+      double Result::*y = output_members[i].member;
       const double dv = (fd.try_solve_motion(c.V + hv, omega, W).*y - fd.try_solve_motion(c.V - hv, omega, W).*y) /
                         (2 * hv);
       const double dw = (fd.try_solve_motion(c.V, omega + hw, W).*y - fd.try_solve_motion(c.V, omega - hw, W).*y) /

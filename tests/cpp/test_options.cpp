@@ -162,3 +162,16 @@ TEST_CASE("result_fields give every output a symbol and a description") {
     CHECK(std::strlen(f.description) > 0);
   }
 }
+
+TEST_CASE("the outputs with sensitivities are one table: each Output's member, named by its row of result_fields") {
+  CHECK(std::string(output_name(Output::Td)) == "td");
+  CHECK(std::string(output_name(Output::DrivingForce)) == "driving_force");
+  CHECK(std::string(output_name(Output::Efficiency)) == "efficiency");
+  for (int i = 0; i < output_count; ++i) {
+    const Output y = static_cast<Output>(i);
+    CAPTURE(i);
+    CHECK(std::string(output_name(y)) != "invalid");
+    for (int j = 0; j < i; ++j) CHECK(output_members[j].member != output_members[i].member);
+  }
+  CHECK(std::string(output_name(static_cast<Output>(output_count))) == "invalid");
+}

@@ -79,7 +79,7 @@ void compare(const Problem& p, const Result& r, int j, double value, double scal
     check.worst = std::max(check.worst, err);
     if (!(err <= 1e-6)) {
       ++check.failed;
-      MESSAGE(what << ": d " << output_names[i] << " / d parameter " << j << " exact " << exact << " FD " << fd);
+      MESSAGE(what << ": d " << output_name(static_cast<Output>(i)) << " / d parameter " << j << " exact " << exact << " FD " << fd);
     }
   }
 }

@@ -99,9 +99,7 @@ struct EnumTable<Warning> {
 /// Outputs with sensitivities (rows of Result::sensitivity), and the parameters they are taken with respect to
 /// (columns): the operating point, then the 15 terrain constants in the order of terrain_constants.
 enum class Output { Td, Qd, DrivingForce, Lcd, ThetaF, ThetaR, S, Ss, E4, Efficiency };
-constexpr int output_count = 10;
-inline constexpr const char* output_names[output_count] = {"td", "qd",  "driving_force", "lcd", "theta_f",
-                                                           "theta_r", "s", "ss", "e4", "efficiency"};
+constexpr int output_count = 10;  ///< the rows of output_members (checked there)
 constexpr int operating_parameter_count = 3;  ///< slip, load, peripheral speed
 constexpr int parameter_count = operating_parameter_count + terrain_constant_count;
 inline constexpr const char* operating_parameter_names[operating_parameter_count] = {"slip", "load",
@@ -206,10 +204,33 @@ struct Result {
   }
 };
 
-/// The Result member of each Output.
-inline constexpr double Result::*output_members[output_count] = {
-    &Result::td, &Result::qd, &Result::driving_force, &Result::lcd, &Result::theta_f,
-    &Result::theta_r, &Result::s, &Result::ss, &Result::e4, &Result::efficiency};
+/// The Result member of each Output, one row per Output in its order: the table of the outputs with sensitivities
+/// (a member's name, unit and meaning are its row of result_fields).
+struct OutputMember {
+  Output output;
+  double Result::*member;
+};
+inline constexpr std::array<OutputMember, output_count> output_members{{
+    {Output::Td, &Result::td},
+    {Output::Qd, &Result::qd},
+    {Output::DrivingForce, &Result::driving_force},
+    {Output::Lcd, &Result::lcd},
+    {Output::ThetaF, &Result::theta_f},
+    {Output::ThetaR, &Result::theta_r},
+    {Output::S, &Result::s},
+    {Output::Ss, &Result::ss},
+    {Output::E4, &Result::e4},
+    {Output::Efficiency, &Result::efficiency},
+}};
+
+namespace detail {
+constexpr bool outputs_in_order() {
+  for (int k = 0; k < output_count; ++k)
+    if (static_cast<int>(output_members[k].output) != k) return false;
+  return true;
+}
+static_assert(outputs_in_order(), "output_members must list every Output once, in value order");
+}  // namespace detail
 
 /// One scalar output of Result, for generic tables (bindings, command line, sweeps, glossary): its name, member,
 /// SI unit, the paper's symbol and what it means.
@@ -271,6 +292,15 @@ inline constexpr std::array<ResultField, 31> result_fields{{
     {"max_loading_speed", &Result::max_loading_speed, "m/s", "Vp(theta_f)",
      "largest loading speed of the contact, at the entry (eq. 16): compare with the terrain's rate_speed_max"},
 }};
+
+/// The name of an output with sensitivities: the name of its member's row of result_fields (e.g. "td").
+constexpr const char* output_name(Output y) noexcept {
+  const int i = static_cast<int>(y);
+  if (i >= 0 && i < output_count)
+    for (const ResultField& f : result_fields)
+      if (f.member == output_members[i].member) return f.name;
+  return "invalid";
+}
 
 /// Stress distributions on a grid of angles from -theta_r to theta_f (see StressPoint for the meanings).
 struct Distribution {
