@@ -144,6 +144,15 @@ void register_result(py::module_& m) {
     attributes += std::string(f.name) + " : float\n    " + field_doc(f) + "\n";
   }
   m.attr("result_fields") = fields;
+  const py::object diagnostic_type = py::module_::import("collections").attr("namedtuple")(
+      "DiagnosticField", py::make_tuple("name", "unit", "description"));
+  diagnostic_type.attr("__module__") = m.attr("__name__");
+  m.attr("DiagnosticField") = diagnostic_type;
+  py::tuple diagnostics(diagnostic_fields.size());
+  for (std::size_t k = 0; k < diagnostic_fields.size(); ++k)
+    diagnostics[k] = diagnostic_type(diagnostic_fields[k].name, diagnostic_fields[k].unit,
+                                     diagnostic_fields[k].description);
+  m.attr("diagnostic_fields") = diagnostics;
   py::tuple outputs(output_count), parameters(parameter_count);
   for (int i = 0; i < output_count; ++i) outputs[i] = output_name(static_cast<Output>(i));
   for (int j = 0; j < operating_parameter_count; ++j) parameters[j] = operating_parameter_names[j];

@@ -272,6 +272,13 @@ class ResultField(NamedTuple):
     description: str
 
 result_fields: Tuple[ResultField, ...]
+
+class DiagnosticField(NamedTuple):
+    name: str
+    unit: str
+    description: str
+
+diagnostic_fields: Tuple[DiagnosticField, ...]
 sensitivity_outputs: Tuple[str, ...]
 sensitivity_parameters: Tuple[str, ...]
 motion_parameters: Tuple[str, ...]

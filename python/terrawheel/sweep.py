@@ -6,7 +6,8 @@ from typing import NamedTuple, Optional
 
 import numpy as np
 
-from ._core import Status, __version__, result_fields, sensitivity_outputs, sensitivity_parameters, status_text
+from ._core import (Status, __version__, diagnostic_fields, result_fields, sensitivity_outputs, sensitivity_parameters,
+                    status_text)
 
 #: Names of the scalar outputs, one array each (from the C++ ``terrawheel::result_fields``).
 FIELDS = tuple(field.name for field in result_fields)
@@ -216,6 +217,8 @@ class SweepResult:
                              name in RESIDUAL_COLUMNS}
         df.attrs["fields"] = {f.name: {"unit": f.unit, "symbol": f.symbol, "description": f.description}
                               for f in result_fields}
+        df.attrs["fields"].update({f.name: {"unit": f.unit, "description": f.description}
+                                   for f in diagnostic_fields if f.name in df.columns})
         df.attrs["inputs"] = self.inputs
         return df
 

@@ -550,6 +550,9 @@ def test_to_dataframe(paper_sweep):
     assert (df["status"] == "converged").sum() == paper_sweep.converged.sum()
     assert df.attrs["units"]["td"] == "N" and df.attrs["units"]["residual_exit"] == "-"
     assert df.attrs["fields"]["ed"]["symbol"] == "ed" and df.attrs["fields"]["efficiency"]["symbol"] == "Ed"
+    # every column is named in the glossary: an output or a diagnostic, with its meaning in the metadata
+    glossary = {f.name for f in tw.result_fields} | {f.name for f in tw.diagnostic_fields}
+    assert set(df.columns) <= glossary and set(df.columns) == set(df.attrs["fields"])
     inputs = df.attrs["inputs"]
     wheel, terrain = tw.presets.muro1993()
     known = {key: value for key, value in terrain.to_dict().items() if not math.isnan(value)}

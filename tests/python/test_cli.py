@@ -302,8 +302,10 @@ def test_console_script():
 def test_fields_lists_every_output_with_symbol_unit_and_meaning(capsys):
     status, out, _ = run(capsys, "fields")
     assert status == 0
-    lines = out.splitlines()
+    outputs, diagnostics = out.split("\ndiagnostics:\n")
+    lines = outputs.splitlines()
     assert [line.split()[0] for line in lines] == FIELDS
+    assert [line.split()[0] for line in diagnostics.splitlines()] == [f.name for f in tw.diagnostic_fields]
     ed = next(line for line in lines if line.startswith("ed "))
     assert ed.split()[1:3] == ["ed", "[m]"] and "not the paper's efficiency Ed" in ed
     status, out, _ = run(capsys, "fields", "--paper-units")
@@ -316,6 +318,8 @@ def test_glossary_in_the_docs_is_generated_from_the_table(capsys):
     page = pathlib.Path(__file__).parents[2] / "docs" / "glossary.md"
     assert page.read_text(encoding="utf-8") == out, "regenerate: terrawheel fields --markdown > docs/glossary.md"
     assert "`ed` is the **eccentricity**" in out and "`efficiency` here" in out
+    for name in ("status", "warnings", "iterations", "residual_vertical", "residual_exit", "residual_td"):
+        assert f"| `{name}` |" in out
 
 
 def test_sweep_help_explains_the_columns(capsys):

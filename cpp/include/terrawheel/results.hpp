@@ -293,6 +293,33 @@ inline constexpr std::array<ResultField, 31> result_fields{{
      "largest loading speed of the contact, at the entry (eq. 16): compare with the terrain's rate_speed_max"},
 }};
 
+/// One diagnostic of a solve: a member of Result that says how the solve went rather than what it found (for the
+/// glossary and the columns of sweeps, CSV and JSON that carry it).
+struct DiagnosticField {
+  const char* name;
+  const char* unit;
+  const char* description;
+};
+
+/// Every diagnostic, in the order of the columns of a sweep.
+inline constexpr std::array<DiagnosticField, 10> diagnostic_fields{{
+    {"status", "-",
+     "how the solve ended: CONVERGED, an end of the branch (TRACTION_LIMIT, BRAKING_LIMIT, FOLD, MIN_ENTRY_ANGLE, "
+     "SINKS_PAST_RADIUS), no branch (NO_REST_STATE), or a failure (INVALID_INPUT, SOLVER_FAILURE, WORK_LIMIT); "
+     "`status_text` gives a short text"},
+    {"reason", "-", "why the solve did not converge, in words (empty when it did)"},
+    {"warnings", "-",
+     "bits of Warning on a converged point (RATE_LAW_EXTRAPOLATED, NO_INPUT_POWER, NO_COMPACTION, LOW_SPEED); in "
+     "CSV and JSON their names"},
+    {"iterations", "-", "Newton iterations of the solve, summed over all attempts"},
+    {"evaluations", "-", "residual evaluations of the solve (one in dual numbers counts for its Jacobian too)"},
+    {"kinsol_flag", "-", "KINSOL's return flag of the last attempt (negative: it failed; the values are KINSOL's own)"},
+    {"last_solved_slip", "-", "past an end of the branch, the slip where the branch ends (NaN if no branch)"},
+    {"residual_vertical", "-", "vertical force balance at the solution: W(eq. 21)/W - 1"},
+    {"residual_exit", "-", "exit condition at the solution (eqs. 13, 17: the stress back to 0 at the exit), over R"},
+    {"residual_td", "-", "consistency of Td with eq. 35 at the solution, (Td - Td(eq. 35))/W"},
+}};
+
 /// The name of an output with sensitivities: the name of its member's row of result_fields (e.g. "td").
 constexpr const char* output_name(Output y) noexcept {
   const int i = static_cast<int>(y);

@@ -3,14 +3,15 @@
 
 import sys
 
-from .._core import result_fields
+from .._core import diagnostic_fields, result_fields
 from ..units import paper_display
 from .output import units
 
 
 def register(subparsers):
     parser = subparsers.add_parser("fields", help="what every output means: symbol, unit, description",
-                                   description="The glossary of the outputs (the columns of CSV and JSON).")
+                                   description="The glossary of the outputs and the diagnostics (the columns of "
+                                               "CSV and JSON).")
     parser.add_argument("--paper-units", action="store_true", help="the units of --paper-units output")
     parser.add_argument("--markdown", action="store_true", help="as a Markdown page (docs/glossary.md)")
 
@@ -38,6 +39,11 @@ def glossary_markdown():
     for field in result_fields:
         lines.append(f"| `{field.name}` | {field.symbol} | {field.unit} | {paper_display(field.unit)[0]} | "
                      f"{field.description} |")
+    lines += ["", "## Diagnostics", "",
+              "How each solve went, beside its outputs (`Result`, and the columns of `SweepResult.to_dataframe()`; CSV",
+              "and JSON carry `status` and `warnings`). Generated from `diagnostic_fields` (the same header).", "",
+              "| name | meaning |", "|---|---|"]
+    lines += [f"| `{field.name}` | {field.description} |" for field in diagnostic_fields]
     return "\n".join(lines) + "\n"
 
 
@@ -50,4 +56,8 @@ def run(args):
     widths = [max(len(row[j]) for row in rows) for j in range(3)]
     for row in rows:
         print("  ".join(cell.ljust(w) for cell, w in zip(row, widths)) + "  " + row[3])
+    print("\ndiagnostics:")
+    width = max(len(f.name) for f in diagnostic_fields)
+    for f in diagnostic_fields:
+        print(f"{f.name.ljust(width)}  {f.description}")
     return 0
