@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Result: one attribute per field of result_fields, the status and its reason, the warnings, the end of the
 // branch, the sensitivities, to_dict and pickling.
+#include <cmath>
 #include <mutex>
 #include <set>
 #include <string>
@@ -202,17 +203,26 @@ void register_result(py::module_& m) {
           [](const Result& r, const std::string& output, const std::string& wrt) {
             const py::module_ core = py::module_::import("terrawheel._core");
             const int i = index_of(core.attr("sensitivity_outputs"), output, "output");
+            double d = NAN;
             for (int j = 0; j < motion_parameter_count; ++j)
-              if (wrt == motion_parameter_names[j]) return r.motion_sensitivity[i][j];
-            const int j = index_of(core.attr("sensitivity_parameters"), wrt, "wrt");
-            return r.sensitivity[i][j];
+              if (wrt == motion_parameter_names[j]) d = r.motion_sensitivity[i][j];
+            if (std::isnan(d) && wrt != motion_parameter_names[0] && wrt != motion_parameter_names[1])
+              d = r.sensitivity[i][index_of(core.attr("sensitivity_parameters"), wrt, "wrt")];
+            // a converged result has every derivative its call computed: a NaN one was not asked for
+            if (r.converged() && std::isnan(d))
+              throw py::value_error("d(" + output + ")/d(" + wrt + ") was not computed by this solve: request it "
+                                    "with sensitivities=Sensitivities.OPERATING_POINT (slip, load, "
+                                    "peripheral_speed) or Sensitivities.ALL (also the terrain constants); a "
+                                    "solve_motion result has load, travel_speed and angular_velocity");
+            return d;
           },
           py::arg("output"), py::arg("wrt"),
-          "d(output)/d(wrt), e.g. derivative('td', 'slip') [N]; NaN unless requested with `sensitivities`.\n\n"
+          "d(output)/d(wrt), e.g. derivative('td', 'slip') [N]; NaN where the solve did not converge.\n\n"
           "Parameters\n----------\noutput : str\n    One of `sensitivity_outputs`.\nwrt : str\n    One of "
           "`sensitivity_parameters` (slip, load, peripheral_speed, then the terrain constants), or of\n    "
           "`motion_parameters` (travel_speed, angular_velocity: a solve_motion result).\n\nReturns\n"
-          "-------\nfloat\n    In SI units of the output per SI unit of the parameter.\n")
+          "-------\nfloat\n    In SI units of the output per SI unit of the parameter.\n\nRaises\n------\n"
+          "ValueError\n    For an unknown name, or a derivative the solve was not asked for (`sensitivities`).\n")
       .def_property_readonly("converged", &Result::converged, "True if an equilibrium was found.")
       .def("to_dict", &result_dict,
            "The result as a dict.\n\nReturns\n-------\ndict\n    'status', 'reason', 'warnings', every field of "

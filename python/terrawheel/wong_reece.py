@@ -12,6 +12,7 @@ The interface is that of `terrawheel.Solver` where the quantities are the same (
 docs/wong_reece.md.
 """
 
+import math
 import os
 
 import numpy as np
@@ -202,8 +203,20 @@ class WongReece:
         return self._core.try_solve(slip, load, sensitivities)
 
     def derivative(self, result, output, wrt):
-        """d(output)/d(wrt) of one result solved with sensitivities (see `WongReeceSweep.derivative`)."""
-        return float(result.sensitivity[_index(OUTPUTS, output, "output"), _index(self.parameters, wrt, "wrt")])
+        """d(output)/d(wrt) of one result solved with sensitivities (see `WongReeceSweep.derivative`); NaN where the
+        solve did not converge.
+
+        Raises
+        ------
+        ValueError
+            For an unknown name, or a derivative the solve was not asked for (`sensitivities`).
+        """
+        value = float(result.sensitivity[_index(OUTPUTS, output, "output"), _index(self.parameters, wrt, "wrt")])
+        if math.isnan(value) and result.status == Status.CONVERGED:
+            raise ValueError(f"d({output})/d({wrt}) was not computed by this solve: request it with "
+                             "sensitivities=Sensitivities.OPERATING_POINT (slip, load) or Sensitivities.ALL (also "
+                             "the soil's constants)")
+        return value
 
     def sweep(self, slips, threads=None, sensitivities=Sensitivities.NONE):
         """Every slip at the wheel's load; an invalid point is marked ``Status.INVALID_INPUT``, a failed one by

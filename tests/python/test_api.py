@@ -624,3 +624,19 @@ def test_record_signature_names_every_field(record):
     if defaults and len(defaults) == len(parameters):  # a record of settings: the defaults build the default record
         assert record(**defaults) == record()
     assert "pybind11_detail" not in pydoc.render_doc(record, renderer=pydoc.plaintext)
+
+
+def test_a_derivative_not_requested_raises_and_says_what_to_request():
+    wheel, terrain = tw.presets.muro1993()
+    solver = tw.Solver(wheel, terrain)
+    with pytest.raises(ValueError, match=r"d\(td\)/d\(slip\) was not computed.*Sensitivities.OPERATING_POINT"):
+        solver.solve(0.1).derivative("td", "slip")
+    some = solver.solve(0.1, sensitivities=tw.Sensitivities.OPERATING_POINT)
+    assert math.isfinite(some.derivative("td", "slip")) and math.isfinite(some.derivative("qd", "load"))
+    with pytest.raises(ValueError, match="Sensitivities.ALL"):
+        some.derivative("td", "kphi1")  # a terrain constant: ALL only
+    assert math.isfinite(solver.solve(0.1, sensitivities=tw.Sensitivities.ALL).derivative("td", "kphi1"))
+    failed = solver.try_solve(0.9, sensitivities=tw.Sensitivities.ALL)  # past the end of the branch
+    assert not failed.converged and math.isnan(failed.derivative("td", "slip"))
+    with pytest.raises(ValueError, match="output = 'nope'"):
+        some.derivative("nope", "slip")

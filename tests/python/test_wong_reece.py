@@ -104,7 +104,8 @@ def test_sensitivities_match_the_interface_of_the_solver():
     np.testing.assert_allclose(sweep.derivative("td", "kphi"), (up.td - down.td) / (2 * h), rtol=1e-6)
     one = model.solve(0.1, sensitivities=tw.Sensitivities.OPERATING_POINT)
     assert model.derivative(one, "td", "slip") == pytest.approx(sweep.derivative("td", "slip")[0], rel=1e-12)
-    assert math.isnan(model.derivative(one, "td", "kphi"))  # not requested
+    with pytest.raises(ValueError, match=r"d\(td\)/d\(kphi\) was not computed.*Sensitivities.ALL"):
+        model.derivative(one, "td", "kphi")  # not requested
     with pytest.raises(ValueError, match="wrt = 'kc1'"):
         sweep.derivative("td", "kc1")
 
