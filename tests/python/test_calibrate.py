@@ -134,3 +134,9 @@ def test_command_line_calibrate_then_uncertainty(tmp_path, truth, data, capsys):
     assert "'nope' is not a terrain constant" in capsys.readouterr().err
     assert cli.main(["uncertainty", "--fit", str(tmp_path / "wheel.csv")]) == 2
     assert "not JSON" in capsys.readouterr().err
+
+
+def test_a_calibration_prints_on_one_line(calibration):
+    text = repr(calibration)
+    assert "\n" not in text and text.startswith("WheelCalibration(") and f"dof={calibration.dof}" in text
+    assert all(f"{name}=" in text for name in calibration.names)

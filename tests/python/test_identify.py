@@ -422,3 +422,12 @@ def test_cli_fit_errors(tmp_path, capsys, monkeypatch, argv, message):
     err = capsys.readouterr().err
     assert err.startswith("terrawheel fit: error: ") and message in err
     assert not (tmp_path / "out.toml").exists()
+
+
+def test_a_fit_prints_on_one_line_with_the_summary_one_call_away():
+    plate, dynamic, traction, slip = fit_all(LOAM, np.random.default_rng(5))
+    for fit in (plate, dynamic, traction, slip):
+        text = repr(fit)
+        assert "\n" not in text and len(text) < 400 and text.startswith(type(fit).__name__ + "(test=")
+        assert all(f"{name}=" in text for name in fit.names) and f"dof={fit.dof}" in text
+        assert len(fit.residuals) > 20 and "|" in fit.summary()  # the table is one call away

@@ -204,8 +204,14 @@ class Estimates:
         """dict of str to float: name -> estimate (SI)."""
         return {n: float(v) for n, v in zip(self.names, self.values)}
 
+    def __repr__(self):
+        """The estimates and the degrees of freedom on one line; `summary()` gives the table, `to_dict()` all."""
+        head = f"test={self.test!r}, " if hasattr(self, "test") else ""
+        values = ", ".join(f"{n}={v:.6g}" for n, v in zip(self.names, self.values))
+        return f"{type(self).__name__}({head}{values}, dof={self.dof})"
 
-@dataclass
+
+@dataclass(repr=False)  # Estimates.__repr__: one line, not the residuals
 class FitResult(Estimates):
     """The constants of one plate test, in SI, with their uncertainty.
 

@@ -122,7 +122,7 @@ class BranchEnd:
                 f"{self.status} {end}")
 
 
-@dataclass
+@dataclass(repr=False)  # Estimates.__repr__: one line, not the residuals
 class WheelCalibration(Estimates):
     """Terrain constants fitted to wheel data, with their uncertainty and what limits it.
 
