@@ -9,6 +9,7 @@ a change that silently moves the model is caught. The score function itself is t
 import csv
 import math
 import os
+import pathlib
 import struct
 import sys
 
@@ -368,3 +369,14 @@ def test_td_falls_rapidly_between_its_peak_and_its_root(report):
         assert case.value("td_max_slip") < fall < case.value("td_zero_slip") < 100 * case.branch_end
     assert 100 * validation.cases.td_fall_onset(report.baseline.sweep, report.baseline.branch_end) == \
         pytest.approx(37.5, abs=0.05)  # docs/validation.md
+
+
+def test_the_readme_states_the_numbers_of_this_table():
+    """The README's fidelity paragraph quotes the numbers tested above (so they change together)."""
+    readme = (pathlib.Path(__file__).parents[2] / "README.md").read_text(encoding="utf-8")
+    text = " ".join(readme.split())
+    for quoted in ("8 of the paper's 23 legible numbers", f"θN {DOCUMENTED['theta_n_10']:.3f} rad against 0.300",
+                   f"({DOCUMENTED['slip_opt']:.1f} % against 10 %)", f"{DOCUMENTED['eff_0']:.1f} % against 68.1 %",
+                   "E2 at rest +21 %", "E4max −14 %", "the minimum entry angle (−11 %) and eccentricity (−16 %)",
+                   "(158.6 kPa against 156.2)", "(θN/θf 0.443 against 0.450)", "(53.6 % against ≈ 55 %)"):
+        assert quoted in text, quoted
