@@ -74,6 +74,11 @@ bool assemble_result(Result& out, const Problem& pb, const OperatingPoint& op, c
   if (input == Input::None) out.warnings |= Warning::NoInputPower;
   if (!(out.lcd > 0.0)) out.warnings |= Warning::NoCompaction;
   if (out.max_loading_speed > pb.terrain.rate_speed_max) out.warnings |= Warning::RateLawExtrapolated;
+  if (out.u0 > out.s0) out.warnings |= Warning::ReboundExceedsSinkage;
+  // ds/d|i| along the branch (total: the state moves with the slip); at slip 0 the slope of eq. 29 is singular
+  double ds = f.sinkage.g[3];
+  for (int k = 0; k < 3; ++k) ds += f.sinkage.g[k] * lin.dxdp(k, 0);
+  if (op.slip != 0.0 && (op.slip > 0.0 ? ds : -ds) < 0.0) out.warnings |= Warning::SinkageFallsWithSlip;
   // largest normal stress: the best of a uniform scan, refined by Brent's method between its neighbours
   constexpr int scan = 32;
   const double lo = -x[1], h = (x[0] + x[1]) / scan;

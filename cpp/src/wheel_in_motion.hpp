@@ -38,7 +38,8 @@ Result in_motion(const MotionPoint& m, const Result& roll, RestState&& rest_stat
       out.energy_residual = out.e1 - out.e2 - out.e3 - out.e4;
       out.warnings = Warning::LowSpeed | (roll.warnings & Warning::RateLawExtrapolated) |
                      (out.qd > 0.0 ? 0u : unsigned{Warning::NoInputPower}) |
-                     (out.lcd > 0.0 ? 0u : unsigned{Warning::NoCompaction});
+                     (out.lcd > 0.0 ? 0u : unsigned{Warning::NoCompaction}) |
+                     (out.u0 > out.s0 ? unsigned{Warning::ReboundExceedsSinkage} : 0u);
       if (sens) {
         const double ve = m.ue;
         for (int i = 0; i < output_count; ++i) {

@@ -231,6 +231,8 @@ class Warning(enum.IntFlag):
     NO_INPUT_POWER = 2
     NO_COMPACTION = 4
     LOW_SPEED = 8
+    REBOUND_EXCEEDS_SINKAGE = 16
+    SINKAGE_FALLS_WITH_SLIP = 32
 
 class Sensitivities(enum.Enum):
     NONE = 0

@@ -131,7 +131,8 @@ TEST_CASE("Status, Warning, Sensitivities and Domain are each one table") {
   CHECK_FALSE(no_equilibrium(Status::WorkLimit));
   CHECK(std::string(to_string(static_cast<Status>(status_count))) == "unknown");
   CHECK(std::string(enum_name(NoCompaction)) == "NO_COMPACTION");  // flags: by bit
-  CHECK(enum_count<Warning> == 4);
+  CHECK(enum_count<Warning> == 6);
+  CHECK(std::string(enum_name(SinkageFallsWithSlip)) == "SINKAGE_FALLS_WITH_SLIP");
   CHECK(std::string(enum_name(Sensitivities::OperatingParameters)) == "OPERATING_POINT");
   CHECK(std::string(enum_name(Domain::SinksPastRadius)) == "SINKS_PAST_RADIUS");
 }

@@ -71,6 +71,7 @@ def assert_clean(result, solver):
     assert not no_compaction or result.ld == 0.0
     extrapolated = result.max_loading_speed > solver.terrain.rate_speed_max  # False while the range is unknown
     assert bool(result.warnings & tw.Warning.RATE_LAW_EXTRAPOLATED) == extrapolated
+    assert bool(result.warnings & tw.Warning.REBOUND_EXCEEDS_SINKAGE) == (result.u0 > result.s0)
     assert abs(result.td) < result.load
     assert max(abs(x) for x in result.residual) <= 10 * solver.numerics.tolerance
 

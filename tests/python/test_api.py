@@ -640,3 +640,26 @@ def test_a_derivative_not_requested_raises_and_says_what_to_request():
     assert not failed.converged and math.isnan(failed.derivative("td", "slip"))
     with pytest.raises(ValueError, match="output = 'nope'"):
         some.derivative("nope", "slip")
+
+
+def test_states_the_paper_does_not_show_are_named_in_the_warnings():
+    """docs/model.md, "States the paper does not show": a rut that gets shallower with |slip|, a rebound beyond the
+    static sinkage; checked against the slope of s from the sensitivities and against u0 and s0."""
+    falls, rebound = tw.Warning.SINKAGE_FALLS_WITH_SLIP, tw.Warning.REBOUND_EXCEEDS_SINKAGE
+    wheel, terrain = tw.presets.muro1993()
+    paper = tw.Solver(wheel, terrain).sweep(np.r_[np.linspace(0.01, 0.53, 27), -np.linspace(0.01, 0.7, 24)],
+                                            sensitivities=tw.Sensitivities.OPERATING_POINT)
+    soft = tw.Solver(tw.Wheel(**{**wheel.to_dict(), "width": 0.19}),
+                     tw.Terrain(**{**terrain.to_dict(), "kc1": terrain.kc1 / 2})).sweep(
+        np.linspace(0.01, 0.6, 30), sensitivities=tw.Sensitivities.OPERATING_POINT)
+    for sweep in (paper, soft):
+        ok = sweep.converged
+        flags = np.array([int(w) for w in sweep.warnings])
+        slope = sweep.derivative("s", "slip") * np.sign(sweep.slip)  # ds/d|i|
+        assert np.array_equal((flags & falls) != 0, ok & (slope < 0))
+        assert np.array_equal((flags & rebound) != 0, ok & (sweep.u0 > sweep.s0))
+    driven = paper.slip > 0
+    assert not np.any(np.array([int(w) for w in paper.warnings])[driven] & falls)  # the paper's rut deepens
+    assert np.any((np.array([int(w) for w in soft.warnings]) & falls) != 0)  # the softer soil's does not
+    assert np.any((np.array([int(w) for w in paper.warnings]) & rebound) != 0)  # braked beyond ~48 %
+    assert tw.Solver(wheel, terrain).solve(0.0).warnings & falls == 0  # slip 0: the slope is singular, not flagged

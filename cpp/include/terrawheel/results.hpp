@@ -81,6 +81,8 @@ enum Warning : unsigned {
   NoInputPower = 2u,         ///< Qd <= 0 and no braking input (BrakingEfficiency, A10): efficiency reported as 0
   NoCompaction = 4u,         ///< Lcd = 0 (no rut): l_d of eq. 37 is undefined, reported as 0
   LowSpeed = 8u,             ///< try_solve_motion below v_eps: the static state blended with the rolling one
+  ReboundExceedsSinkage = 16u,  ///< u0 > s0 (theta_r > theta_f): the soil springs back more than the wheel sank
+  SinkageFallsWithSlip = 32u,   ///< ds/d|i| < 0 away from slip 0: the rut gets shallower as the wheel slips more
 };
 
 template <>
@@ -88,11 +90,17 @@ struct EnumTable<Warning> {
   static constexpr const char* name = "Warning";
   static constexpr const char* doc = "Warnings of a converged Result (bits of Result.warnings).";
   static constexpr bool flags = true;
-  static constexpr std::array<EnumValue<Warning>, 4> values{{
+  static constexpr std::array<EnumValue<Warning>, 6> values{{
       {RateLawExtrapolated, "RATE_LAW_EXTRAPOLATED", "the largest loading speed exceeds Terrain.rate_speed_max"},
       {NoInputPower, "NO_INPUT_POWER", "Qd <= 0: efficiency reported as 0"},
       {NoCompaction, "NO_COMPACTION", "Lcd = 0: ld (eq. 37) undefined, reported as 0"},
       {LowSpeed, "LOW_SPEED", "solve_motion below v_eps: the static state blended with the rolling state at v_eps"},
+      {ReboundExceedsSinkage, "REBOUND_EXCEEDS_SINKAGE",
+       "u0 > s0 (theta_r > theta_f): the soil behind the wheel springs back more than the wheel sank at its entry "
+       "(docs/model.md, \"States the paper does not show\")"},
+      {SinkageFallsWithSlip, "SINKAGE_FALLS_WITH_SLIP",
+       "the total sinkage s falls as |slip| grows (ds/d|i| < 0, not flagged at slip 0): the rut gets shallower as "
+       "the wheel slips or skids more"},
   }};
 };
 
@@ -309,8 +317,8 @@ inline constexpr std::array<DiagnosticField, 10> diagnostic_fields{{
      "`status_text` gives a short text"},
     {"reason", "-", "why the solve did not converge, in words (empty when it did)"},
     {"warnings", "-",
-     "bits of Warning on a converged point (RATE_LAW_EXTRAPOLATED, NO_INPUT_POWER, NO_COMPACTION, LOW_SPEED); in "
-     "CSV and JSON their names"},
+     "bits of Warning on a converged point (RATE_LAW_EXTRAPOLATED, NO_INPUT_POWER, NO_COMPACTION, LOW_SPEED, "
+     "REBOUND_EXCEEDS_SINKAGE, SINKAGE_FALLS_WITH_SLIP); in CSV and JSON their names"},
     {"iterations", "-", "Newton iterations of the solve, summed over all attempts"},
     {"evaluations", "-", "residual evaluations of the solve (one in dual numbers counts for its Jacobian too)"},
     {"kinsol_flag", "-", "KINSOL's return flag of the last attempt (negative: it failed; the values are KINSOL's own)"},
