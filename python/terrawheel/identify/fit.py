@@ -17,6 +17,7 @@ from typing import Dict, Optional, Sequence
 import numpy as np
 
 from .errors import IdentificationError
+from .table import distinct
 
 #: The data determine no combination of the scaled unknowns whose singular value is below this fraction of the
 #: largest (its variance would be 1e20 times that of the best-determined one).
@@ -342,6 +343,19 @@ class FitResult(Estimates):
         """Draw the data and the fitted law on `data`, the residuals on `residuals`: each test's fit class overrides
         this (the base class draws nothing of its own)."""
         raise NotImplementedError
+
+    def _draw_curves(self, data, residuals, x, y, by, scale, label):
+        """Each curve of the table (its rows at one value of `by`): y(x) measured as points and `predict`ed as a
+        line on `data`, its residuals on `residuals`, one colour per distinct value of `by`; x drawn in cm, y and
+        the residuals times `scale`, `label(value of by)` in the legend."""
+        levels = distinct(by)
+        for rows in self.table.curves:
+            level = by[rows[0]]
+            colour = f"C{int(np.argmin([abs(v - level) for v in levels])) % 10}"
+            data.plot(x[rows] * 100, y[rows] * scale, "o", ms=3, color=colour, label=label(level))
+            dense = np.linspace(0.0, x[rows].max(), 100)
+            data.plot(dense * 100, self.predict(dense, level) * scale, "-", color=colour, lw=1)
+            residuals.plot(x[rows] * 100, self.residuals[rows] * scale, "o", ms=3, color=colour)
 
 
 __all__ = ["ERROR_MODELS", "FitResult", "Parameter", "Solution", "record_sigma", "solve", "t_quantile"]

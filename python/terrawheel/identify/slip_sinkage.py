@@ -34,14 +34,8 @@ class SlipSinkageFit(FitResult):
 
     def _draw(self, data, residuals):
         t = self.table
-        j, s, p = t.columns["displacement"], t.columns["sinkage"], t.columns["pressure"]
-        pressures = distinct(p)
-        for rows in t.curves:
-            colour = f"C{int(np.argmin([abs(q - p[rows[0]]) for q in pressures])) % 10}"
-            data.plot(j[rows] * 100, s[rows] * 1e3, "o", ms=3, color=colour, label=f"p = {p[rows[0]] / 1e3:g} kPa")
-            dense = np.linspace(0.0, j[rows].max(), 100)
-            data.plot(dense * 100, self.predict(dense, p[rows[0]]) * 1e3, "-", color=colour, lw=1)
-            residuals.plot(j[rows] * 100, self.residuals[rows] * 1e3, "o", ms=3, color=colour)
+        self._draw_curves(data, residuals, t.columns["displacement"], t.columns["sinkage"], t.columns["pressure"],
+                          1e3, lambda p: f"p = {p / 1e3:g} kPa")
         data.set_ylabel("slip sinkage s [mm]")
         data.set_title("Slip sinkage (eq. 23)")
         residuals.set_xlabel("slip displacement j [cm]")

@@ -30,15 +30,8 @@ class TractionFit(FitResult):
 
     def _draw(self, data, residuals):
         t = self.table
-        j, tau, sigma = t.columns["displacement"], t.columns["shear_stress"], t.columns["normal_stress"]
-        stresses = distinct(sigma)
-        for rows in t.curves:
-            colour = f"C{int(np.argmin([abs(s - sigma[rows[0]]) for s in stresses])) % 10}"
-            data.plot(j[rows] * 100, tau[rows] / 1e3, "o", ms=3, color=colour,
-                      label=f"sigma = {sigma[rows[0]] / 1e3:g} kPa")
-            dense = np.linspace(0.0, j[rows].max(), 100)
-            data.plot(dense * 100, self.predict(dense, sigma[rows[0]]) / 1e3, "-", color=colour, lw=1)
-            residuals.plot(j[rows] * 100, self.residuals[rows] / 1e3, "o", ms=3, color=colour)
+        self._draw_curves(data, residuals, t.columns["displacement"], t.columns["shear_stress"],
+                          t.columns["normal_stress"], 1e-3, lambda sigma: f"sigma = {sigma / 1e3:g} kPa")
         data.set_ylabel("shear stress tau [kPa]")
         data.set_title("Plate traction (Janosi-Hanamoto, eq. 19)")
         residuals.set_xlabel("shear displacement j [cm]")
