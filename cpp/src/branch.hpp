@@ -90,16 +90,22 @@ inline void predict(const BranchPoint& a, const BranchPoint& b, const BranchPoin
 }
 
 /// The previous solution of a Solver with its tangent dx/dp, p = (slip, load, speed): the warm start of the next;
-/// and the solution before it where that had the same load and speed (the cubic predictor in slip).
+/// the solution before it where that had the same load and speed (the cubic predictor in slip); and the Result of
+/// the previous call, which a call at the same operating point with the same sensitivities returns again.
 struct WarmStart {
   bool valid = false;
   OperatingPoint op{};
   Vec3 x{};
   std::array<Vec3, 3> dxdp{};  ///< dxdp[j][k] = d x_k / d p_j
+  bool full = false;           ///< dxdp has the load and speed columns (else only the slip's: Linearisation<4>)
   Eigen::Matrix3d fx = Eigen::Matrix3d::Zero();  ///< dF/dx at x
   double sign = 0.0;
   bool has_before = false;
   BranchPoint before;  ///< the solution before, at op.load and op.speed and another slip
+  bool at_prediction = false;  ///< x was a warm start's prediction, within the tolerance (no Newton iteration)
+  bool has_result = false;
+  Sensitivities want = Sensitivities::None;
+  Result result;  ///< the Result of the call that solved x, with the sensitivities `want`
   BranchPoint last() const noexcept { return {op.slip, x, dxdp[0], NAN, NAN, fx}; }
   /// Becomes the solution x at `at` with its linearisation `lin` (a detail::Linearisation), keeping the solution
   /// before where it had the same load and speed.
@@ -108,12 +114,32 @@ struct WarmStart {
     has_before = valid && op.load == at.load && op.speed == at.speed && op.slip != at.slip;
     if (has_before) before = last();
     valid = true;
+    has_result = false;
+    at_prediction = false;
     op = at;
     x = x_at;
-    for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k) dxdp[j][k] = lin.dxdp(k, j);
+    complete(lin);
     fx = lin.fx;
     sign = lin.fx.determinant() > 0.0 ? 1.0 : -1.0;
+  }
+  /// The tangent's columns from `lin` at x (Linearisation<4>: the slip's; <6> or more: all three).
+  template <class Lin>
+  void complete(const Lin& lin) noexcept {
+    full = Lin::parameters >= 3;
+    for (int j = 0; j < std::min(Lin::parameters, 3); ++j)
+      for (int k = 0; k < 3; ++k) dxdp[j][k] = lin.dxdp(k, j);
+  }
+  /// Keeps the Result of the call that solved x.
+  void keep(const Result& r, Sensitivities w) noexcept {
+    has_result = true;
+    want = w;
+    result = r;
+  }
+  /// The kept Result answers a call at `at` with sensitivities `w`: the same slip (its sign too: -0.0 is the braked
+  /// side), load, speed and sensitivities.
+  bool answers(const OperatingPoint& at, Sensitivities w) const noexcept {
+    return valid && has_result && want == w && at.slip == op.slip && std::signbit(at.slip) == std::signbit(op.slip) &&
+           at.load == op.load && at.speed == op.speed;
   }
 };
 

@@ -35,6 +35,9 @@ struct Prediction {
   /// so that a cubic's curvature does not widen the bound. nullptr: x is the tangent's.
   const Vec3* tangent = nullptr;
   int iterations = tuning::corrector_iterations;
+  /// x is expected to meet the tolerance (the previous warm start met it at its prediction): its residuals come from
+  /// the dual-number pass, which the solution needs anyway (see residual3), not from one in doubles as well.
+  bool expect_converged = false;
 };
 
 /// The tangent's prediction at |slip| = sigma from the branch point p, bounded by the step's reach.
@@ -70,11 +73,15 @@ class Corrector {
   const Problem& problem() const noexcept { return pb_; }
   const QuadratureRule& rule() const noexcept { return rule_; }
 
-  /// Starts a call: no work done, no linearisation kept.
+  /// Starts a call: no work done, no linearisation kept, the full one at solutions.
   void begin_call() noexcept {
     work_ = Work{};
-    lin_valid_ = false;
+    kept4_.valid = kept6_.valid = false;
+    slip_only_ = false;
   }
+  /// Whether the solutions of correct() are linearised in the slip alone (Linearisation<4>: a warm start along a
+  /// sweep at fixed load and speed) or in the whole operating point (Linearisation<6>, the default).
+  void linearise_slip_only(bool on) noexcept { slip_only_ = on; }
   const Work& work() const noexcept { return work_; }
   /// Why the call fails, where the continuation gives up (a static string).
   void fail(const char* reason) noexcept { work_.reason = reason; }
@@ -98,14 +105,21 @@ class Corrector {
     count(true);
     return detail::linearise<N>(pb_, rule_, op, x);
   }
-  /// linearise<6> at (op, x), kept for the rest of the call: correct() checks the solution with it, and the
-  /// branch point or the Result at that solution is made from it.
-  const Linearisation<6>& linearised(const OperatingPoint& op, const Vec3& x) noexcept {
-    if (!is_linearised(op, x)) {
-      lin_ = linearise<6>(op, x);
-      lin_op_ = op, lin_x_ = x, lin_valid_ = true;
+  /// linearise<N> (N = 4 or 6) at (op, x), kept for the rest of the call: correct() checks the solution with it,
+  /// and the branch point or the Result at that solution is made from it.
+  template <int N = 6>
+  const Linearisation<N>& linearised(const OperatingPoint& op, const Vec3& x) noexcept {
+    Kept<N>& k = kept<N>();
+    if (!k.at(op, x)) {
+      k.lin = linearise<N>(op, x);
+      k.op = op, k.x = x, k.valid = true;
     }
-    return lin_;
+    return k.lin;
+  }
+  /// linearised<N>(op, x) is kept.
+  template <int N>
+  bool is_linearised(const OperatingPoint& op, const Vec3& x) noexcept {
+    return kept<N>().at(op, x);
   }
 
   /// KINSOL from the prediction at op. Accepts the solution only on the branch it was predicted from: inside the
@@ -174,7 +188,7 @@ class Corrector {
     ws_.has_jacobian = seed;
     if (seed) ws_.jacobian = *seed;
     ws_.last_norm = INFINITY;
-    ws_.last_expected = false;
+    ws_.last_expected = pr.expect_converged;
     ws_.dual_tried = false;
     double* u = newton_.u();
     std::copy(pr.x.begin(), pr.x.end(), u);
@@ -200,10 +214,12 @@ class Corrector {
     const double bound = std::max({floor, 0.5 * step, 1e-9});
     if (std::isfinite(pr.reach) && !(change <= bound))
       return change > 2.0 * bound ? Correction::FarBeyond : Correction::Rejected;
-    const Linearisation<6>& lin = linearised(op, x);
-    if (lin.forces.domain != Domain::Inside || !(std::abs(lin.forces.ed.v) < pb_.wheel.radius))
-      return Correction::Rejected;
-    return pr.sign == 0.0 || lin.fx.determinant() * pr.sign > 0.0 ? Correction::Accepted : Correction::Rejected;
+    const auto accept = [&](const auto& lin) {
+      if (lin.forces.domain != Domain::Inside || !(std::abs(lin.forces.ed.v) < pb_.wheel.radius))
+        return Correction::Rejected;
+      return pr.sign == 0.0 || lin.fx.determinant() * pr.sign > 0.0 ? Correction::Accepted : Correction::Rejected;
+    };
+    return slip_only_ ? accept(linearised<4>(op, x)) : accept(linearised<6>(op, x));
   }
 
   /// Residuals at x = (theta_f, theta_r, Td/W) and ws_.op, in doubles. False outside the physical domain.
@@ -230,10 +246,28 @@ class Corrector {
     return true;
   }
 
-  bool is_linearised(const OperatingPoint& op, const Vec3& x) const noexcept {
-    // slip -0.0 is not +0.0: the braked side's one-sided derivatives (speed_ratios)
-    return lin_valid_ && lin_x_ == x && lin_op_.slip == op.slip && braking(lin_op_.slip) == braking(op.slip) &&
-           lin_op_.load == op.load && lin_op_.speed == op.speed;
+  /// A linearisation kept within a call, with where it was made.
+  template <int N>
+  struct Kept {
+    Linearisation<N> lin;
+    OperatingPoint op{};
+    Vec3 x{};
+    bool valid = false;
+    bool at(const OperatingPoint& o, const Vec3& y) const noexcept {
+      // slip -0.0 is not +0.0: the braked side's one-sided derivatives (speed_ratios)
+      return valid && x == y && op.slip == o.slip && braking(op.slip) == braking(o.slip) && op.load == o.load &&
+             op.speed == o.speed;
+    }
+  };
+  template <int N>
+  Kept<N>& kept() noexcept {
+    static_assert(N == 4 || N == 6, "a kept linearisation is in the slip (4) or the operating point (6)");
+    if constexpr (N == 4) return kept4_;
+    else return kept6_;
+  }
+  /// dF/dx of a linearisation kept at (op, x), or nullptr.
+  const Eigen::Matrix3d* kept_fx(const OperatingPoint& op, const Vec3& x) noexcept {
+    return kept6_.at(op, x) ? &kept6_.lin.fx : kept4_.at(op, x) ? &kept4_.lin.fx : nullptr;
   }
 
   /// Where the next iterate is predicted to converge, its residuals come from linearised(): that pass gives the
@@ -246,11 +280,15 @@ class Corrector {
     double* f = N_VGetArrayPointer(fu);
     if (!self->ws_.last_expected) return self->evaluate3(x, f) ? 0 : 1;  // 1: KINSOL shortens the step
     self->ws_.dual_tried = true;
-    const Linearisation<6>& lin = self->linearised(self->ws_.op, {x[0], x[1], x[2]});
-    self->ws_.domain = lin.forces.domain;
-    if (lin.forces.domain != Domain::Inside) return 1;
-    for (int i = 0; i < 3; ++i) f[i] = lin.forces.residual[i].v;
-    return 0;
+    const auto values = [&](const auto& lin) {
+      self->ws_.domain = lin.forces.domain;
+      if (lin.forces.domain != Domain::Inside) return 1;
+      for (int i = 0; i < 3; ++i) f[i] = lin.forces.residual[i].v;
+      return 0;
+    };
+    const Vec3 at{x[0], x[1], x[2]};
+    return self->slip_only_ ? values(self->linearised<4>(self->ws_.op, at))
+                            : values(self->linearised<6>(self->ws_.op, at));
   }
 
   /// KINSOL asks at every iteration (KINSetMaxSetupCalls 1). The corrector's Jacobian, seeded with dF/dx at the
@@ -262,8 +300,8 @@ class Corrector {
     Workspace& ws = self->ws_;
     const Eigen::Map<const Eigen::Vector3d> u(N_VGetArrayPointer(u_vec)), f(N_VGetArrayPointer(fu));
     const double norm = f.cwiseAbs().maxCoeff();
-    if (self->is_linearised(ws.op, {u[0], u[1], u[2]})) {
-      ws.jacobian = self->lin_.fx;  // this iterate was evaluated by linearised(): its exact dF/dx
+    if (const Eigen::Matrix3d* fx = self->kept_fx(ws.op, {u[0], u[1], u[2]})) {
+      ws.jacobian = *fx;  // this iterate was evaluated by linearised(): its exact dF/dx
       ws.has_jacobian = true;
     } else if (!ws.exact && ws.has_jacobian && norm <= tuning::jacobian_reuse * ws.last_norm) {
       const Eigen::Vector3d s = u - ws.last_u;
@@ -326,10 +364,9 @@ class Corrector {
   Kinsol arclength_;  // 4 unknowns: the corrector in arclength near a fold
   Workspace ws_;
   Work work_;
-  Linearisation<6> lin_;  // linearised(): valid within one call
-  OperatingPoint lin_op_{};
-  Vec3 lin_x_{};
-  bool lin_valid_ = false;
+  Kept<4> kept4_;  // linearised(): valid within one call
+  Kept<6> kept6_;
+  bool slip_only_ = false;
 };
 
 }  // namespace detail

@@ -215,10 +215,15 @@ class Solver {
       out.reason = bad;
       return out;
     }
+    if (use_warm && warm_.answers(op, want)) {  // the previous call's point again: its Result, without a solve
+      out = warm_.result;
+      out.iterations = 0, out.evaluations = 0, out.kinsol_flag = KIN_SUCCESS;  // the work of this call: none
+      return out;
+    }
     corrector_.begin_call();
     Vec3 x{};
     Status status = Status::SolverFailure;
-    bool done = false;
+    bool done = false, warm_path = false;
     // the half of the branch: driving for slip >= +0, braking for slip <= -0 (std::signbit, as speed_ratios)
     const double dir = std::signbit(op.slip) ? -1.0 : 1.0, sigma = std::abs(op.slip);
     continuation_.select(dir);
@@ -239,7 +244,9 @@ class Solver {
       Vec3 xt = warm_.x;
       Eigen::Matrix3d seed = warm_.fx;
       const double dp[3] = {op.slip - warm_.op.slip, op.load - warm_.op.load, op.speed - warm_.op.speed};
-      if (warm_.has_before && dp[1] == 0.0 && dp[2] == 0.0 &&
+      const bool in_slip = dp[1] == 0.0 && dp[2] == 0.0;
+      if (!in_slip && !warm_.full) warm_.complete(corrector_.linearise<6>(warm_.op, warm_.x));  // load or speed moves
+      if (warm_.has_before && in_slip &&
           std::abs(dp[0]) <= 2.0 * std::abs(warm_.op.slip - warm_.before.slip)) {
         const detail::BranchPoint last = warm_.last();
         detail::predict(warm_.before, last, last, op.slip, xp, xt, seed);  // along a sweep in slip
@@ -256,7 +263,11 @@ class Solver {
       pr.sign = warm_.sign;
       pr.seed = &seed;
       pr.tangent = &xt;
-      if (corrector_.correct(op, pr, x)) status = Status::Converged, done = true;
+      // along a sweep in slip at fixed load and speed the next call needs only the slip's tangent (Linearisation<4>)
+      corrector_.linearise_slip_only(in_slip && want == Sensitivities::None);
+      pr.expect_converged = warm_.at_prediction;  // a simulator's small steps: the next prediction is as good
+      if (corrector_.correct(op, pr, x)) status = Status::Converged, done = true, warm_path = true;
+      else corrector_.linearise_slip_only(false);
     }
     if (!done) {
       if (!same) continuation_.start_branch(op, dir);
@@ -271,6 +282,8 @@ class Solver {
     if (status == Status::Converged) {
       if (fill(out, op, x, want)) {
         out.status = status;
+        warm_.keep(out, want);
+        warm_.at_prediction = warm_path && work.iterations == 0;
         return out;
       }
       status = corrector_.out_of_work() ? Status::WorkLimit : Status::SolverFailure;
@@ -324,10 +337,15 @@ class Solver {
       warm_.update(op, x, lin);
       return detail::assemble_result(out, pb_, op, x, lin, true);
     }
-    const detail::Linearisation<6>& lin = corrector_.linearised(op, x);
-    if (!lin.ok) return false;
-    warm_.update(op, x, lin);
-    return detail::assemble_result(out, pb_, op, x, lin, want == Sensitivities::OperatingParameters);
+    const auto assemble = [&](const auto& lin) {
+      if (!lin.ok) return false;
+      warm_.update(op, x, lin);
+      return detail::assemble_result(out, pb_, op, x, lin, want == Sensitivities::OperatingParameters);
+    };
+    // the slip's linearisation where the corrector made it (and not the full one) at the solution
+    if (want == Sensitivities::None && corrector_.is_linearised<4>(op, x) && !corrector_.is_linearised<6>(op, x))
+      return assemble(corrector_.linearised<4>(op, x));
+    return assemble(corrector_.linearised<6>(op, x));
   }
 
   mutable std::mutex mutex_;  // serialises calls on one Solver

@@ -15,7 +15,8 @@ namespace terrawheel {
 namespace detail {
 
 /// The linear model of the equilibrium at a state: residuals F, dF/dx, dF/dp, and the forces in dual numbers with
-/// gradient components (x, p): N = 6 for the operating point, 21 with the terrain constants.
+/// gradient components (x, p): N = 4 for the slip alone (a sweep in slip at fixed load and speed), 6 for the
+/// operating point, 21 with the terrain constants.
 template <int N>
 struct Linearisation {
   static constexpr int parameters = N - 3;
@@ -27,19 +28,19 @@ struct Linearisation {
   bool ok = false;
 };
 
-/// The forces in Dual<N> at x and the operating point, gradients with respect to (x, slip, load, speed[, the 15
-/// terrain constants]), and dx/dp by the implicit function theorem.
+/// The forces in Dual<N> at x and the operating point, gradients with respect to (x, slip[, load, speed[, the 15
+/// terrain constants]]), and dx/dp by the implicit function theorem. The gradient lanes are independent: the first
+/// N components of Dual<M> (M > N) are those of Dual<N>, bit for bit.
 template <int N>
 Linearisation<N> linearise(const Problem& pb, const QuadratureRule& rule, const OperatingPoint& op,
                            const Vec3& x) noexcept {
   using D = Dual<N>;
   Linearisation<N> lin;
-  const BasicOperatingPoint<D> dop{D::variable(op.slip, 3), D::variable(op.load, 4), D::variable(op.speed, 5)};
+  auto variable = [](double v, int i) { return i < N ? D::variable(v, i) : D(v); };  // a constant past N
+  const BasicOperatingPoint<D> dop{variable(op.slip, 3), variable(op.load, 4), variable(op.speed, 5)};
   BasicTerrain<D> t;
-  for (int k = 0; k < terrain_constant_count; ++k) {
-    const double v = pb.terrain.*terrain_constants<double>[k];
-    t.*terrain_constants<D>[k] = 6 + k < N ? D::variable(v, 6 + k) : D(v);
-  }
+  for (int k = 0; k < terrain_constant_count; ++k)
+    t.*terrain_constants<D>[k] = variable(pb.terrain.*terrain_constants<double>[k], 6 + k);
   t.rate_speed_min = pb.terrain.rate_speed_min;
   t.rate_speed_max = pb.terrain.rate_speed_max;
   lin.td = D::variable(x[2], 2) * dop.load;
@@ -51,7 +52,13 @@ Linearisation<N> linearise(const Problem& pb, const QuadratureRule& rule, const 
     for (int j = 0; j < N - 3; ++j) lin.fp(i, j) = lin.forces.residual[i].g[3 + j];
   }
   const Eigen::PartialPivLU<Eigen::Matrix3d> lu(lin.fx);
-  lin.dxdp = -lu.solve(lin.fp);
+  if constexpr (N == 4) {  // the slip's column as the first of three: Linearisation<6>'s operations, bit for bit
+    Eigen::Matrix3d fp = Eigen::Matrix3d::Zero();
+    fp.col(0) = lin.fp.col(0);
+    lin.dxdp = -lu.solve(fp).col(0);
+  } else {
+    lin.dxdp = -lu.solve(lin.fp);
+  }
   lin.ok = lin.dxdp.allFinite();
   return lin;
 }

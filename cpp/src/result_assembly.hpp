@@ -91,25 +91,29 @@ bool assemble_result(Result& out, const Problem& pb, const OperatingPoint& op, c
   for (const ResultField& field : result_fields) finite = finite && std::isfinite(out.*field.member);
   if (!finite) return false;
   if (!sensitivities) return true;
-  // outputs as duals of (x, p); total derivatives d y / d p = dy/dp + dy/dx dx/dp
-  const D slip_d = D::variable(op.slip, 3), speed_d = D::variable(op.speed, 5);
-  const D theta_f = D::variable(x[0], 0), theta_r = D::variable(x[1], 1);
-  const SpeedRatios<D> ratio_d = speed_ratios(slip_d);
-  const D e4 = lin.td * speed_d * ratio_d.travel;
-  const D eff = input == Input::Axle      ? lin.td * R * ratio_d.travel / (ratio_d.rim * f.torque)
-                : input == Input::Vehicle ? f.torque * ratio_d.rim / (lin.td * R * ratio_d.travel)
-                                          : D(0.0);
-  const std::array<const D*, output_count> ys{{&lin.td, &f.torque, nullptr, &f.compaction, &theta_f, &theta_r,
-                                               &f.sinkage, &f.slip_sinkage, &e4, &eff}};
-  for (int i = 0; i < output_count; ++i) {
-    const D y = ys[i] ? *ys[i] : f.torque / R;
-    for (int j = 0; j < N - 3; ++j) {
-      double d = y.g[3 + j];
-      for (int k = 0; k < 3; ++k) d += y.g[k] * lin.dxdp(k, j);
-      out.sensitivity[i][j] = d;
+  if constexpr (N < 6) {
+    return false;  // the operating point's sensitivities need its three columns (Linearisation<6> or <21>)
+  } else {
+    // outputs as duals of (x, p); total derivatives d y / d p = dy/dp + dy/dx dx/dp
+    const D slip_d = D::variable(op.slip, 3), speed_d = D::variable(op.speed, 5);
+    const D theta_f = D::variable(x[0], 0), theta_r = D::variable(x[1], 1);
+    const SpeedRatios<D> ratio_d = speed_ratios(slip_d);
+    const D e4 = lin.td * speed_d * ratio_d.travel;
+    const D eff = input == Input::Axle      ? lin.td * R * ratio_d.travel / (ratio_d.rim * f.torque)
+                  : input == Input::Vehicle ? f.torque * ratio_d.rim / (lin.td * R * ratio_d.travel)
+                                            : D(0.0);
+    const std::array<const D*, output_count> ys{{&lin.td, &f.torque, nullptr, &f.compaction, &theta_f, &theta_r,
+                                                 &f.sinkage, &f.slip_sinkage, &e4, &eff}};
+    for (int i = 0; i < output_count; ++i) {
+      const D y = ys[i] ? *ys[i] : f.torque / R;
+      for (int j = 0; j < N - 3; ++j) {
+        double d = y.g[3 + j];
+        for (int k = 0; k < 3; ++k) d += y.g[k] * lin.dxdp(k, j);
+        out.sensitivity[i][j] = d;
+      }
     }
+    return true;
   }
-  return true;
 }
 
 }  // namespace detail

@@ -171,8 +171,8 @@ struct Result {
   double speed = NAN;            ///< wheel speed V (eq. 2; u when braking) [m/s]
   double contact_length = NAN;   ///< b = R(sin theta_f + sin theta_r) [m]
   std::array<double, 3> residual{{NAN, NAN, NAN}};  ///< vertical force /W, exit condition /R, Td consistency /W
-  int iterations = 0;            ///< Newton iterations, summed over all attempts
-  int evaluations = 0;           ///< residual evaluations, Jacobian differences included
+  int iterations = 0;            ///< Newton iterations of this call, summed over all attempts
+  int evaluations = 0;           ///< residual evaluations of this call (0: the previous call's Result again)
   double max_loading_speed = NAN; ///< Vp at the entry, the largest loading speed of the contact (eq. 16) [m/s]
   int kinsol_flag = 0;           ///< KINSOL's return flag of the last attempt
   double last_solved_slip = NAN; ///< past the end of the branch: the slip where it ends (NaN if no branch)

@@ -76,6 +76,8 @@ class Solver {
   /// The equilibrium at signed slip i in [-1, 1) (docs/model.md, "Braking") for the wheel's load and reference
   /// speed u (the peripheral speed R omega when driving, i >= 0; the travel speed V when braking, i < 0; i = -1 is
   /// the locked wheel). Never throws, never allocates: failures are reported in Result::status and Result::reason.
+  /// A call at the operating point of the previous call when that converged (the same slip, its sign included,
+  /// load, speed and sensitivities) returns its Result again without a solve: iterations and evaluations 0.
   Result try_solve(double slip, Sensitivities want = Sensitivities::None) noexcept {
     return try_solve(OperatingPoint{slip, wheel().load, wheel().peripheral_speed}, want);
   }
