@@ -8,6 +8,7 @@
 //   BM_WarmSolve/step       slip alternating between 0.10 and 0.10 + step: each solve starts from the previous
 //   BM_WarmSolve_Braked     as BM_WarmSolve between -0.30 and -0.30 - step
 //   BM_WarmSolve_Load       slip and load both moving, warm-started
+//   BM_RepeatedCall         try_solve at the previous call's operating point: its Result again, no solve
 //   BM_Sweep_0_60           one Solver, 1 % steps, each point from the previous (the branch ends between 0.30
 //                           and 0.60, where the equilibrium ceases to exist: the counter `converged` says where)
 //   BM_SweepAPI_0_60        terrawheel::sweep of the CLI's default slips (the branch followed once, every point
@@ -150,6 +151,21 @@ void BM_WarmSolve_Load(benchmark::State& st) {
   set_per_solve_counters(st, evals, iters, failures);
 }
 BENCHMARK(BM_WarmSolve_Load);
+
+// The same call again (a simulator stepping with an unchanged wheel state): the kept Result, no evaluation.
+void BM_RepeatedCall(benchmark::State& st) {
+  tw::Solver solver(paper_wheel(), paper_terrain());
+  solver.try_solve(0.1);
+  long evals = 0, failures = 0;
+  for (auto _ : st) {
+    const tw::Result r = solver.try_solve(0.1);
+    benchmark::DoNotOptimize(r);
+    evals += r.evaluations;
+    failures += !r.converged();
+  }
+  set_per_solve_counters(st, evals, 0, failures);
+}
+BENCHMARK(BM_RepeatedCall);
 
 // ---- sweeps -----------------------------------------------------------------------------------------------
 
