@@ -56,8 +56,9 @@ struct Reader {
     return v;
   }
 };
-/// Every field of an input record in the order of its FieldTable: numbers as f64, counts and readings as i32. A
-/// new field of the table is in the file without an edit here (and changes the format: bump file_version).
+/// Every field of a record in the order of its FieldTable (the problem's, the box's, the resolution's): numbers as
+/// f64, counts and readings as i32. A new field of the table is in the file without an edit here (and changes the
+/// format: bump file_version).
 template <class T>
 void write_record(Writer& w, const T& record) {
   for_each_field(record, [&](const auto&, const auto& v) {
@@ -103,10 +104,7 @@ std::string TabulatedWheel::serialise() const {
   w.u32(file_version);
   write_record(w, problem_.wheel), write_record(w, problem_.terrain);
   write_record(w, problem_.options), write_record(w, problem_.numerics);
-  for (double v : {box_.slip_min, box_.slip_max, box_.load_min, box_.load_max, box_.speed_min, box_.speed_max})
-    w.f64(v);
-  const TableResolution& res = resolution_;
-  for (int v : {res.slip_intervals, res.load_nodes, res.speed_nodes, res.load_panels, res.speed_panels}) w.i32(v);
+  write_record(w, box_), write_record(w, resolution_);
   for (const Half& h : halves_) {
     w.i32(static_cast<int>(h.end)), w.i32(static_cast<int>(h.z.size()));
     for (double v : h.z) w.f64(v);
@@ -134,15 +132,10 @@ TabulatedWheel TabulatedWheel::deserialise(const std::string& bytes, const std::
   TabulatedWheel t;
   Problem& p = t.problem_;
   read_record(r, p.wheel), read_record(r, p.terrain), read_record(r, p.options), read_record(r, p.numerics);
-  TableBox& b = t.box_;
-  b.slip_min = r.f64(), b.slip_max = r.f64();
-  b.load_min = r.f64(), b.load_max = r.f64(), b.speed_min = r.f64(), b.speed_max = r.f64();
-  TableResolution& res = t.resolution_;
-  res.slip_intervals = r.i32(), res.load_nodes = r.i32(), res.speed_nodes = r.i32();
-  res.load_panels = r.i32(), res.speed_panels = r.i32();
+  read_record(r, t.box_), read_record(r, t.resolution_);
   try {
     validate(p);
-    check(b, t.resolution_);
+    check(t.box_, t.resolution_);
   } catch (const std::invalid_argument& e) {
     throw TableFileError("TabulatedWheel::load: '" + name + "' holds an invalid table: " + e.what());
   }

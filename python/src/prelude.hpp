@@ -10,7 +10,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <optional>
 #include <string>
+#include <thread>
 #include <tuple>
 
 #include <terrawheel/terrawheel.hpp>
@@ -28,6 +31,13 @@ void register_laws(py::module_& m);
 void register_presets(py::module_& m);
 void register_solver(py::module_& m);
 void register_tabulated(py::module_& m);
+
+/// The workers of a `threads` argument: all hardware threads where None; ValueError below 1.
+inline int thread_count(std::optional<int> threads) {
+  if (!threads) return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  if (*threads < 1) throw py::value_error("threads = " + std::to_string(*threads) + " is invalid: must be >= 1");
+  return *threads;
+}
 
 /// (vertical force /W, exit condition /R, Td consistency /W) as a tuple.
 inline py::tuple residual_tuple(const std::array<double, 3>& r) { return py::make_tuple(r[0], r[1], r[2]); }

@@ -30,12 +30,6 @@ std::vector<double> double_vector(const py::handle& values, const char* name) {
   return std::vector<double>(a.data(), a.data() + a.size());
 }
 
-int thread_count(std::optional<int> threads) {
-  if (!threads) return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  if (*threads < 1) throw py::value_error("threads = " + std::to_string(*threads) + " is invalid: must be >= 1");
-  return *threads;
-}
-
 /// The results of n points solved by solve_part(begin, end) in chunks of whole sweep blocks (so the result is that
 /// of one call), reporting progress(done, total) between chunks and letting Ctrl-C through. solve_part must touch
 /// no Python object: it runs without the GIL.

@@ -1,58 +1,12 @@
 // SPDX-License-Identifier: MIT
-// TableBox, TableResolution and the core TabulatedWheel: built from a Solver's problem, evaluated on numpy arrays,
-// saved and loaded (terrawheel.TabulatedWheel, tabulated.py, documents and wraps each method once).
+// TableBox, TableResolution (from their field tables, table_box.hpp) and the core TabulatedWheel: built from a
+// Solver's problem, evaluated on numpy arrays, saved and loaded (terrawheel.TabulatedWheel, tabulated.py, documents
+// and wraps each method once).
 #include <initializer_list>
+#include <optional>
+#include <type_traits>
 
 #include "prelude.hpp"
-
-// The field tables of TableBox and TableResolution (tabulated_wheel.hpp validates them; the tables go next to the
-// structs when that header is split).
-namespace terrawheel {
-
-template <>
-struct FieldTable<TableBox> {
-  using F = Field<TableBox, double>;
-  static constexpr const char* name = "TableBox";
-  static constexpr const char* prefix = "box";
-  static constexpr const char* doc = "The box of signed slip x load x reference speed a TabulatedWheel covers, in SI.";
-  static constexpr bool required = true;
-  static constexpr auto fields = std::make_tuple(
-      F{"slip_min", &TableBox::slip_min, "-", "-", closed(-1.0, 0.0, "in [-1, 0]"),
-        "smallest slip tabulated, in [-1, 0]: -1 the locked wheel, 0 no braked half; the braked end of the branch "
-        "bounds it where that is larger",
-        true},
-      F{"slip_max", &TableBox::slip_max, "-", "-", {0.0, 1.0, true, true, "in (0, 1)"},
-        "largest slip tabulated, in (0, 1); the branch's end bounds it where that is smaller", true},
-      F{"load_min", &TableBox::load_min, "N", "kN", positive, "smallest axle load W"},
-      F{"load_max", &TableBox::load_max, "N", "kN", positive, "largest axle load W (= load_min: one load)"},
-      F{"speed_min", &TableBox::speed_min, "m/s", "cm/s", positive,
-        "smallest reference speed u = max(V, R omega) (the Solver's peripheral_speed)"},
-      F{"speed_max", &TableBox::speed_max, "m/s", "cm/s", positive,
-        "largest reference speed u (= speed_min: one speed)"});
-};
-
-template <>
-struct FieldTable<TableResolution> {
-  using F = Field<TableResolution, int>;
-  static constexpr const char* name = "TableResolution";
-  static constexpr const char* prefix = "resolution";
-  static constexpr const char* doc =
-      "How finely a TabulatedWheel samples its box. The evaluation cost grows with load_nodes * speed_nodes.";
-  static constexpr bool required = false;
-  static constexpr auto fields = std::make_tuple(
-      F{"slip_intervals", &TableResolution::slip_intervals, "", "", closed(8, 1000, "an integer in [8, 1000]"),
-        "slip intervals above the graded nodes near slip 0, placed by the branch's curvature, in [8, 1000]"},
-      F{"load_nodes", &TableResolution::load_nodes, "", "", closed(1, 16, "an integer in [1, 16]"),
-        "Chebyshev points per load panel (log W), in [1, 16]"},
-      F{"speed_nodes", &TableResolution::speed_nodes, "", "", closed(1, 16, "an integer in [1, 16]"),
-        "Chebyshev points per speed panel (log R omega), in [1, 16]"},
-      F{"load_panels", &TableResolution::load_panels, "", "", closed(1, 64, "an integer in [1, 64]"),
-        "panels of equal width in log W, in [1, 64]"},
-      F{"speed_panels", &TableResolution::speed_panels, "", "", closed(1, 64, "an integer in [1, 64]"),
-        "panels of equal width in log R omega, in [1, 64]"});
-};
-
-}  // namespace terrawheel
 
 namespace terrawheel::python {
 
@@ -60,43 +14,31 @@ namespace {
 
 using array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
-/// at(k) for k < n as numpy arrays: status (int), slip, td, qd, s, wheel_sinkage (n), dtd, dqd, ds,
-/// dwheel_sinkage (n x 3), last_solved_slip (n).
-template <class At>
-py::dict tabulate(py::ssize_t n, At&& at) {
+/// The columns of n points as numpy arrays: status (int), slip, td, qd, s, wheel_sinkage (n), dtd, dqd, ds,
+/// dwheel_sinkage (n x 3), last_solved_slip (n), filled by fill(columns) without the GIL.
+template <class Fill>
+py::dict tabulate(py::ssize_t n, Fill&& fill) {
+  static_assert(std::is_same_v<std::underlying_type_t<Status>, int>, "the status column is an int array");
   py::array_t<int> status(n);
-  array slip(n), last(n);
-  array value[4] = {array(n), array(n), array(n), array(n)};
+  const char* names[] = {"slip", "td", "qd", "s", "wheel_sinkage", "last_solved_slip"};
+  const char* slopes[] = {"dtd", "dqd", "ds", "dwheel_sinkage"};
+  array value[6] = {array(n), array(n), array(n), array(n), array(n), array(n)};
   array slope[4] = {array({n, py::ssize_t{3}}), array({n, py::ssize_t{3}}), array({n, py::ssize_t{3}}),
                     array({n, py::ssize_t{3}})};
-  int* st = status.mutable_data();
-  double *o_slip = slip.mutable_data(), *o_last = last.mutable_data();
-  double* o_value[4] = {value[0].mutable_data(), value[1].mutable_data(), value[2].mutable_data(),
-                        value[3].mutable_data()};
-  double* o_slope[4] = {slope[0].mutable_data(), slope[1].mutable_data(), slope[2].mutable_data(),
-                        slope[3].mutable_data()};
+  const TabulatedColumns columns{reinterpret_cast<Status*>(status.mutable_data()),
+                                 value[0].mutable_data(), value[1].mutable_data(), value[2].mutable_data(),
+                                 value[3].mutable_data(), value[4].mutable_data(), slope[0].mutable_data(),
+                                 slope[1].mutable_data(), slope[2].mutable_data(), slope[3].mutable_data(),
+                                 value[5].mutable_data()};
   {
-    // Safe: the loop reads and writes only the buffers of arrays kept alive here; the table's queries are const.
+    // Safe: the table's queries are const and write only into the buffers of arrays kept alive here.
     py::gil_scoped_release release;
-    for (py::ssize_t k = 0; k < n; ++k) {
-      const TabulatedResult r = at(k);
-      st[k] = static_cast<int>(r.status);
-      o_slip[k] = r.slip, o_last[k] = r.last_solved_slip;
-      const double v[4] = {r.td, r.qd, r.s, r.wheel_sinkage};
-      const std::array<double, 3>* d[4] = {&r.dtd, &r.dqd, &r.ds, &r.dwheel_sinkage};
-      for (int q = 0; q < 4; ++q) {
-        o_value[q][k] = v[q];
-        for (int j = 0; j < 3; ++j) o_slope[q][3 * k + j] = (*d[q])[j];
-      }
-    }
+    fill(columns);
   }
   py::dict out;
   out["status"] = status;
-  out["slip"] = slip;
-  const char* names[4] = {"td", "qd", "s", "wheel_sinkage"};
-  const char* slopes[4] = {"dtd", "dqd", "ds", "dwheel_sinkage"};
-  for (int q = 0; q < 4; ++q) out[names[q]] = value[q], out[slopes[q]] = slope[q];
-  out["last_solved_slip"] = last;
+  for (int q = 0; q < 6; ++q) out[names[q]] = value[q];
+  for (int q = 0; q < 4; ++q) out[slopes[q]] = slope[q];
   return out;
 }
 
@@ -114,16 +56,22 @@ py::tuple as_point(const TabulatedResult& r) {
                         three(r.dqd), three(r.ds), three(r.dwheel_sinkage), r.last_solved_slip);
 }
 
-/// The table at n points (evaluate) and the towed states at n travel speeds and loads (towed).
-py::dict evaluate(const TabulatedWheel& t, const array& slips, const array& loads, const array& speeds) {
+/// The table at n points (evaluate) and the towed states at n travel speeds and loads (towed), on `threads`
+/// workers (all hardware threads where None; TabulatedWheel::batch_points per worker at least).
+py::dict evaluate(const TabulatedWheel& t, const array& slips, const array& loads, const array& speeds,
+                  std::optional<int> threads) {
   require_one_length({&slips, &loads, &speeds}, "slips, loads and peripheral_speeds");
+  const int workers = thread_count(threads);
   const double *x = slips.data(), *w = loads.data(), *v = speeds.data();
-  return tabulate(slips.size(), [&](py::ssize_t k) { return t.evaluate(x[k], w[k], v[k]); });
+  const auto n = static_cast<std::size_t>(slips.size());
+  return tabulate(slips.size(), [&](const TabulatedColumns& out) { t.evaluate(n, x, w, v, out, workers); });
 }
-py::dict towed(const TabulatedWheel& t, const array& speeds, const array& loads) {
+py::dict towed(const TabulatedWheel& t, const array& speeds, const array& loads, std::optional<int> threads) {
   require_one_length({&speeds, &loads}, "travel_speeds and loads");
+  const int workers = thread_count(threads);
   const double *v = speeds.data(), *w = loads.data();
-  return tabulate(speeds.size(), [&](py::ssize_t k) { return t.towed(v[k], w[k]); });
+  const auto n = static_cast<std::size_t>(speeds.size());
+  return tabulate(speeds.size(), [&](const TabulatedColumns& out) { t.towed(n, v, w, out, workers); });
 }
 
 }  // namespace
@@ -158,14 +106,15 @@ void register_tabulated(py::module_& m) {
       .def("to_bytes", [](const TabulatedWheel& t) { return py::bytes(t.serialise()); })
       .def_static("from_bytes", [](const py::bytes& b) { return TabulatedWheel::deserialise(std::string(b)); },
                   py::arg("data"))
-      .def("evaluate", &evaluate, py::arg("slips"), py::arg("loads"), py::arg("peripheral_speeds"))
+      .def("evaluate", &evaluate, py::arg("slips"), py::arg("loads"), py::arg("peripheral_speeds"),
+           py::arg("threads") = py::none())
       .def(
           "evaluate_point",
           [](const TabulatedWheel& t, double slip, double load, double speed) {
             return as_point(t.evaluate(slip, load, speed));
           },
           py::arg("slip"), py::arg("load"), py::arg("peripheral_speed"))
-      .def("towed", &towed, py::arg("travel_speeds"), py::arg("loads"))
+      .def("towed", &towed, py::arg("travel_speeds"), py::arg("loads"), py::arg("threads") = py::none())
       .def(
           "towed_point", [](const TabulatedWheel& t, double speed, double load) { return as_point(t.towed(speed, load)); },
           py::arg("travel_speed"), py::arg("load"))

@@ -7,10 +7,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _core
-from ._core import Status, TableBox, TableResolution
+from ._core import Status, TableBox, TableResolution, status_text
 
 
 _NUMBERS = frozenset({float, int, np.float64})  # the scalar types evaluate() answers without arrays
+_STATUS_TEXT = np.array([status_text(s) for s in Status])  # by Status code
 
 
 @dataclass(frozen=True)
@@ -49,6 +50,12 @@ class TabulatedValues:
     def converged(self):
         """numpy.ndarray of bool: where the table has a value."""
         return self.status == int(Status.CONVERGED)
+
+    @property
+    def status_text(self):
+        """numpy.ndarray of str: a short description of each status (e.g. 'converged', 'fold'), in the shape of
+        ``status`` (as `SweepResult.status_text` and the 'status' category of its DataFrame); a str at one point."""
+        return _STATUS_TEXT[self.status] if isinstance(self.status, np.ndarray) else str(_STATUS_TEXT[self.status])
 
 
 class TabulatedWheel:
@@ -131,11 +138,13 @@ class TabulatedWheel:
     def __reduce__(self):
         return (TabulatedWheel.from_bytes, (self.to_bytes(),))
 
-    def evaluate(self, slip, load, peripheral_speed):
+    def evaluate(self, slip, load, peripheral_speed, threads=None):
         """Td, Qd, s, s0 + s_s and their derivatives at operating points (numpy arrays or scalars, broadcast
-        together): signed slip, load and reference speed. The loop runs without the GIL. Given three numbers
-        (float, int or numpy.float64), the fields are numbers and the derivatives 3-tuples, and no array is built
-        (the call a simulator makes per wheel and time step).
+        together): signed slip, load and reference speed. The loop runs without the GIL, on `threads` workers
+        (1 = serial; all hardware threads if omitted) where there are enough points to share (2048 per worker),
+        with the same answers whatever their number. Given three numbers (float, int or numpy.float64), the fields
+        are numbers and the derivatives 3-tuples, and no array is built (the call a simulator makes per wheel and
+        time step).
 
         Returns
         -------
@@ -145,15 +154,15 @@ class TabulatedWheel:
             return TabulatedValues._from_point(self._core.evaluate_point(slip, load, peripheral_speed))
         x, w, v = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (slip, load, peripheral_speed)))
         flat = [np.ascontiguousarray(a).reshape(-1) for a in (x, w, v)]
-        return TabulatedValues._from_core(self._core.evaluate(*flat), x.shape)
+        return TabulatedValues._from_core(self._core.evaluate(*flat, threads), x.shape)
 
-    def towed(self, travel_speed, load):
+    def towed(self, travel_speed, load, threads=None):
         """The towed (free-rolling) states, Qd = 0, at travel speeds V and loads W (numpy arrays or scalars,
         broadcast together), located on the table: Newton's method on the interpolant in slip with its own slip
         derivative, bracketed in [bottom_slip(W, V), 0] (Qd >= 0 at slip 0, so the state is braked and its
         reference speed is V). The table's answer at the root, the towed slip in ``slip``; the rolling resistance
         is ``-td``. Outside the box INVALID_INPUT; where Qd stays > 0 down to the braked end, that end's status.
-        Given two numbers, the fields are numbers, as in `evaluate`.
+        Given two numbers, the fields are numbers, as in `evaluate`; `threads` as there.
 
         Returns
         -------
@@ -163,7 +172,7 @@ class TabulatedWheel:
             return TabulatedValues._from_point(self._core.towed_point(travel_speed, load))
         v, w = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (travel_speed, load)))
         flat = [np.ascontiguousarray(a).reshape(-1) for a in (v, w)]
-        return TabulatedValues._from_core(self._core.towed(*flat), v.shape)
+        return TabulatedValues._from_core(self._core.towed(*flat, threads), v.shape)
 
     def top_slip(self, load, peripheral_speed):
         """float: the largest slip with a value at (load, peripheral speed): min(slip_max, the branch's end)."""

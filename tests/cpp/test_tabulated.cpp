@@ -16,6 +16,7 @@
 #include <cstring>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "census.hpp"
 
@@ -469,4 +470,58 @@ TEST_CASE("one load and one speed, and lambda = 0: the degenerate dimensions hav
     CHECK(std::abs(a.td - r.td) <= 1e-6 * b.load_min);
     CHECK(a.dtd[2] == 0.0);
   }
+}
+
+TEST_CASE("the batch calls: the scalar answers bit for bit, on any number of threads") {
+  const TabulatedWheel& t = paper_table();
+  const TableBox& b = t.box();
+  census::Random rng(5);
+  // points of both halves, past the ends, at the bounds of the box and outside it (-0.0, NaN)
+  const std::size_t n = 3 * TabulatedWheel::batch_points + 123;
+  std::vector<double> slip(n), load(n), speed(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    load[k] = rng.log_uniform(0.99 * b.load_min, 1.01 * b.load_max);
+    speed[k] = rng.log_uniform(0.99 * b.speed_min, 1.01 * b.speed_max);
+    slip[k] = rng.uniform(-1.05, 0.65);
+  }
+  slip[0] = -0.0, slip[1] = 0.0, slip[2] = NAN, load[3] = b.load_min, speed[4] = b.speed_max, load[5] = NAN;
+  const auto same = [](double a, double c) { return std::memcmp(&a, &c, sizeof a) == 0; };
+  const auto check_columns = [&](const std::vector<TabulatedResult>& want, auto&& call) {
+    for (int threads : {1, 2, 3}) {
+      std::vector<Status> status(n);
+      std::vector<double> v[7], d[4];
+      for (auto& c : v) c.assign(n, 0.0);
+      for (auto& c : d) c.assign(3 * n, 0.0);
+      call(TabulatedColumns{status.data(), v[0].data(), v[1].data(), v[2].data(), v[3].data(), v[4].data(),
+                            d[0].data(), d[1].data(), d[2].data(), d[3].data(), v[5].data()},
+           threads);
+      std::size_t differ = 0;
+      for (std::size_t k = 0; k < want.size(); ++k) {
+        const TabulatedResult& r = want[k];
+        bool ok = status[k] == r.status && same(v[0][k], r.slip) && same(v[1][k], r.td) && same(v[2][k], r.qd) &&
+                  same(v[3][k], r.s) && same(v[4][k], r.wheel_sinkage) && same(v[5][k], r.last_solved_slip);
+        for (int j = 0; j < 3; ++j)
+          ok = ok && same(d[0][3 * k + j], r.dtd[j]) && same(d[1][3 * k + j], r.dqd[j]) &&
+               same(d[2][3 * k + j], r.ds[j]) && same(d[3][3 * k + j], r.dwheel_sinkage[j]);
+        differ += !ok;
+      }
+      CHECK_MESSAGE(differ == 0, threads << " threads");
+    }
+  };
+  std::vector<TabulatedResult> want(n);
+  for (std::size_t k = 0; k < n; ++k) want[k] = t.evaluate(slip[k], load[k], speed[k]);
+  check_columns(want, [&](const TabulatedColumns& out, int threads) {
+    t.evaluate(n, slip.data(), load.data(), speed.data(), out, threads);
+  });
+  CHECK(std::count_if(want.begin(), want.end(), [](const TabulatedResult& r) { return r.ok(); }) > 1000);
+  for (std::size_t k = 0; k < n; ++k) want[k] = t.towed(speed[k], load[k]);
+  check_columns(want, [&](const TabulatedColumns& out, int threads) {
+    t.towed(n, speed.data(), load.data(), out, threads);
+  });
+  std::vector<Status> status(1);
+  std::vector<double> x(3);
+  const TabulatedColumns one{status.data(), &x[0], &x[0], &x[0], &x[0], &x[0], x.data(), x.data(), x.data(),
+                             x.data(), &x[0]};
+  CHECK_THROWS_WITH_AS(t.evaluate(1, slip.data(), load.data(), speed.data(), one, 0),
+                       "threads = 0 is invalid: must be an integer >= 1", std::invalid_argument);
 }

@@ -286,3 +286,44 @@ def test_the_python_api_mirrors_the_cpp_one(table):
         assert hasattr(tw.TabulatedWheel, name) and hasattr(tw._core.TabulatedWheel, name)
     assert set(tw.TableBox.fields) == {"slip_min", "slip_max", "load_min", "load_max", "speed_min", "speed_max"}
     assert {"slip", "wheel_sinkage", "dwheel_sinkage"} <= set(tw.TabulatedValues.__dataclass_fields__)
+
+
+def test_the_arrays_are_the_same_on_any_number_of_threads(table, paper):
+    """Enough points to be shared out (2048 per worker): every field, bit for bit, on 1, 2 and 3 threads and with
+    the default (all hardware threads), for evaluate and for towed."""
+    wheel = paper[0]
+    rng = np.random.default_rng(8)
+    n = 3 * 2048 + 5
+    b = table.box
+    loads = np.exp(rng.uniform(math.log(0.99 * b.load_min), math.log(1.01 * b.load_max), n))
+    speeds = np.exp(rng.uniform(math.log(0.99 * b.speed_min), math.log(1.01 * b.speed_max), n))
+    slips = rng.uniform(-1.05, 0.65, n)
+    slips[:3] = [-0.0, math.nan, 0.0]
+    for call, args in ((table.evaluate, (slips, loads, speeds)), (table.towed, (speeds, loads))):
+        one = call(*args, threads=1)
+        assert 0 < np.count_nonzero(one.converged) < n
+        for threads in (2, 3, None):
+            other = call(*args, threads=threads)
+            for name in tw.TabulatedValues.__dataclass_fields__:
+                a, c = getattr(one, name), getattr(other, name)
+                assert a.dtype == c.dtype and a.tobytes() == c.tobytes(), (call.__name__, threads, name)
+    with pytest.raises(ValueError, match="threads = 0 is invalid"):
+        table.evaluate(slips, loads, speeds, threads=0)
+    assert table.evaluate(0.1, wheel.load, wheel.peripheral_speed).converged
+
+
+def test_every_status_array_is_nameable_in_one_call(table, paper):
+    """status_text names each status as SweepResult.status_text and the sweep's DataFrame do, in the shape of
+    the status array; a str at one point."""
+    wheel = paper[0]
+    W, V = wheel.load, wheel.peripheral_speed
+    got = table.evaluate(np.array([[0.1, 0.7], [math.nan, 0.2]]), W, V)
+    assert got.status_text.shape == (2, 2)
+    assert got.status_text.tolist() == [[tw.status_text(tw.Status.CONVERGED), tw.status_text(table.end)],
+                                        [tw.status_text(tw.Status.INVALID_INPUT),
+                                         tw.status_text(tw.Status.CONVERGED)]]
+    assert table.evaluate(0.1, W, V).status_text == tw.status_text(tw.Status.CONVERGED)
+    assert table.towed(V, W).status_text == "converged"
+    assert table.towed([V, 10 * V], W).status_text.tolist() == ["converged", tw.status_text(tw.Status.INVALID_INPUT)]
+    sweep_text = tw.Solver(*paper[:2]).sweep([0.1, 0.7], threads=1).status_text
+    assert sweep_text == table.evaluate([0.1, 0.7], W, V).status_text.tolist()
