@@ -39,13 +39,6 @@ class TabulatedValues:
     def _from_core(cls, out, shape):
         return cls(**{name: out[name].reshape(shape + out[name].shape[1:]) for name in cls.__dataclass_fields__})
 
-    @classmethod
-    def _from_point(cls, values):
-        """The values of one point, numbers in the order of the fields, set without the dataclass's __init__."""
-        out = object.__new__(cls)
-        out.__dict__.update(zip(cls.__dataclass_fields__, values))
-        return out
-
     @property
     def converged(self):
         """numpy.ndarray of bool: where the table has a value."""
@@ -151,7 +144,7 @@ class TabulatedWheel:
         TabulatedValues
         """
         if type(slip) in _NUMBERS and type(load) in _NUMBERS and type(peripheral_speed) in _NUMBERS:
-            return TabulatedValues._from_point(self._core.evaluate_point(slip, load, peripheral_speed))
+            return self._core.evaluate_point(slip, load, peripheral_speed, TabulatedValues)  # made in C++
         x, w, v = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (slip, load, peripheral_speed)))
         flat = [np.ascontiguousarray(a).reshape(-1) for a in (x, w, v)]
         return TabulatedValues._from_core(self._core.evaluate(*flat, threads), x.shape)
@@ -169,7 +162,7 @@ class TabulatedWheel:
         TabulatedValues
         """
         if type(travel_speed) in _NUMBERS and type(load) in _NUMBERS:
-            return TabulatedValues._from_point(self._core.towed_point(travel_speed, load))
+            return self._core.towed_point(travel_speed, load, TabulatedValues)
         v, w = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (travel_speed, load)))
         flat = [np.ascontiguousarray(a).reshape(-1) for a in (v, w)]
         return TabulatedValues._from_core(self._core.towed(*flat, threads), v.shape)

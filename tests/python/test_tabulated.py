@@ -322,7 +322,11 @@ def test_every_status_array_is_nameable_in_one_call(table, paper):
     assert got.status_text.tolist() == [[tw.status_text(tw.Status.CONVERGED), tw.status_text(table.end)],
                                         [tw.status_text(tw.Status.INVALID_INPUT),
                                          tw.status_text(tw.Status.CONVERGED)]]
-    assert table.evaluate(0.1, W, V).status_text == tw.status_text(tw.Status.CONVERGED)
+    point = table.evaluate(0.1, W, V)
+    assert point.status_text == tw.status_text(tw.Status.CONVERGED)
+    assert isinstance(point, tw.TabulatedValues) and repr(pickle.loads(pickle.dumps(point))) == repr(point)
+    with pytest.raises(AttributeError):
+        point.td = 0.0  # frozen, as the arrays' TabulatedValues
     assert table.towed(V, W).status_text == "converged"
     assert table.towed([V, 10 * V], W).status_text.tolist() == ["converged", tw.status_text(tw.Status.INVALID_INPUT)]
     sweep_text = tw.Solver(*paper[:2]).sweep([0.1, 0.7], threads=1).status_text
