@@ -3,6 +3,7 @@
 the SciPy baseline's timings, accuracy and agreement with the engine."""
 
 import math
+import os
 import statistics
 import time
 
@@ -118,11 +119,26 @@ def tabulated(m, repeats, tw, wheel, terrain):
     points = list(zip(slip[:200].tolist(), load[:200].tolist(), speed[:200].tolist()))
     k = iter(range(10**9))
     m["python.table_evaluate_scalar_s"] = timed(lambda: table.evaluate(*points[next(k) % 200]), repeats, 2000)
-    vec = timed(lambda: table.evaluate(slip, load, speed), repeats)
+    vec = timed(lambda: table.evaluate(slip, load, speed), repeats)  # threads=None: all hardware threads
     m["python.table_evaluate_vector_per_point_s"] = {kk: (v / n if kk != "n" else v) for kk, v in vec.items()}
+    # 1 and 2 threads, the CPU time of the process beside the wall time, the load average around them
+    load0, per = os.getloadavg()[0], {}
+    for threads in (1, 2):
+        wall, cpu = [], []
+        for _ in range(repeats):
+            c0, t0 = time.process_time(), time.perf_counter()
+            table.evaluate(slip, load, speed, threads=threads)
+            wall.append((time.perf_counter() - t0) / n), cpu.append((time.process_time() - c0) / n)
+        per[threads] = (statistics.median(wall), statistics.median(cpu))
+        m["python.table_evaluate_vector_%d_thread_per_point_s" % threads] = summary(wall)
+    load1 = os.getloadavg()[0]
     return ["`TabulatedWheel.evaluate` of the paper's table: one point given as floats %s per call; %d points as "
-            "arrays %s per point" % (fmt_s(m["python.table_evaluate_scalar_s"]), n,
-                                     fmt_s(m["python.table_evaluate_vector_per_point_s"]))]
+            "arrays %s per point (all hardware threads)" % (fmt_s(m["python.table_evaluate_scalar_s"]), n,
+                                                           fmt_s(m["python.table_evaluate_vector_per_point_s"])),
+            "the same %d points on 1 thread %s, on 2 threads %s per point: 2 threads / 1 thread throughput %.2fx, CPU "
+            "time per point %.2fx; load average (1 min) %.2f before, %.2f after, on %d CPUs"
+            % (n, report.fmt(per[1][0], "s"), report.fmt(per[2][0], "s"), per[1][0] / per[2][0],
+               per[2][1] / per[1][1], load0, load1, os.cpu_count())]
 
 
 def fmt_s(x):

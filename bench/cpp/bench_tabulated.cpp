@@ -7,6 +7,8 @@
 //                             in a simulator)
 //   BM_TableEvaluate_Braked   the same on the braked half
 //   BM_TableTowed             towed() at a random (travel speed, load): the free-rolling state located on the table
+//   BM_TableEvaluateBatch     the batch evaluate() of 100,000 random points of the driving half into columns, on 1
+//                             and 2 threads (per_point_s: the wall time per point; cpu_time: of all threads)
 //   BM_TableEvaluate_Coherent the four wheels of a vehicle step: small moves of slip, load and speed per call
 //   BM_WarmSolve_Reference    the solver's warm-started try_solve with Sensitivities::OperatingParameters along the path
 //                             of one wheel of the coherent case, for comparison
@@ -84,6 +86,26 @@ void BM_TableTowed(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_TableTowed);
+
+void BM_TableEvaluateBatch(benchmark::State& st) {
+  const tw::TabulatedWheel& t = paper_table();
+  const std::size_t n = 100000;
+  const Points p = random_points(t, static_cast<int>(n));
+  std::vector<tw::Status> status(n);
+  std::vector<double> v[7], d[4];
+  for (auto& c : v) c.resize(n);
+  for (auto& c : d) c.resize(3 * n);
+  const tw::TabulatedColumns out{status.data(), v[0].data(), v[1].data(), v[2].data(), v[3].data(), v[4].data(),
+                                 d[0].data(),    d[1].data(), d[2].data(), d[3].data(), v[5].data()};
+  for (auto _ : st) {
+    t.evaluate(n, p.slip.data(), p.load.data(), p.speed.data(), out, static_cast<int>(st.range(0)));
+    benchmark::DoNotOptimize(status.data());
+    benchmark::ClobberMemory();
+  }
+  st.counters["per_point_s"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
+                                                                              benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_TableEvaluateBatch)->Arg(1)->Arg(2)->MeasureProcessCPUTime()->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_TableEvaluate_Coherent(benchmark::State& st) {
   const tw::TabulatedWheel& t = paper_table();
