@@ -9,6 +9,8 @@
 //   cold      100 reset() + try_solve: the rest state and a direct solve or continuation
 //   newload   100 reset() + try_solve with a new load each time
 //   fold      20 try_solve at slips 0.60..0.79, past the end of the branch (no equilibrium): the failure path
+//   table     1000 TabulatedWheel::evaluate at slips of both halves, past the end and outside the box, and 100
+//             towed(); then the batch evaluate() of 1000 points on one thread (the table built before counting)
 // Exit status 0 when every count is zero and every solve that should converge did.
 //
 // A plain executable with no test framework, so that it can also be dropped into tests/cpp as
@@ -21,8 +23,10 @@
 #include <cstdlib>
 #include <new>
 
-#include <terrawheel/solver.hpp>
 #include <terrawheel/presets.hpp>
+#include <terrawheel/solver.hpp>
+#include <terrawheel/tabulated_wheel.hpp>
+#include <vector>
 
 namespace {
 std::atomic<bool> counting{false};
@@ -139,6 +143,16 @@ int main() {
   solver.reset();
   solver.try_solve(0.1, w0);
 
+  const tw::Wheel& wh = solver.wheel();
+  const tw::TabulatedWheel table = tw::TabulatedWheel::build(
+      solver.problem(), {0.6, 0.9 * wh.load, 1.1 * wh.load, 0.8 * wh.peripheral_speed, 1.2 * wh.peripheral_speed});
+  const long batch = 1000;
+  std::vector<double> slips(batch), loads(batch, wh.load), speeds(batch, wh.peripheral_speed), column(3 * batch);
+  std::vector<tw::Status> statuses(batch);
+  for (long k = 0; k < batch; ++k) slips[k] = -1.0 + 1.7 * static_cast<double>(k) / batch;
+  double* c = column.data();
+  const tw::TabulatedColumns columns{statuses.data(), c, c, c, c, c, c, c, c, c, c};
+
   Phase phases[] = {
       run_phase("warm", 1000, 1000, [&](long k) { return solver.try_solve(0.05 + 0.2 * tri(k, 200)).converged(); }),
       run_phase("load", 1000, 1000, [&](long k) {
@@ -155,6 +169,14 @@ int main() {
       run_phase("fold", 20, -1, [&](long k) {
         solver.reset();  // each call then continues from the rest state until the branch ends
         return solver.try_solve(0.60 + 0.01 * static_cast<double>(k), w0).converged();
+      }),
+      run_phase("table", 1000 + 100 + 1, -1, [&](long k) {
+        const double x = static_cast<double>(k % 1000) / 1000.0;
+        if (k < 1000) return table.evaluate(-1.1 + 1.8 * x, wh.load * (0.85 + 0.3 * x), wh.peripheral_speed).ok();
+        const double travel = wh.peripheral_speed * (0.8 + 0.004 * static_cast<double>(k - 1000));
+        if (k < 1100) return table.towed(travel, wh.load).ok();
+        table.evaluate(static_cast<std::size_t>(batch), slips.data(), loads.data(), speeds.data(), columns, 1);
+        return statuses[0] == tw::Status::Converged;
       }),
   };
 

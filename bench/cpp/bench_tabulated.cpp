@@ -102,8 +102,8 @@ void BM_TableEvaluateBatch(benchmark::State& st) {
     benchmark::DoNotOptimize(status.data());
     benchmark::ClobberMemory();
   }
-  st.counters["per_point_s"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
-                                                                              benchmark::Counter::kInvert);
+  st.counters["per_point_s"] = benchmark::Counter(
+      static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_TableEvaluateBatch)->Arg(1)->Arg(2)->MeasureProcessCPUTime()->UseRealTime()->Unit(benchmark::kMillisecond);
 

@@ -116,8 +116,9 @@ struct TableKernel {
       for (int b = 0; b < nv; ++b, p0 += fields2, p1 += fields2) {
         const vec4 ty = {pl.ty[b], pl.ty[b], pl.ty[b], pl.ty[b]};
         const vec4 dty = {pl.dty[b], pl.dty[b], pl.dty[b], pl.dty[b]};
-        const vec4 c[L] = {*reinterpret_cast<const vec4_unaligned*>(p0), *reinterpret_cast<const vec4_unaligned*>(p0 + 4),
-                           *reinterpret_cast<const vec4_unaligned*>(p1), *reinterpret_cast<const vec4_unaligned*>(p1 + 4)};
+        const auto* q0 = reinterpret_cast<const vec4_unaligned*>(p0);
+        const auto* q1 = reinterpret_cast<const vec4_unaligned*>(p1);
+        const vec4 c[L] = {q0[0], q0[1], q1[0], q1[1]};
         for (int i = 0; i < L; ++i) {
           row[i] += ty * c[i];
           row_y[i] += dty * c[i];
