@@ -95,7 +95,7 @@ void TabulatedWheel::build_half(Half& h, int threads) {
       sample(h, solver, load_of(c), speed_of(c), h.top[c], h.z[m],
              &values[(static_cast<std::size_t>(m) * columns + c) * fields2]);
   });
-  h.top_coef = panel_coefficients(h.top.data(), 1, 1);
+  set_top(h);
   h.coef = panel_coefficients(values.data(), nz, fields2);
 }
 
@@ -185,6 +185,17 @@ void TabulatedWheel::make_nodes(Half& hf, int threads, LoadOf load_of, SpeedOf s
     nodes.push_back(zg + h * (k + frac));
   }
   nodes.push_back(last);
+}
+
+void TabulatedWheel::set_top(Half& h) const {
+  const std::vector<double> c = panel_coefficients(h.top.data(), 1, 1);  // [panel][a][b]
+  const int nw = w_.nodes, nv = v_.nodes, row = top_row();
+  h.top_coef.assign(static_cast<std::size_t>(panels()) * nv * row, 0.0);
+  for (int p = 0; p < panels(); ++p)
+    for (int a = 0; a < nw; ++a)
+      for (int b = 0; b < nv; ++b)
+        h.top_coef[(static_cast<std::size_t>(p) * nv + b) * row + a] =
+            c[(static_cast<std::size_t>(p) * nw + a) * nv + b];
 }
 
 std::vector<double> TabulatedWheel::panel_coefficients(const double* values, int layers, int width) const {

@@ -84,20 +84,29 @@ struct TableKernel {
     basis(y, t.v_.nodes, pl.ty, pl.dty);
   }
 
-  /// i_top of a half at a place, with its x and y derivatives: sum c_ab T_a(x) T_b(y), summed over b, then a.
+  /// i_top of a half at a place, with its x and y derivatives: sum c_ab T_a(x) T_b(y), summed over b for four a at
+  /// once (the coefficients laid out [b][a], set_top), then over a.
   TERRAWHEEL_TABLE_INLINE static void top_of(const T& t, const T::Half& h, const Place& pl, double (&top)[3]) noexcept {
-    const int nw = t.w_.nodes, nv = t.v_.nodes;
-    const double* c = h.top_coef.data() + static_cast<std::size_t>(pl.panel) * t.cells();
+    const int nw = t.w_.nodes, nv = t.v_.nodes, row_size = t.top_row(), chunks = row_size / 4;
+    const double* c = h.top_coef.data() + static_cast<std::size_t>(pl.panel) * nv * row_size;
+    vec4 row[max_nodes / 4], row_y[max_nodes / 4];
+    for (int j = 0; j < chunks; ++j) row[j] = row_y[j] = vec4{0.0, 0.0, 0.0, 0.0};
+    for (int b = 0; b < nv; ++b, c += row_size) {
+      const vec4 ty = {pl.ty[b], pl.ty[b], pl.ty[b], pl.ty[b]};
+      const vec4 dty = {pl.dty[b], pl.dty[b], pl.dty[b], pl.dty[b]};
+      const auto* cb = reinterpret_cast<const vec4_unaligned*>(c);
+      for (int j = 0; j < chunks; ++j) {
+        row[j] += ty * cb[j];
+        row_y[j] += dty * cb[j];
+      }
+    }
+    double r[max_nodes], r_y[max_nodes];
+    std::memcpy(r, row, sizeof(double) * row_size), std::memcpy(r_y, row_y, sizeof(double) * row_size);
     double acc = 0.0, acc_x = 0.0, acc_y = 0.0;
     for (int a = 0; a < nw; ++a) {
-      double row = 0.0, row_y = 0.0;
-      for (int b = 0; b < nv; ++b) {
-        row += pl.ty[b] * c[a * nv + b];
-        row_y += pl.dty[b] * c[a * nv + b];
-      }
-      acc += pl.tx[a] * row;
-      acc_x += pl.dtx[a] * row;
-      acc_y += pl.tx[a] * row_y;
+      acc += pl.tx[a] * r[a];
+      acc_x += pl.dtx[a] * r[a];
+      acc_y += pl.tx[a] * r_y[a];
     }
     top[0] = acc, top[1] = acc_x, top[2] = acc_y;
   }

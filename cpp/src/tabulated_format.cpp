@@ -162,7 +162,7 @@ TabulatedWheel TabulatedWheel::deserialise(const std::string& bytes, const std::
     for (double& v : h.top) v = r.f64();
     h.coef.resize(coefficients);
     for (double& v : h.coef) v = r.f64();
-    h.top_coef = t.panel_coefficients(h.top.data(), 1, 1);
+    t.set_top(h);
   }
   if (r.at != body) throw TableFileError("TabulatedWheel::load: '" + name + "' has the wrong size for its table");
   return t;

@@ -51,32 +51,61 @@ void require_one_length(std::initializer_list<const array*> arrays, const char* 
       throw py::value_error(std::string(names) + " must be 1-D arrays of one length");
 }
 
-/// One point of the table as an instance of `cls` (tabulated.py's TabulatedValues, a frozen dataclass) whose
-/// fields are Python numbers (the derivatives 3-tuples), made as object.__new__(cls) with its attributes set as
-/// object.__setattr__ sets them: the scalar calls build no array and run no Python code.
-py::object as_point(const TabulatedResult& r, const py::type& cls) {
-  static const char* const names[] = {"status", "slip", "td", "qd", "s", "wheel_sinkage", "dtd", "dqd", "ds",
-                                      "dwheel_sinkage", "last_solved_slip"};
-  constexpr int count = sizeof names / sizeof names[0];
-  // interned once and kept for the life of the process, as Python keeps its own interned names
-  static PyObject* const* keys = [] {
-    auto* k = new PyObject*[count];
-    for (int i = 0; i < count; ++i) k[i] = PyUnicode_InternFromString(names[i]);
-    return k;
-  }();
+/// One point of the table as a TabulatedValues (tabulated.py, a frozen dataclass with slots) whose fields are
+/// Python numbers (the derivatives 3-tuples): `layout` is (the class, the descriptors of its 11 slots in field
+/// order), the point made as object.__new__(cls) and its slots set through their descriptors, as
+/// object.__setattr__ sets them. The scalar calls build no array and run no Python code.
+py::object as_point(const TabulatedResult& r, const py::tuple& layout) {
+  constexpr py::ssize_t count = 11;
+  if (layout.size() != count + 1 || !PyType_Check(layout[0].ptr()))
+    throw py::type_error("layout must be (class, the descriptors of its 11 slots)");
   const auto three = [](const std::array<double, 3>& d) { return py::make_tuple(d[0], d[1], d[2]); };
   const py::object values[count] = {py::int_(static_cast<int>(r.status)), py::float_(r.slip), py::float_(r.td),
                                     py::float_(r.qd), py::float_(r.s), py::float_(r.wheel_sinkage), three(r.dtd),
                                     three(r.dqd), three(r.ds), three(r.dwheel_sinkage),
                                     py::float_(r.last_solved_slip)};
   const py::tuple no_args;
-  auto* type = reinterpret_cast<PyTypeObject*>(cls.ptr());
+  auto* type = reinterpret_cast<PyTypeObject*>(layout[0].ptr());
   py::object out = py::reinterpret_steal<py::object>(PyBaseObject_Type.tp_new(type, no_args.ptr(), nullptr));
   if (!out) throw py::error_already_set();
-  for (int i = 0; i < count; ++i)
-    if (PyObject_GenericSetAttr(out.ptr(), keys[i], values[i].ptr()) != 0) throw py::error_already_set();
+  for (py::ssize_t i = 0; i < count; ++i) {
+    PyObject* descriptor = PyTuple_GET_ITEM(layout.ptr(), i + 1);
+    const descrsetfunc set = Py_TYPE(descriptor)->tp_descr_set;
+    if (!set) throw py::type_error("layout must be (class, the descriptors of its 11 slots)");
+    if (set(descriptor, out.ptr(), values[i].ptr()) != 0) throw py::error_already_set();
+  }
   return out;
 }
+
+/// _evaluate_point(table, slip, load, peripheral_speed, layout) and _towed_point(table, travel_speed, load,
+/// layout): the call a simulator makes per wheel and time step, bound by hand (METH_FASTCALL: the numbers read
+/// straight from the arguments, no dispatcher) since the binding would cost more than the evaluation.
+template <int Numbers>
+PyObject* point_call(PyObject* const* args, Py_ssize_t nargs) noexcept {
+  try {
+    if (nargs != Numbers + 2) throw py::type_error("expected (table, " + std::to_string(Numbers) + " numbers, layout)");
+    if (!py::isinstance<TabulatedWheel>(args[0])) throw py::type_error("table must be a _core.TabulatedWheel");
+    const TabulatedWheel& t = py::handle(args[0]).cast<const TabulatedWheel&>();
+    double x[Numbers];
+    for (int k = 0; k < Numbers; ++k) {
+      x[k] = PyFloat_AsDouble(args[k + 1]);
+      if (x[k] == -1.0 && PyErr_Occurred()) throw py::error_already_set();
+    }
+    if (!PyTuple_Check(args[Numbers + 1])) throw py::type_error("layout must be a tuple");
+    const py::tuple layout = py::reinterpret_borrow<py::tuple>(args[Numbers + 1]);
+    if constexpr (Numbers == 3) return as_point(t.evaluate(x[0], x[1], x[2]), layout).release().ptr();
+    else return as_point(t.towed(x[0], x[1]), layout).release().ptr();
+  } catch (py::error_already_set& e) {
+    e.restore();
+  } catch (const py::builtin_exception& e) {
+    e.set_error();
+  } catch (const std::exception& e) {
+    PyErr_SetString(PyExc_RuntimeError, e.what());
+  }
+  return nullptr;
+}
+PyObject* evaluate_point(PyObject*, PyObject* const* args, Py_ssize_t nargs) { return point_call<3>(args, nargs); }
+PyObject* towed_point(PyObject*, PyObject* const* args, Py_ssize_t nargs) { return point_call<2>(args, nargs); }
 
 /// The table at n points (evaluate) and the towed states at n travel speeds and loads (towed), on `threads`
 /// workers (all hardware threads where None; TabulatedWheel::batch_points per worker at least).
@@ -99,6 +128,14 @@ py::dict towed(const TabulatedWheel& t, const array& speeds, const array& loads,
 }  // namespace
 
 void register_tabulated(py::module_& m) {
+  static PyMethodDef points[] = {
+      {"_evaluate_point", reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)()>(&evaluate_point)), METH_FASTCALL,
+       "_evaluate_point(table, slip, load, peripheral_speed, layout)\n--\n\nOne point of a table (tabulated.py)."},
+      {"_towed_point", reinterpret_cast<PyCFunction>(reinterpret_cast<void (*)()>(&towed_point)), METH_FASTCALL,
+       "_towed_point(table, travel_speed, load, layout)\n--\n\nOne towed state of a table (tabulated.py)."}};
+  const py::object module_name = m.attr("__name__");
+  for (PyMethodDef& def : points)  // self the module (ignored): a plain function, not one of pybind11's
+    m.add_object(def.ml_name, py::reinterpret_steal<py::object>(PyCFunction_NewEx(&def, m.ptr(), module_name.ptr())));
   bind_record<TableBox>(m);
   bind_record<TableResolution>(m);
   // The core table: terrawheel.TabulatedWheel (tabulated.py) documents and wraps each method once.
@@ -130,19 +167,7 @@ void register_tabulated(py::module_& m) {
                   py::arg("data"))
       .def("evaluate", &evaluate, py::arg("slips"), py::arg("loads"), py::arg("peripheral_speeds"),
            py::arg("threads") = py::none())
-      .def(
-          "evaluate_point",
-          [](const TabulatedWheel& t, double slip, double load, double speed, const py::type& cls) {
-            return as_point(t.evaluate(slip, load, speed), cls);
-          },
-          py::arg("slip"), py::arg("load"), py::arg("peripheral_speed"), py::arg("cls"))
       .def("towed", &towed, py::arg("travel_speeds"), py::arg("loads"), py::arg("threads") = py::none())
-      .def(
-          "towed_point",
-          [](const TabulatedWheel& t, double speed, double load, const py::type& cls) {
-            return as_point(t.towed(speed, load), cls);
-          },
-          py::arg("travel_speed"), py::arg("load"), py::arg("cls"))
       .def("top_slip", &TabulatedWheel::top_slip, py::arg("load"), py::arg("peripheral_speed"))
       .def("bottom_slip", &TabulatedWheel::bottom_slip, py::arg("load"), py::arg("peripheral_speed"))
       .def_property_readonly("wheel", [](const TabulatedWheel& t) { return t.problem().wheel; })

@@ -10,7 +10,7 @@ from . import _core
 from ._core import Status, TableBox, TableResolution, status_text
 
 
-_NUMBERS = frozenset({float, int, np.float64})  # the scalar types evaluate() answers without arrays
+_NUMBERS = (float, int, np.float64)  # the scalar types evaluate() answers without arrays (float first: found first)
 _STATUS_TEXT = np.array([status_text(s) for s in Status])  # by Status code
 
 
@@ -22,6 +22,9 @@ class TabulatedValues:
     load, peripheral speed), the columns of `Result.sensitivity`. NaN where ``status`` is not CONVERGED. At one
     point given as three numbers, the fields are numbers and the derivatives 3-tuples.
     """
+
+    __slots__ = ("status", "slip", "td", "qd", "s", "wheel_sinkage", "dtd", "dqd", "ds", "dwheel_sinkage",
+                 "last_solved_slip")  # the fields: a point is made in C++ without a __dict__
 
     status: np.ndarray  #: `Status` codes: CONVERGED, the branch's end past it, INVALID_INPUT outside the box
     slip: np.ndarray  #: the signed slip of the state: the slip asked (evaluate), the towed slip (towed)
@@ -39,6 +42,13 @@ class TabulatedValues:
     def _from_core(cls, out, shape):
         return cls(**{name: out[name].reshape(shape + out[name].shape[1:]) for name in cls.__dataclass_fields__})
 
+    def __getstate__(self):
+        return tuple(getattr(self, name) for name in self.__slots__)
+
+    def __setstate__(self, state):
+        for name, value in zip(self.__slots__, state):
+            object.__setattr__(self, name, value)  # frozen: as the dataclass's __init__ sets them
+
     @property
     def converged(self):
         """numpy.ndarray of bool: where the table has a value."""
@@ -49,6 +59,10 @@ class TabulatedValues:
         """numpy.ndarray of str: a short description of each status (e.g. 'converged', 'fold'), in the shape of
         ``status`` (as `SweepResult.status_text` and the 'status' category of its DataFrame); a str at one point."""
         return _STATUS_TEXT[self.status] if isinstance(self.status, np.ndarray) else str(_STATUS_TEXT[self.status])
+
+
+#: How the compiled module makes the TabulatedValues of one point: the class and its slots' descriptors.
+_POINT = (TabulatedValues,) + tuple(vars(TabulatedValues)[name] for name in TabulatedValues.__slots__)
 
 
 class TabulatedWheel:
@@ -144,7 +158,7 @@ class TabulatedWheel:
         TabulatedValues
         """
         if type(slip) in _NUMBERS and type(load) in _NUMBERS and type(peripheral_speed) in _NUMBERS:
-            return self._core.evaluate_point(slip, load, peripheral_speed, TabulatedValues)  # made in C++
+            return _core._evaluate_point(self._core, slip, load, peripheral_speed, _POINT)  # made in C++
         x, w, v = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (slip, load, peripheral_speed)))
         flat = [np.ascontiguousarray(a).reshape(-1) for a in (x, w, v)]
         return TabulatedValues._from_core(self._core.evaluate(*flat, threads), x.shape)
@@ -162,7 +176,7 @@ class TabulatedWheel:
         TabulatedValues
         """
         if type(travel_speed) in _NUMBERS and type(load) in _NUMBERS:
-            return self._core.towed_point(travel_speed, load, TabulatedValues)
+            return _core._towed_point(self._core, travel_speed, load, _POINT)
         v, w = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (travel_speed, load)))
         flat = [np.ascontiguousarray(a).reshape(-1) for a in (v, w)]
         return TabulatedValues._from_core(self._core.towed(*flat, threads), v.shape)

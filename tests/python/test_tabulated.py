@@ -331,3 +331,17 @@ def test_every_status_array_is_nameable_in_one_call(table, paper):
     assert table.towed([V, 10 * V], W).status_text.tolist() == ["converged", tw.status_text(tw.Status.INVALID_INPUT)]
     sweep_text = tw.Solver(*paper[:2]).sweep([0.1, 0.7], threads=1).status_text
     assert sweep_text == table.evaluate([0.1, 0.7], W, V).status_text.tolist()
+
+
+def test_the_point_calls_refuse_bad_arguments_without_crashing(table):
+    from terrawheel.tabulated import _POINT
+    core = table._core
+    with pytest.raises(TypeError):
+        tw._core._evaluate_point(None, 0.1, 1.0, 1.0, _POINT)
+    with pytest.raises(TypeError):
+        tw._core._evaluate_point(core, 0.1, 1.0, _POINT)
+    with pytest.raises(TypeError):
+        tw._core._evaluate_point(core, "0.1", 1.0, 1.0, _POINT)
+    with pytest.raises(TypeError):
+        tw._core._towed_point(core, 0.1, 1.0, (tw.TabulatedValues,))
+    assert tw._core._towed_point(core, 0.1, 1.0, _POINT).status == tw.Status.INVALID_INPUT

@@ -198,7 +198,7 @@ class TabulatedWheel {
     bool fold = false;
     std::vector<double> z;         ///< slip nodes in z
     std::vector<double> top;       ///< i_top (|slip|) at the distinct (load, speed) points, [load][speed]
-    std::vector<double> top_coef;  ///< its Chebyshev coefficients, [panel][a][b]
+    std::vector<double> top_coef;  ///< its Chebyshev coefficients, [panel][b][a], a padded to top_row (set_top)
     std::vector<double> coef;      ///< [panel][m][a][b][field]: Td, Qd, s, s0 + s_s and their z-derivatives
     bool tabulated() const noexcept { return limit > 0.0; }
     /// z(u): u, or 1 - sqrt(1 - u) before a fold; and its inverse and du/dz.
@@ -259,6 +259,11 @@ class TabulatedWheel {
   /// f4 from the jumps of the third derivatives of its Hermite cubics).
 template <class LoadOf, class SpeedOf>
   void make_nodes(Half& hf, int threads, LoadOf load_of, SpeedOf speed_of);
+
+  /// Coefficients per speed index b of the i_top sum: the load nodes padded to a multiple of 4 (a vector).
+  int top_row() const noexcept { return (w_.nodes + 3) / 4 * 4; }
+  /// h.top_coef from h.top (build() and load()): the Chebyshev coefficients laid out for the evaluation.
+  void set_top(Half& h) const;
 
   /// Chebyshev coefficients of every panel from values at the distinct points, `width` interleaved fields,
   /// `layers` layers (slip nodes): values [layer][column][field] in, [panel][layer][a][b][field] out.
