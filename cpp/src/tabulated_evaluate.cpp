@@ -47,7 +47,9 @@ struct TableKernel {
 
   /// Four fields in a vector (GCC's and clang's vector extension: the baseline build does each in two halves).
   typedef double vec4 __attribute__((vector_size(32)));
-  typedef double vec4_unaligned __attribute__((vector_size(32), aligned(8), may_alias));  // a load from doubles
+  /// Four doubles from memory aligned to 8 bytes only (memcpy: an unaligned load; a cast to an over-aligned
+  /// vector type would let the compiler emit an aligned one).
+  TERRAWHEEL_TABLE_INLINE static void load4(vec4& v, const double* p) noexcept { std::memcpy(&v, p, sizeof v); }
   static constexpr int L = 2 * fields2 / 4;  // vectors of the two nodes' fields: node 0's in 0, 1, node 1's in 2, 3
   /// The 2 x 8 fields of both nodes; field i in [i / 4][i % 4].
   using Fields = vec4[L];
@@ -94,10 +96,11 @@ struct TableKernel {
     for (int b = 0; b < nv; ++b, c += row_size) {
       const vec4 ty = {pl.ty[b], pl.ty[b], pl.ty[b], pl.ty[b]};
       const vec4 dty = {pl.dty[b], pl.dty[b], pl.dty[b], pl.dty[b]};
-      const auto* cb = reinterpret_cast<const vec4_unaligned*>(c);
       for (int j = 0; j < chunks; ++j) {
-        row[j] += ty * cb[j];
-        row_y[j] += dty * cb[j];
+        vec4 cj;
+        load4(cj, c + 4 * j);
+        row[j] += ty * cj;
+        row_y[j] += dty * cj;
       }
     }
     double r[max_nodes], r_y[max_nodes];
@@ -125,9 +128,8 @@ struct TableKernel {
       for (int b = 0; b < nv; ++b, p0 += fields2, p1 += fields2) {
         const vec4 ty = {pl.ty[b], pl.ty[b], pl.ty[b], pl.ty[b]};
         const vec4 dty = {pl.dty[b], pl.dty[b], pl.dty[b], pl.dty[b]};
-        const auto* q0 = reinterpret_cast<const vec4_unaligned*>(p0);
-        const auto* q1 = reinterpret_cast<const vec4_unaligned*>(p1);
-        const vec4 c[L] = {q0[0], q0[1], q1[0], q1[1]};
+        vec4 c[L];
+        load4(c[0], p0), load4(c[1], p0 + 4), load4(c[2], p1), load4(c[3], p1 + 4);
         for (int i = 0; i < L; ++i) {
           row[i] += ty * c[i];
           row_y[i] += dty * c[i];

@@ -126,7 +126,7 @@ TEST_CASE("the thread pool does the work of the threads it cannot start on the c
     on_caller[k] = std::this_thread::get_id() == caller;
     done[k] += 1;
   };
-  bool limited = false;
+  [[maybe_unused]] bool limited = false;  // read only where the address space can be limited
 #ifndef TERRAWHEEL_TEST_ASAN  // AddressSanitizer needs address space of its own for every thread
   // no address space left for a thread's stack: starting a thread throws std::system_error
   rlimit old{};
