@@ -122,12 +122,16 @@ class Continuation {
     push(p);
   }
 
-  /// A branch point at a converged state: its tangent in slip and the depth.
+  /// A branch point at a converged state: its tangent in slip and the depth, from the linearisation the corrector
+  /// kept there (the slip's alone, Linearisation<4>, unless the call wants the whole operating point's).
   bool make_point(double slip, const Vec3& x, BranchPoint& p) noexcept {
-    const Linearisation<6>& lin = c_.linearised(half_->point(slip), x);
-    if (!lin.ok) return false;
-    p = point_from(lin, half_->dir, slip, x);
-    return true;
+    const OperatingPoint at = half_->point(slip);
+    const auto from = [&](const auto& lin) {
+      if (lin.ok) p = point_from(lin, half_->dir, slip, x);
+      return lin.ok;
+    };
+    return c_.is_linearised<6>(at, x) || !c_.slip_only() ? from(c_.linearised<6>(at, x))
+                                                         : from(c_.linearised<4>(at, x));
   }
 
   void push(const BranchPoint& p) noexcept {
@@ -189,7 +193,7 @@ class Continuation {
     const double scale = end_scale(cond, R);
     for (int it = 0; it < tuning::corrector_iterations && !c_.out_of_work(); ++it) {
       if (!(slip > p.slip && half_->in_reach(slip))) return false;
-      const Linearisation<6> lin = c_.linearise<6>(half_->point(slip), x);
+      const Linearisation<4> lin = c_.linearise<4>(half_->point(slip), x);  // the slip's column alone
       if (lin.forces.domain != Domain::Inside) return false;
       Eigen::Matrix4d j = Eigen::Matrix4d::Zero();
       Eigen::Vector4d r;
@@ -295,7 +299,7 @@ class Continuation {
   /// Unit tangent of the solution curve at y: [dF/dx dF/dslip; t0^T] t = (0, 0, 0, 1), normalised, oriented
   /// along t0. False where the state is outside the domain.
   bool arc_tangent(const Vec4& y, const Vec4& t0, Vec4& t, BranchPoint& p) noexcept {
-    const Linearisation<6> lin = c_.linearise<6>(half_->point(y[3]), {y[0], y[1], y[2]});
+    const Linearisation<4> lin = c_.linearise<4>(half_->point(y[3]), {y[0], y[1], y[2]});  // the slip's column
     if (lin.forces.domain != Domain::Inside) return false;
     Eigen::Matrix4d a;
     a.topLeftCorner<3, 3>() = lin.fx;
@@ -306,7 +310,7 @@ class Continuation {
     if (!(n > 0.0) || !z.allFinite()) return false;
     for (int k = 0; k < 4; ++k) t[k] = z[k] / n;
     p = point_from(lin, half_->dir, y[3], {y[0], y[1], y[2]});
-    const Dual<6> depth = depth_of(lin);  // along the arc: d depth / d|slip| from the arc's tangent
+    const Dual<4> depth = depth_of(lin);  // along the arc: d depth / d|slip| from the arc's tangent
     p.ddepth = t[3] != 0.0
                    ? (depth.g[0] * t[0] + depth.g[1] * t[1] + depth.g[2] * t[2]) / t[3] + depth.g[3] * half_->dir
                    : NAN;
@@ -451,7 +455,7 @@ class Continuation {
     using Vec7 = Eigen::Matrix<double, 7, 1>;
     auto jacobians = [&](const Eigen::Vector3d& x, double s, Eigen::Matrix3d& fx, Eigen::Vector3d& fs,
                          Eigen::Vector3d* f) {
-      const Linearisation<6> lin = c_.linearise<6>(half_->point(s), {x[0], x[1], x[2]});
+      const Linearisation<4> lin = c_.linearise<4>(half_->point(s), {x[0], x[1], x[2]});  // the slip's column
       if (lin.forces.domain != Domain::Inside) return false;
       fx = lin.fx;
       fs = lin.fp.col(0) * half_->dir;

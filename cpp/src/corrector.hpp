@@ -82,6 +82,7 @@ class Corrector {
   /// Whether the solutions of correct() are linearised in the slip alone (Linearisation<4>: a warm start along a
   /// sweep at fixed load and speed) or in the whole operating point (Linearisation<6>, the default).
   void linearise_slip_only(bool on) noexcept { slip_only_ = on; }
+  bool slip_only() const noexcept { return slip_only_; }
   const Work& work() const noexcept { return work_; }
   /// Why the call fails, where the continuation gives up (a static string).
   void fail(const char* reason) noexcept { work_.reason = reason; }
@@ -327,7 +328,7 @@ class Corrector {
   bool evaluate4(const double* y, double* f) noexcept {
     const Branch& half = *ws_.half;
     if (!(y[3] >= 0.0 && half.in_reach(y[3]))) return false;
-    const Linearisation<6> lin = linearise<6>(half.point(y[3]), {y[0], y[1], y[2]});
+    const Linearisation<4> lin = linearise<4>(half.point(y[3]), {y[0], y[1], y[2]});  // the slip's column alone
     if (lin.forces.domain != Domain::Inside) return false;
     double c = -ws_.ds;
     for (int k = 0; k < 4; ++k) c += ws_.tangent[k] * (y[k] - ws_.y0[k]);

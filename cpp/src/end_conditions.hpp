@@ -60,16 +60,19 @@ inline double end_slope(EndCondition c, const Vec3& dx, double ddepth) noexcept 
 inline double end_scale(EndCondition c, double radius) noexcept {
   return c == EndCondition::SinksPastRadius ? radius : 1.0;
 }
-/// dg/d(x, slip, load, speed) at a linearisation (signed slip).
-inline std::array<double, 6> end_row(EndCondition c, const Linearisation<6>& lin) noexcept {
+/// dg/d(x, slip, load, speed) at a linearisation (signed slip); from Linearisation<4>, dg/d(x, slip) (the load's
+/// and speed's entries 0).
+template <int N>
+std::array<double, 6> end_row(EndCondition c, const Linearisation<N>& lin) noexcept {
+  static_assert(N == 4 || N == 6, "the end conditions' rows are in (x, slip[, load, speed])");
   std::array<double, 6> g{};
   switch (c) {
     case EndCondition::TractionBelow: g[2] = 1.0; break;
     case EndCondition::TractionAbove: g[2] = -1.0; break;
     case EndCondition::ContactVanishes: g[0] = 1.0; break;
     default: {
-      const Dual<6> depth = depth_of(lin);
-      for (int k = 0; k < 6; ++k) g[k] = -depth.g[k];
+      const Dual<N> depth = depth_of(lin);
+      for (int k = 0; k < N; ++k) g[k] = -depth.g[k];
     }
   }
   return g;

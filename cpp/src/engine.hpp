@@ -270,6 +270,8 @@ class Solver {
       else corrector_.linearise_slip_only(false);
     }
     if (!done) {
+      // the branch points need only the slip's tangent; so does the Result, unless sensitivities are wanted
+      corrector_.linearise_slip_only(want == Sensitivities::None);
       if (!same) continuation_.start_branch(op, dir);
       half = &continuation_.half();
       if (half->start != Status::Converged) status = half->start;

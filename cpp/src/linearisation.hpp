@@ -38,14 +38,18 @@ Linearisation<N> linearise(const Problem& pb, const QuadratureRule& rule, const 
   Linearisation<N> lin;
   auto variable = [](double v, int i) { return i < N ? D::variable(v, i) : D(v); };  // a constant past N
   const BasicOperatingPoint<D> dop{variable(op.slip, 3), variable(op.load, 4), variable(op.speed, 5)};
-  BasicTerrain<D> t;
-  for (int k = 0; k < terrain_constant_count; ++k)
-    t.*terrain_constants<D>[k] = variable(pb.terrain.*terrain_constants<double>[k], 6 + k);
-  t.rate_speed_min = pb.terrain.rate_speed_min;
-  t.rate_speed_max = pb.terrain.rate_speed_max;
   lin.td = D::variable(x[2], 2) * dop.load;
-  lin.forces = evaluate_forces<D, D>(pb.wheel, dop, t, pb.options, rule, D::variable(x[0], 0), D::variable(x[1], 1),
-                                     lin.td);
+  const D theta_f = D::variable(x[0], 0), theta_r = D::variable(x[1], 1);
+  if constexpr (N <= 6) {  // the terrain constants carry no gradient: doubles (the same lanes, bit for bit)
+    lin.forces = evaluate_forces<D, D>(pb.wheel, dop, pb.terrain, pb.options, rule, theta_f, theta_r, lin.td);
+  } else {
+    BasicTerrain<D> t;
+    for (int k = 0; k < terrain_constant_count; ++k)
+      t.*terrain_constants<D>[k] = variable(pb.terrain.*terrain_constants<double>[k], 6 + k);
+    t.rate_speed_min = pb.terrain.rate_speed_min;
+    t.rate_speed_max = pb.terrain.rate_speed_max;
+    lin.forces = evaluate_forces<D, D>(pb.wheel, dop, t, pb.options, rule, theta_f, theta_r, lin.td);
+  }
   if (lin.forces.domain != Domain::Inside) return lin;
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) lin.fx(i, j) = lin.forces.residual[i].g[j];
@@ -71,13 +75,14 @@ Dual<N> depth_of(const Linearisation<N>& lin) noexcept {
 
 /// The branch point at (|slip| = sigma, x) of the half of direction `dir` from the linearisation there: its tangent
 /// in |slip|, dF/dx, and the depth with its total derivative along the branch.
-inline BranchPoint point_from(const Linearisation<6>& lin, double dir, double sigma, const Vec3& x) noexcept {
+template <int N>
+BranchPoint point_from(const Linearisation<N>& lin, double dir, double sigma, const Vec3& x) noexcept {
   BranchPoint p;
   p.slip = sigma;
   p.x = x;
   p.fx = lin.fx;
   for (int k = 0; k < 3; ++k) p.dx[k] = lin.dxdp(k, 0) * dir;
-  const Dual<6> depth = depth_of(lin);
+  const Dual<N> depth = depth_of(lin);
   p.depth = depth.v;
   p.ddepth = depth.g[3] * dir;
   for (int k = 0; k < 3; ++k) p.ddepth += depth.g[k] * lin.dxdp(k, 0) * dir;

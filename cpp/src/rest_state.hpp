@@ -37,15 +37,15 @@ inline bool rest_state(Corrector& c, Branch& half, Vec3& rest) noexcept {
       return ContactStress(pb.wheel, op, pb.terrain, pb.options, theta_f, tr, 0.0).exit_residual();
     };
     const double sw = ContactStress(pb.wheel, op, pb.terrain, pb.options, theta_f, 0.0, 0.0).theta_switch();
-    const double lo = std::max(-sw, -theta_f) + tiny;
-    double hi = half_pi - tiny, flo = exit(lo), fhi = exit(hi);
-    if (std::isnan(fhi) && std::isfinite(flo)) {  // the stress state ends before pi/2 (at the exit: stress.hpp)
-      double in = lo;
-      for (int it = 0; it < 60 && hi - in > 1e-12; ++it) {
-        const double mid = 0.5 * (in + hi);
-        (std::isnan(exit(mid)) ? hi : in) = mid;
-      }
-      hi = in, fhi = exit(hi);
+    double lo = std::max(-sw, -theta_f) + tiny, hi = half_pi - tiny, flo = exit(lo), fhi = exit(hi);
+    // the stress state ends before pi/2 (at the exit: stress.hpp): bisect towards that end until the exit
+    // residual is negative there (a bracket) or the end is located to 1e-12 with the residual still positive (no
+    // exit angle closes the unloading curve)
+    while (std::isnan(fhi) && flo > 0.0 && hi - lo > 1e-12) {
+      const double mid = 0.5 * (lo + hi), f = exit(mid);
+      if (std::isnan(f)) hi = mid;
+      else if (f > 0.0) lo = mid, flo = f;
+      else hi = mid, fhi = f;
     }
     if (!(flo > 0.0) || !(fhi < 0.0)) return NAN;
     return illinois(exit, lo, hi, flo, fhi, 1e-13);

@@ -38,8 +38,8 @@ namespace detail {
 
 /// With adhesion the vertical traction p_v = sigma cos theta + tau sin theta turns negative near the exit, where
 /// eq. 29 clamps p_v^c1 at 0: the angle behind the switch where p_v crosses 0 (-theta_r if it does not).
-template <class T, class P>
-T vertical_traction_zero(const BasicContactStress<T, P>& c) {
+template <class T, class P, class C>
+T vertical_traction_zero(const BasicContactStress<T, P, C>& c) {
   auto pv = [&](double th) {
     const BasicStressPoint<T> s = c.stresses(T(th));
     return value(s.sigma * s.cos_t + s.tau * s.sin_t);
@@ -57,8 +57,8 @@ T vertical_traction_zero(const BasicContactStress<T, P>& c) {
 /// eq. 19 has a kink (|j|). j(theta_f) = 0 and j' = R(v cos theta - w) vanishes at +-acos(w / v): j is monotone on
 /// the pieces between those angles, so each holds at most one root (at most two in all). tau is continuous there:
 /// the integrals need no gradient of these points. Returns the number written to out.
-template <class T, class P>
-int slip_reversals(const BasicContactStress<T, P>& c, std::array<double, 2>& out) {
+template <class T, class P, class C>
+int slip_reversals(const BasicContactStress<T, P, C>& c, std::array<double, 2>& out) {
   const BasicKinematics<T, P>& k = c.kinematics();
   if (!braking(k.slip())) return 0;  // driving: j >= 0 (eq. 4)
   const double lo = -value(c.theta_r()), hi = value(c.theta_f());
@@ -82,8 +82,8 @@ int slip_reversals(const BasicContactStress<T, P>& c, std::array<double, 2>& out
 /// Sorted breakpoints of [-theta_r, theta_f] where an integrand is not smooth: the switch, theta_dmax (a kink of
 /// Vp's clamp), for MaxStress the end of the plateau, when braking the sign changes of j, and with adhesion the zero
 /// of p_v and the angles where sigma is clamped at 0. Returns the number of points written (2 to 12).
-template <class T, class P>
-int breakpoints(const BasicContactStress<T, P>& c, std::array<T, 12>& out) {
+template <class T, class P, class C>
+int breakpoints(const BasicContactStress<T, P, C>& c, std::array<T, 12>& out) {
   const T lo = -c.theta_r(), hi = c.theta_f();
   std::array<T, 4> inner{{c.theta_back(), c.theta_switch(), c.theta_dmax(), vertical_traction_zero(c)}};
   std::sort(inner.begin(), inner.end());
@@ -125,8 +125,8 @@ int breakpoints(const BasicContactStress<T, P>& c, std::array<T, 12>& out) {
 }
 
 /// Integral of f(StressPoint) over the contact, piece by piece.
-template <class T, class P, class F>
-void integrate_contact(const BasicContactStress<T, P>& c, const QuadratureRule& rule, F&& f) {
+template <class T, class P, class C, class F>
+void integrate_contact(const BasicContactStress<T, P, C>& c, const QuadratureRule& rule, F&& f) {
   std::array<T, 12> pts;
   const int n = breakpoints(c, pts);
   for (int k = 0; k + 1 < n; ++k) {
@@ -136,10 +136,11 @@ void integrate_contact(const BasicContactStress<T, P>& c, const QuadratureRule& 
 }
 
 /// Evaluates eqs. 21-35 at the trial state (theta_f, theta_r, Td) of a wheel of radius R and width B (`geometry`)
-/// at the operating point `op`. P (operating point and terrain) is double, or T for derivatives with respect to them.
-template <class T, class P>
+/// at the operating point `op`. P (operating point) and C (terrain) are double, or T for derivatives with respect
+/// to them.
+template <class T, class P, class C = P>
 BasicContactForces<T> evaluate_forces(const Wheel& geometry, const BasicOperatingPoint<P>& op,
-                                      const BasicTerrain<P>& t, const ModelOptions& o, const QuadratureRule& rule,
+                                      const BasicTerrain<C>& t, const ModelOptions& o, const QuadratureRule& rule,
                                       const T& theta_f, const T& theta_r, const T& td) {
   using std::abs;
   using std::acos;
@@ -150,7 +151,7 @@ BasicContactForces<T> evaluate_forces(const Wheel& geometry, const BasicOperatin
   using std::sin;
   using std::sqrt;
   BasicContactForces<T> f;
-  const BasicContactStress<T, P> c(geometry, op, t, o, theta_f, theta_r, td);
+  const BasicContactStress<T, P, C> c(geometry, op, t, o, theta_f, theta_r, td);
   f.domain = c.domain();
   if (f.domain != Domain::Inside) return f;
 

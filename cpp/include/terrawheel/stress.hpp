@@ -52,17 +52,15 @@ struct EnumTable<Domain> {
   }};
 };
 
-namespace detail {
-}  // namespace detail
-
 /// The stress field of one trial state: entry angle theta_f, exit angle theta_r and effective driving force Td
 /// (which sets alpha = atan(Td/W)) at an operating point (slip i_d, load W, peripheral speed R omega) of a wheel of
-/// radius R and width B. T is double, or a dual number for the Jacobian; P, the type of the operating point and of
-/// the terrain constants, is double, or T itself for derivatives with respect to them.
-template <class T, class P = double>
+/// radius R and width B. T is double, or a dual number for the Jacobian; P, the type of the operating point, and C,
+/// that of the terrain constants, are double, or T itself for derivatives with respect to them (a constant without
+/// gradient is cheaper as a double: a product with it costs N multiplications, not 2N).
+template <class T, class P = double, class C = P>
 class BasicContactStress {
  public:
-  BasicContactStress(const Wheel& geometry, const BasicOperatingPoint<P>& op, const BasicTerrain<P>& terrain,
+  BasicContactStress(const Wheel& geometry, const BasicOperatingPoint<P>& op, const BasicTerrain<C>& terrain,
                      const ModelOptions& options, const T& theta_f, const T& theta_r, const T& td) noexcept
       : w_(geometry), op_(op), t_(terrain), o_(options), theta_f_(theta_f), theta_r_(theta_r),
         kin_(geometry.radius, op.speed, op.slip, theta_f, atan_(td / op.load)),
@@ -129,7 +127,7 @@ class BasicContactStress {
   Domain domain() const noexcept { return domain_; }
   const BasicKinematics<T, P>& kinematics() const noexcept { return kin_; }
   const BasicOperatingPoint<P>& operating_point() const noexcept { return op_; }
-  const BasicTerrain<P>& terrain() const noexcept { return t_; }
+  const BasicTerrain<C>& terrain() const noexcept { return t_; }
   const T& theta_f() const noexcept { return theta_f_; }
   const T& theta_r() const noexcept { return theta_r_; }
   const T& alpha() const noexcept { return kin_.alpha(); }
@@ -247,7 +245,7 @@ class BasicContactStress {
     using std::atan;
     return atan(x);
   }
-  static P pow_(const P& x, const P& e) {
+  static C pow_(const C& x, const C& e) {
     using std::pow;
     return pow(x, e);
   }
@@ -261,11 +259,11 @@ class BasicContactStress {
 
   Wheel w_;  // copies: a trial state may outlive the arguments it was built from
   BasicOperatingPoint<P> op_;
-  BasicTerrain<P> t_;
+  BasicTerrain<C> t_;
   ModelOptions o_;
   T theta_f_, theta_r_;
   BasicKinematics<T, P> kin_;
-  P inv_static_;  ///< 1 / (1 + lambda V0^kappa)
+  C inv_static_;  ///< 1 / (1 + lambda V0^kappa)
   Domain domain_ = Domain::Inside;
   T b_ = T(NAN), k1_ = T(NAN), k2_ = T(NAN);
   T theta_dmax_ = T(NAN), theta_s_ = T(NAN), theta_back_ = T(NAN), d_s_ = T(NAN), q_s_ = T(NAN);
