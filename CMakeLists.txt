@@ -43,7 +43,7 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/terrawheel/ver
 # fuzz targets compile the same sources into themselves (TERRAWHEEL_LIBRARY_SOURCES) with their own flags.
 set(TERRAWHEEL_LIBRARY_SOURCES ${PROJECT_SOURCE_DIR}/cpp/src/solver.cpp ${PROJECT_SOURCE_DIR}/cpp/src/sweep.cpp
   ${PROJECT_SOURCE_DIR}/cpp/src/tabulated_build.cpp ${PROJECT_SOURCE_DIR}/cpp/src/tabulated_format.cpp
-  ${PROJECT_SOURCE_DIR}/cpp/src/tabulated_evaluate.cpp
+  ${PROJECT_SOURCE_DIR}/cpp/src/tabulated_evaluate.cpp ${PROJECT_SOURCE_DIR}/cpp/src/node_math.cpp
   ${PROJECT_SOURCE_DIR}/cpp/src/quadrature.cpp)
 set(TERRAWHEEL_SOURCE_DIR ${PROJECT_SOURCE_DIR}/cpp/src)
 add_library(terrawheel ${TERRAWHEEL_LIBRARY_SOURCES})

@@ -124,14 +124,20 @@ int breakpoints(const BasicContactStress<T, P, C>& c, std::array<T, 12>& out) {
   return n;
 }
 
-/// Integral of f(StressPoint) over the contact, piece by piece.
+/// Integral of f(StressPoint, weight) over the contact, piece by piece, the nodes of a piece in batches
+/// (BasicContactStress::stresses_batch).
 template <class T, class P, class C, class F>
 void integrate_contact(const BasicContactStress<T, P, C>& c, const QuadratureRule& rule, F&& f) {
   std::array<T, 12> pts;
   const int n = breakpoints(c, pts);
+  std::array<T, node_batch> theta;
   for (int k = 0; k + 1 < n; ++k) {
     const T a = pts[k], h = pts[k + 1] - pts[k];
-    for (int i = 0; i < rule.size(); ++i) f(c.stresses(a + h * rule.x(i)), h * rule.w(i));
+    for (int first = 0; first < rule.size(); first += node_batch) {
+      const int m = std::min(node_batch, rule.size() - first);
+      for (int i = 0; i < m; ++i) theta[i] = a + h * rule.x(first + i);
+      c.stresses_batch(theta.data(), m, [&](int i, const BasicStressPoint<T>& s) { f(s, h * rule.w(first + i)); });
+    }
   }
 }
 

@@ -70,11 +70,14 @@ class BasicKinematics {
   /// Vp = u [cos a sin t + sin a (w cos t - v)] = -(u / R) dd/dtheta, the loading speed (eq. 16).
   /// Driving (w = 1, v = 1 - i) these are the paper's.
   TERRAWHEEL_HOT BasicRimPoint<T> point(const T& theta) const noexcept {
-    using std::cos;
-    using std::sin;
+    const double t = detail::value(theta);
+    return point(theta, std::sin(t), std::cos(t));
+  }
+  /// The same from sin and cos of theta's value, computed by the caller (for a batch of nodes at once).
+  TERRAWHEEL_HOT BasicRimPoint<T> point(const T& theta, double sin_value, double cos_value) const noexcept {
     BasicRimPoint<T> p;
-    p.sin_t = sin(theta);
-    p.cos_t = cos(theta);
+    p.sin_t = detail::chain(theta, sin_value, cos_value);
+    p.cos_t = detail::chain(theta, cos_value, -sin_value);
     const T ds = sin_f_ - p.sin_t, dt = theta_f_ - theta;
     const P& w = ratio_.rim;
     const P& keep = ratio_.travel;

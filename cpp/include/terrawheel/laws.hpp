@@ -11,6 +11,8 @@
 #include <cmath>
 #include <type_traits>
 
+#include "terrawheel/detail/dual.hpp"
+
 namespace terrawheel {
 namespace detail {
 
@@ -23,6 +25,12 @@ auto cpow(const T& x, const E& e) noexcept {
   return x > 0.0 ? R(pow(x, e)) : R(0.0);
 }
 
+/// cpow(x, e) from p = x^e at the value of x, computed by the caller (for a batch of nodes at once, node_math.hpp):
+/// p itself for a double, with the gradient e x^(e-1) dx for a dual.
+template <class T>
+T cpow_given(const T& x, double e, double p) noexcept {
+  return x > 0.0 ? chain(x, p, e * p / value(x)) : T(0.0);
+}
 /// cpow(x, a) * cpow(y, b) with one exp and two logs in place of two pows (half the cost).
 template <class X, class A, class Y, class B>
 auto cpow_product(const X& x, const A& a, const Y& y, const B& b) noexcept {
@@ -66,13 +74,20 @@ auto unloading_pressure(const Z& z, const ZM& z_max, const PM& p_max, const K& k
   return p > 0.0 ? p : R(0.0);
 }
 
+/// The shear fraction below from e = exp(-a |j|), computed by the caller: 1 - e for j >= 0, e - 1 for j < 0.
+template <class J, class E>
+auto shear_fraction_of(const J& j, const E& e) noexcept {
+  using R = std::decay_t<decltype(1.0 - e)>;
+  return j >= 0.0 ? R(1.0 - e) : R(e - 1.0);
+}
+
 /// Fraction 1 - exp(-a j) of the shear strength mobilised at the shear displacement j (eq. 19); for j < 0 (a
 /// braked wheel's rim slides backwards over the soil) the same law on |j| with the sign of j: -(1 - exp(a j)).
 template <class J, class A>
 auto shear_fraction(const J& j, const A& a) noexcept {
+  using std::abs;
   using std::exp;
-  using R = std::decay_t<decltype(1.0 - exp(-a * j))>;
-  return j >= 0.0 ? R(1.0 - exp(-a * j)) : R(exp(a * j) - 1.0);
+  return shear_fraction_of(j, exp(-a * abs(j)));
 }
 
 /// Janosi-Hanamoto shear stress (eq. 19): (ca + sigma tan_phi)(1 - exp(-a j)) at normal stress sigma and shear

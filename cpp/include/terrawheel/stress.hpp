@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "terrawheel/detail/dual.hpp"
 #include "terrawheel/detail/inline.hpp"
+#include "terrawheel/detail/node_math.hpp"
 #include "terrawheel/detail/search.hpp"
 #include "terrawheel/kinematics.hpp"
 #include "terrawheel/laws.hpp"
@@ -149,9 +151,7 @@ class BasicContactStress {
   }
 
   /// Velocity factor (1 + lambda V^kappa) / (1 + lambda V0^kappa) (eq. 17).
-  T velocity_factor(const T& speed) const noexcept {
-    return (1.0 + t_.lam * detail::cpow(speed, t_.kappa)) * inv_static_;
-  }
+  T velocity_factor(const T& speed) const noexcept { return velocity_factor_of(detail::cpow(speed, t_.kappa)); }
 
   /// Loading branch of eq. 17: F(Vp) k1 d^n1.
   T loading_stress(const T& theta) const noexcept {
@@ -189,26 +189,57 @@ class BasicContactStress {
 
   /// As at(), without p and delta (which the integrals do not need).
   TERRAWHEEL_HOT BasicStressPoint<T> stresses(const T& theta) const noexcept {
-    BasicStressPoint<T> s;
+    using std::abs;
+    using std::exp;
     const BasicRimPoint<T> k = kin_.point(theta);
-    s.theta = theta;
-    s.sin_t = k.sin_t;
-    s.cos_t = k.cos_t;
-    s.d = k.d;
-    s.vp = k.vp;
-    s.jd = slip_amount(k);
-    if (theta >= theta_s_)
-      s.q = velocity_factor(s.vp) * k1_ * detail::cpow(s.d, t_.n1);
-    else
-      s.q = std::max(q_s_ - unloading_factor(theta) * k2_ * detail::cpow(d_s_ - s.d, t_.n2), T(0.0));
-    const T g = laws::shear_fraction(s.jd, t_.a);  // eq. 19, the sign of j
-    const T sn = s.sin_t * kin_.cos_alpha() + s.cos_t * kin_.sin_alpha();  // sin(alpha + theta)
-    const T den = stress_denominator(k, g);
-    s.sigma = den > 0.0 ? std::max((s.q - t_.ca * g * sn) / den, T(0.0)) : T(NAN);
-    s.tau = (t_.ca + s.sigma * t_.tan_phi) * g;
-    s.p = T(NAN);
-    s.delta = T(NAN);
-    return s;
+    const bool loading = theta >= theta_s_;
+    const T speed = speed_power_needed(loading) ? detail::cpow(loading ? k.vp : abs(k.vp), t_.kappa) : T(0.0);
+    return stresses_from(theta, k, loading, detail::cpow(depth_base(k, loading), depth_exponent(loading)), speed,
+                         exp(shear_exponent(k)));
+  }
+
+  /// stresses() at the angles theta[0..n) of one smooth piece (n <= detail::node_batch), passed to f(i, stresses):
+  /// with the terrain constants in doubles, the sines, powers and exponentials of all n come from one batch call
+  /// each (node_math.hpp), the rest as in stresses(); otherwise angle by angle.
+  template <class F>
+  TERRAWHEEL_HOT void stresses_batch(const T* theta, int n, F&& f) const noexcept {
+    if constexpr (!std::is_same<C, double>::value) {
+      for (int i = 0; i < n; ++i) f(i, stresses(theta[i]));
+    } else {
+      using std::abs;
+      constexpr int m = detail::node_batch;
+      double x[m], sn[m], cs[m], depth[m], speed[m], shear[m];
+      BasicRimPoint<T> k[m];
+      bool loading[m];
+      int loaded = 0;
+      for (int i = 0; i < n; ++i) x[i] = detail::value(theta[i]);
+      detail::node_sincos(x, sn, cs, n);
+      for (int i = 0; i < n; ++i) {
+        k[i] = kin_.point(theta[i], sn[i], cs[i]);
+        loading[i] = theta[i] >= theta_s_;
+        loaded += loading[i];
+        depth[i] = detail::value(depth_base(k[i], loading[i]));
+        speed[i] = std::abs(detail::value(k[i].vp));  // the unloading speed; a loading node's is Vp itself
+        if (loading[i]) speed[i] = detail::value(k[i].vp);
+        shear[i] = detail::value(shear_exponent(k[i]));
+      }
+      if (loaded == 0 || loaded == n) {
+        detail::node_cpow(depth, depth_exponent(loaded > 0), depth, n);
+      } else {  // a piece across the switch (not made by breakpoints(), but allowed)
+        for (int i = 0; i < n; ++i) detail::node_cpow(depth + i, depth_exponent(loading[i]), depth + i, 1);
+      }
+      if (t_.lam != 0.0) detail::node_cpow(speed, t_.kappa, speed, n);
+      detail::node_exp(shear, shear, n);
+      for (int i = 0; i < n; ++i) {
+        const bool l = loading[i];
+        const T speed_power = t_.lam != 0.0 && speed_power_needed(l)
+                                  ? detail::cpow_given(l ? k[i].vp : abs(k[i].vp), t_.kappa, speed[i])
+                                  : T(0.0);
+        const T depth_power = detail::cpow_given(depth_base(k[i], l), depth_exponent(l), depth[i]);
+        const T e = shear_exponent(k[i]);
+        f(i, stresses_from(theta[i], k[i], l, depth_power, speed_power, detail::chain(e, shear[i], shear[i])));
+      }
+    }
   }
 
  private:
@@ -249,6 +280,46 @@ class BasicContactStress {
     using std::pow;
     return pow(x, e);
   }
+
+  /// Eqs. 17-19 at theta from its rim point and the powers the laws take there: `depth` = d^n1 (loading) or
+  /// (d_s - d)^n2 (unloading), `speed` = Vp^kappa (loading) or |Vp|^kappa (unloading, where A2 applies the velocity
+  /// factor), `shear` = exp(-a |j|).
+  TERRAWHEEL_HOT BasicStressPoint<T> stresses_from(const T& theta, const BasicRimPoint<T>& k, bool loading,
+                                                   const T& depth, const T& speed, const T& shear) const noexcept {
+    BasicStressPoint<T> s;
+    s.theta = theta;
+    s.sin_t = k.sin_t;
+    s.cos_t = k.cos_t;
+    s.d = k.d;
+    s.vp = k.vp;
+    s.jd = slip_amount(k);
+    if (loading)
+      s.q = velocity_factor_of(speed) * k1_ * depth;
+    else
+      s.q = std::max(q_s_ - (speed_power_needed(false) ? velocity_factor_of(speed) : T(1.0)) * k2_ * depth, T(0.0));
+    const T g = laws::shear_fraction_of(s.jd, shear);  // eq. 19, the sign of j
+    const T sn = s.sin_t * kin_.cos_alpha() + s.cos_t * kin_.sin_alpha();  // sin(alpha + theta)
+    const T den = stress_denominator(k, g);
+    s.sigma = den > 0.0 ? std::max((s.q - t_.ca * g * sn) / den, T(0.0)) : T(NAN);
+    s.tau = (t_.ca + s.sigma * t_.tan_phi) * g;
+    s.p = T(NAN);
+    s.delta = T(NAN);
+    return s;
+  }
+  /// The base and the exponent of the depth power of eq. 17: d^n1 loading, (d_s - d)^n2 unloading.
+  T depth_base(const BasicRimPoint<T>& k, bool loading) const noexcept { return loading ? k.d : d_s_ - k.d; }
+  const C& depth_exponent(bool loading) const noexcept { return loading ? t_.n1 : t_.n2; }
+  /// Whether the velocity factor applies: always loading, unloading under A2's LoadingAndUnloading.
+  bool speed_power_needed(bool loading) const noexcept {
+    return loading || o_.velocity_effect == VelocityEffect::LoadingAndUnloading;
+  }
+  /// -a |j|: eq. 19's exponent.
+  T shear_exponent(const BasicRimPoint<T>& k) const noexcept {
+    using std::abs;
+    return -t_.a * abs(slip_amount(k));
+  }
+  /// The velocity factor of eq. 17 from the power V^kappa.
+  T velocity_factor_of(const T& power) const noexcept { return (1.0 + t_.lam * power) * inv_static_; }
 
   /// A2: velocity factor of the unloading branch, at the unloading speed |Vp|.
   T unloading_factor(const T& theta) const noexcept {

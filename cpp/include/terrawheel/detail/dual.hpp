@@ -143,6 +143,10 @@ template <int N> bool isfinite(const Dual<N>& a) {
   return ok;
 }
 
+/// f(a) from its value fv and slope dfdv at the value of a, computed elsewhere (for a batch of nodes at once,
+/// node_math.hpp): fv for a double, the chain rule for a dual.
+inline double chain(double, double fv, double) { return fv; }
+template <int N> Dual<N> chain(const Dual<N>& a, double fv, double dfdv) { return a.chain(fv, dfdv); }
 /// The value of a double or a dual.
 inline double value(double x) { return x; }
 template <int N> double value(const Dual<N>& a) { return a.v; }
