@@ -82,12 +82,13 @@ bool assemble_result(Result& out, const Problem& pb, const OperatingPoint& op, c
   // largest normal stress: the best of a uniform scan, refined by Brent's method between its neighbours
   constexpr int scan = 32;
   const double lo = -x[1], h = (x[0] + x[1]) / scan;
+  std::array<double, scan + 1> angles;
+  for (int k = 0; k <= scan; ++k) angles[k] = lo + h * k;
   int best = 0;
   double best_sigma = -1.0;
-  for (int k = 0; k <= scan; ++k) {
-    const double sigma = c.stresses(lo + h * k).sigma;
-    if (sigma > best_sigma) best_sigma = sigma, best = k;
-  }
+  c.stresses_batch(angles.data(), scan + 1, [&](int k, const StressPoint& s) {
+    if (s.sigma > best_sigma) best_sigma = s.sigma, best = k;
+  });
   const double a = lo + h * std::max(best - 1, 0), b = lo + h * std::min(best + 1, scan);
   out.theta_n = brent_max([&](double th) { return c.stresses(th).sigma; }, a, b, 1e-9);
   out.sigma_max = c.stresses(out.theta_n).sigma;

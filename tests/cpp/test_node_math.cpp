@@ -137,37 +137,52 @@ TEST_CASE("a value does not depend on the batch it is computed in") {
   }
 }
 
+namespace {
+/// stresses_batch() against stresses() at each angle: values to 1e-14, gradients to 1e-13 (relative).
+template <class D, class C>
+void check_batch(const Wheel& w, const BasicTerrain<C>& t, const ModelOptions& o, double slip) {
+  const BasicContactStress<D, D, C> c(w, BasicOperatingPoint<D>{D::variable(slip, 3), D(w.load), D(w.peripheral_speed)},
+                                      t, o, D::variable(0.42, 0), D::variable(0.05, 1), D::variable(0.2 * w.load, 2));
+  REQUIRE(c.domain() == Domain::Inside);
+  constexpr int n = node_batch + 5;  // two batches
+  std::vector<D> theta(n);
+  for (int i = 0; i < n; ++i) theta[i] = D::variable(-0.05 + 0.47 * (i + 0.5) / n, 0);
+  int calls = 0;
+  auto close = [](const D& a, const D& b) {
+    bool ok = std::abs(a.v - b.v) <= 1e-14 * std::abs(b.v);
+    for (double g : b.g) ok = ok && std::isfinite(g);
+    for (std::size_t k = 0; k < b.g.size(); ++k)
+      ok = ok && std::abs(a.g[k] - b.g[k]) <= 1e-13 * (std::abs(b.g[k]) + 1e-12);
+    return ok;
+  };
+  c.stresses_batch(theta.data(), n, [&](int i, const BasicStressPoint<D>& s) {
+    CHECK(i == calls++);
+    const BasicStressPoint<D> r = c.stresses(theta[i]);
+    CHECK(close(s.sigma, r.sigma));
+    CHECK(close(s.tau, r.tau));
+    CHECK(close(s.q, r.q));
+  });
+  CHECK(calls == n);
+}
+}  // namespace
+
 TEST_CASE("stresses of a batch of angles agree with stresses() at each, in doubles and dual numbers") {
   const Wheel w = presets::muro1993_wheel();
   Terrain soils[2] = {presets::muro1993_terrain(), presets::muro1993_terrain()};
   soils[1].ca = 2.0e3;  // adhesion: sigma's clamp
   ModelOptions both;
   both.velocity_effect = VelocityEffect::LoadingAndUnloading;
+  using D = detail::Dual<4 + terrain_constant_count>;
   for (const Terrain& t : soils)
     for (const ModelOptions& o : {ModelOptions{}, both})
       for (double slip : {0.1, -0.3}) {
-        using D = detail::Dual<4>;
-        const BasicContactStress<D, D, double> c(w, BasicOperatingPoint<D>{D::variable(slip, 3), D(w.load),
-                                                                           D(w.peripheral_speed)},
-                                                 t, o, D::variable(0.42, 0), D::variable(0.05, 1),
-                                                 D::variable(0.2 * w.load, 2));
-        REQUIRE(c.domain() == Domain::Inside);
-        std::vector<D> theta(node_batch);
-        for (int i = 0; i < node_batch; ++i) theta[i] = D::variable(-0.05 + 0.47 * (i + 0.5) / node_batch, 0);
-        int calls = 0;
-        c.stresses_batch(theta.data(), node_batch, [&](int i, const BasicStressPoint<D>& s) {
-          ++calls;
-          const BasicStressPoint<D> r = c.stresses(theta[i]);
-          auto close = [](const D& a, const D& b) {
-            bool ok = std::abs(a.v - b.v) <= 1e-14 * (std::abs(b.v) + 1e-300);
-            for (int k = 0; k < 4; ++k) ok = ok && std::abs(a.g[k] - b.g[k]) <= 1e-13 * (std::abs(b.g[k]) + 1e-12);
-            return ok;
-          };
-          CHECK(close(s.sigma, r.sigma));
-          CHECK(close(s.tau, r.tau));
-          CHECK(close(s.q, r.q));
-        });
-        CHECK(calls == node_batch);
+        check_batch<detail::Dual<4>>(w, t, o, slip);
+        BasicTerrain<D> dt;  // the terrain constants as unknowns 4.. (sensitivities)
+        for (int k = 0; k < terrain_constant_count; ++k)
+          dt.*terrain_constants<D>[k] = D::variable(t.*terrain_constants<double>[k], 4 + k);
+        dt.rate_speed_min = t.rate_speed_min;
+        dt.rate_speed_max = t.rate_speed_max;
+        check_batch<D>(w, dt, o, slip);
       }
 }
 

@@ -25,11 +25,11 @@ auto cpow(const T& x, const E& e) noexcept {
   return x > 0.0 ? R(pow(x, e)) : R(0.0);
 }
 
-/// cpow(x, e) from p = x^e at the value of x, computed by the caller (for a batch of nodes at once, node_math.hpp):
-/// p itself for a double, with the gradient e x^(e-1) dx for a dual.
-template <class T>
-T cpow_given(const T& x, double e, double p) noexcept {
-  return x > 0.0 ? chain(x, p, e * p / value(x)) : T(0.0);
+/// cpow(x, e) from p = x^e at the values, computed by the caller (for a batch of nodes at once, node_math.hpp):
+/// p for doubles, with its gradient for duals (pow_given, dual.hpp).
+template <class T, class E>
+T cpow_given(const T& x, const E& e, double p) noexcept {
+  return x > 0.0 ? T(pow_given(x, e, p)) : T(0.0);
 }
 /// cpow(x, a) * cpow(y, b) with one exp and two logs in place of two pows (half the cost).
 template <class X, class A, class Y, class B>

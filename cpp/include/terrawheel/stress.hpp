@@ -198,51 +198,57 @@ class BasicContactStress {
                          exp(shear_exponent(k)));
   }
 
-  /// stresses() at the angles theta[0..n) of one smooth piece (n <= detail::node_batch), passed to f(i, stresses):
-  /// with the terrain constants in doubles, the sines, powers and exponentials of all n come from one batch call
-  /// each (node_math.hpp), the rest as in stresses(); otherwise angle by angle.
+  /// stresses() at the angles theta[0..n), passed to f(i, stresses): the sines, powers and exponentials of each
+  /// detail::node_batch of them from one batch call each (node_math.hpp), the rest as in stresses(). The values
+  /// are those of every scalar type T, P and C alike (a Result does not depend on the sensitivities asked for).
   template <class F>
   TERRAWHEEL_HOT void stresses_batch(const T* theta, int n, F&& f) const noexcept {
-    if constexpr (!std::is_same<C, double>::value) {
-      for (int i = 0; i < n; ++i) f(i, stresses(theta[i]));
-    } else {
-      using std::abs;
-      constexpr int m = detail::node_batch;
-      double x[m], sn[m], cs[m], depth[m], speed[m], shear[m];
-      BasicRimPoint<T> k[m];
-      bool loading[m];
-      int loaded = 0;
-      for (int i = 0; i < n; ++i) x[i] = detail::value(theta[i]);
-      detail::node_sincos(x, sn, cs, n);
-      for (int i = 0; i < n; ++i) {
-        k[i] = kin_.point(theta[i], sn[i], cs[i]);
-        loading[i] = theta[i] >= theta_s_;
-        loaded += loading[i];
-        depth[i] = detail::value(depth_base(k[i], loading[i]));
-        speed[i] = std::abs(detail::value(k[i].vp));  // the unloading speed; a loading node's is Vp itself
-        if (loading[i]) speed[i] = detail::value(k[i].vp);
-        shear[i] = detail::value(shear_exponent(k[i]));
-      }
-      if (loaded == 0 || loaded == n) {
-        detail::node_cpow(depth, depth_exponent(loaded > 0), depth, n);
-      } else {  // a piece across the switch (not made by breakpoints(), but allowed)
-        for (int i = 0; i < n; ++i) detail::node_cpow(depth + i, depth_exponent(loading[i]), depth + i, 1);
-      }
-      if (t_.lam != 0.0) detail::node_cpow(speed, t_.kappa, speed, n);
-      detail::node_exp(shear, shear, n);
-      for (int i = 0; i < n; ++i) {
-        const bool l = loading[i];
-        const T speed_power = t_.lam != 0.0 && speed_power_needed(l)
-                                  ? detail::cpow_given(l ? k[i].vp : abs(k[i].vp), t_.kappa, speed[i])
-                                  : T(0.0);
-        const T depth_power = detail::cpow_given(depth_base(k[i], l), depth_exponent(l), depth[i]);
-        const T e = shear_exponent(k[i]);
-        f(i, stresses_from(theta[i], k[i], l, depth_power, speed_power, detail::chain(e, shear[i], shear[i])));
-      }
-    }
+    for (int first = 0; first < n; first += detail::node_batch)
+      stresses_chunk(theta + first, std::min(detail::node_batch, n - first),
+                     [&](int i, const BasicStressPoint<T>& s) { f(first + i, s); });
   }
 
  private:
+  /// stresses_batch() for n <= detail::node_batch angles.
+  template <class F>
+  TERRAWHEEL_HOT void stresses_chunk(const T* theta, int n, F&& f) const noexcept {
+    using detail::value;
+    using std::abs;
+    constexpr int m = detail::node_batch;
+    double x[m], sn[m], cs[m], depth[m], speed[m], shear[m];
+    BasicRimPoint<T> k[m];
+    bool loading[m];
+    int loaded = 0;
+    for (int i = 0; i < n; ++i) x[i] = value(theta[i]);
+    detail::node_sincos(x, sn, cs, n);
+    for (int i = 0; i < n; ++i) {
+      k[i] = kin_.point(theta[i], sn[i], cs[i]);
+      loading[i] = theta[i] >= theta_s_;
+      loaded += loading[i];
+      depth[i] = value(depth_base(k[i], loading[i]));
+      speed[i] = loading[i] ? value(k[i].vp) : std::abs(value(k[i].vp));  // A2: the unloading speed is |Vp|
+      shear[i] = value(shear_exponent(k[i]));
+    }
+    if (loaded == 0 || loaded == n) {
+      detail::node_cpow(depth, value(depth_exponent(loaded > 0)), depth, n);
+    } else {  // a piece across the switch (not made by breakpoints(), but allowed)
+      for (int i = 0; i < n; ++i) detail::node_cpow(depth + i, value(depth_exponent(loading[i])), depth + i, 1);
+    }
+    // without a rate effect (lambda = 0 in doubles) the velocity factor is 1 / (1 + 0) whatever V^kappa
+    const bool rate = !std::is_same<C, double>::value || value(t_.lam) != 0.0;
+    if (rate) detail::node_cpow(speed, value(t_.kappa), speed, n);
+    detail::node_exp(shear, shear, n);
+    for (int i = 0; i < n; ++i) {
+      const bool l = loading[i];
+      const T speed_power =
+          rate && speed_power_needed(l) ? detail::cpow_given(l ? k[i].vp : abs(k[i].vp), t_.kappa, speed[i]) : T(0.0);
+      const T depth_power = detail::cpow_given(depth_base(k[i], l), depth_exponent(l), depth[i]);
+      const T e = shear_exponent(k[i]);
+      f(i, stresses_from(theta[i], k[i], l, depth_power, speed_power, detail::chain(e, shear[i], shear[i])));
+    }
+  }
+
+
   /// A1 MaxStress: the angle of the largest loading stress in (theta_dmax, theta_f), a root of loading_slope
   /// (theta_dmax itself when q falls from there on). Located on values, then given its gradient by one Newton
   /// step in T (implicit function theorem).

@@ -105,19 +105,22 @@ template <int N> Dual<N> cos(const Dual<N>& a) { return a.chain(std::cos(a.v), -
 template <int N> Dual<N> exp(const Dual<N>& a) { const double e = std::exp(a.v); return a.chain(e, e); }
 template <int N> Dual<N> log(const Dual<N>& a) { return a.chain(std::log(a.v), 1.0 / a.v); }
 template <int N> Dual<N> sqrt(const Dual<N>& a) { const double s = std::sqrt(a.v); return a.chain(s, 0.5 / s); }
-template <int N> Dual<N> pow(const Dual<N>& a, double e) {
-  const double p = std::pow(a.v, e);
-  return a.chain(p, e * p / a.v);
-}
-/// a^e with a variable exponent (a > 0): d(a^e) = a^e (e da / a + log(a) de); no log for a constant exponent.
-template <int N> Dual<N> pow(const Dual<N>& a, const Dual<N>& e) {
-  Dual<N> r(std::pow(a.v, e.v));
+/// a^e from p = a^e at the values, computed by the caller (pow() below, or a batch of nodes at once,
+/// node_math.hpp): p for doubles, with d(a^e) = a^e (e da / a + log(a) de) for duals (no log for a constant
+/// exponent).
+inline double pow_given(double, double, double p) { return p; }
+template <int N> Dual<N> pow_given(const Dual<N>& a, double e, double p) { return a.chain(p, e * p / a.v); }
+template <int N> Dual<N> pow_given(const Dual<N>& a, const Dual<N>& e, double p) {
+  Dual<N> r(p);
   bool constant = true;
   for (double x : e.g) constant = constant && x == 0.0;
   const double da = e.v * r.v / a.v, de = constant ? 0.0 : r.v * std::log(a.v);
   for (int i = 0; i < N; ++i) r.g[i] = da * a.g[i] + de * e.g[i];
   return r;
 }
+template <int N> Dual<N> pow(const Dual<N>& a, double e) { return pow_given(a, e, std::pow(a.v, e)); }
+/// a^e with a variable exponent (a > 0).
+template <int N> Dual<N> pow(const Dual<N>& a, const Dual<N>& e) { return pow_given(a, e, std::pow(a.v, e.v)); }
 template <int N> Dual<N> pow(double a, const Dual<N>& e) {
   const double p = std::pow(a, e.v);
   return e.chain(p, p * std::log(a));
