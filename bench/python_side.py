@@ -83,7 +83,7 @@ def package(repeats, cxx_invalid_s, cxx_warm_s):
     loop()
     m["python.try_solve_walk_s"] = {k: (v / len(walk) if k != "n" else v) for k, v in timed(loop, repeats).items()}
     m["python.cold_s"] = timed(lambda: tw.Solver(wheel, terrain).try_solve(0.1), repeats, 20)
-    table_lines = tabulated(m, repeats, tw, wheel, terrain)
+    table_lines = tabulated(m, repeats, tw, wheel, terrain) + wong_reece(m, repeats, tw, wheel, terrain)
     lines = [
         "`Solver(...).sweep(np.linspace(0, 0.6, 61), threads=1)`, optimum and Td_max read: %s with a new Solver each "
         "time, %s on the same Solver (median of %d); %d of the 61 points converge, the others lie past the branch end"
@@ -101,6 +101,49 @@ def package(repeats, cxx_invalid_s, cxx_warm_s):
         "(`Solver(...)` + `try_solve(0.1)`): %s" % (fmt_s(m["python.try_solve_walk_s"]), fmt_s(m["python.cold_s"])),
     ] + table_lines
     return m, lines, {"model": repr(tw.ModelOptions()), "numerics": repr(tw.NumericalOptions())}
+
+
+def wong_reece(m, repeats, tw, wheel, terrain):
+    """The Wong-Reece wheel (docs/wong_reece.md), the classic model a user would pick instead: the paper's wheel on
+    the paper's sand in Bekker's form (tw.soils "muro1993"), both from Python at their defaults, along the slips
+    0, 0.01, ... 0.50 in order (Muro's on one Solver, warm; Wong-Reece's is stateless) and cold, with each one's
+    largest |dTd| / W there against its own converged reference (128 nodes; Muro's at tol 1e-14). Adds to `m`;
+    returns the report lines."""
+    soil = tw.soils.get("muro1993").soil
+    slips = np.linspace(0.0, 0.5, 51).tolist()
+    model, solver = tw.WongReece(wheel, soil), tw.Solver(wheel, terrain)
+
+    def walk(solve):
+        return [solve(x).td for x in slips]
+
+    def error(values, reference):
+        return max(abs(a - b) for a, b in zip(values, reference) if math.isfinite(a) and math.isfinite(b)) / wheel.load
+
+    muro_td, wr_td = walk(solver.try_solve), walk(model.try_solve)
+    fine = tw.NumericalOptions(quadrature_nodes=128, tolerance=1e-14)
+    muro_err = error(muro_td, walk(tw.Solver(wheel, terrain, numerics=fine).try_solve))
+    wr_err = error(wr_td, walk(tw.WongReece(wheel, soil, quadrature_nodes=128).try_solve))
+    per_point = {"muro": timed(lambda: walk(solver.try_solve), repeats),
+                 "wong_reece": timed(lambda: walk(model.try_solve), repeats)}
+    cold = {"muro": timed(lambda: tw.Solver(wheel, terrain).try_solve(0.1), repeats, 20),
+            "wong_reece": timed(lambda: tw.WongReece(wheel, soil).try_solve(0.1), repeats, 20)}
+    for name in per_point:
+        m["python.%s_walk_51_s" % name] = {k: (v / len(slips) if k != "n" else v) for k, v in per_point[name].items()}
+        m["python.%s_cold_s" % name] = cold[name]
+    m["python.wong_reece_error_over_load"] = wr_err
+    m["python.muro_error_over_load"] = muro_err
+    m["python.muro_over_wong_reece"] = per_point["muro"]["median"] / per_point["wong_reece"]["median"]
+    m["python.muro_over_wong_reece_cold"] = cold["muro"]["median"] / cold["wong_reece"]["median"]
+    ratio, cold_ratio = m["python.muro_over_wong_reece"], m["python.muro_over_wong_reece_cold"]
+    return [
+        "Against Wong-Reece (the paper's sand in Bekker's form, tw.soils \"muro1993\"; one unknown, theta_f, and no "
+        "rate effect, unloading curve or slip sinkage), the same wheel and slips 0, 0.01, ... 0.50 from Python: "
+        "Muro %s per point (warm, one Solver), Wong-Reece %s (stateless): Muro / Wong-Reece %.2f; cold (a new "
+        "Solver or model and one solve) %s against %s: %.2f; max |dTd|/W against each model's own reference (128 "
+        "nodes): Muro %.1e, Wong-Reece %.1e"
+        % (fmt_s(m["python.muro_walk_51_s"]), fmt_s(m["python.wong_reece_walk_51_s"]), ratio, fmt_s(cold["muro"]),
+           fmt_s(cold["wong_reece"]), cold_ratio, muro_err, wr_err),
+    ]
 
 
 def tabulated(m, repeats, tw, wheel, terrain):

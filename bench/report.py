@@ -166,7 +166,7 @@ CPU_TIMES = (("warm sweep per point", "warm_sweep.cpu_per_point_s"),
 
 
 def notes_md(data):
-    """The figures the targets do not show: threads (CPU-time ratio, load) and the SciPy ratios."""
+    """The figures the targets do not show: threads (CPU-time ratio, load), the SciPy and the Wong-Reece ratios."""
     meas = data["measurements"]
     cpu = [(label, meas.get(key)) for label, key in CPU_TIMES]
     out = ["- CPU-time medians, which other tenants disturb least: " + ", ".join(
@@ -179,6 +179,15 @@ def notes_md(data):
                    % sp["nodes"] + "; ".join("%s %s vs C++ %s (%s): %s" % (
                        label, fmt(median(meas.get(key)), "s"), fmt(median(meas.get(cxx)), "s"), cxx_label,
                        fmt(sp["ratios"].get(key), "x")) for label, key, cxx, cxx_label in sp["rows"]))
+    if "python.muro_over_wong_reece" in meas:
+        s = {k: fmt(median(meas["python.%s" % k]), "s")
+             for k in ("wong_reece_walk_51_s", "muro_walk_51_s", "wong_reece_cold_s", "muro_cold_s")}
+        out.append("- Wong-Reece (the paper's sand in Bekker's form, the same wheel, from Python): warm per point %s "
+                   "against Muro's %s (Muro / Wong-Reece %.2f), cold %s against %s (%.2f); max |dTd|/W %.1e and "
+                   "Muro's %.1e against their own references" % (
+                       s["wong_reece_walk_51_s"], s["muro_walk_51_s"], meas["python.muro_over_wong_reece"],
+                       s["wong_reece_cold_s"], s["muro_cold_s"], meas["python.muro_over_wong_reece_cold"],
+                       meas["python.wong_reece_error_over_load"], meas["python.muro_error_over_load"]))
     return out
 
 
