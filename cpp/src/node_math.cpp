@@ -119,16 +119,19 @@ TERRAWHEEL_NODE_INLINE void exp_n(const double* x, double* out, int n) noexcept 
 TERRAWHEEL_NODE_INLINE void cpow_n(const double* x, double e, double* out, int n) noexcept {
   constexpr double ln2 = 6.93147180559945286227e-01;
   const double e_hi = from_bits(bits_of(e) & 0xfffffffff8000000ULL), e_lo = e - e_hi;
-  double p[node_batch];
+  double whole[node_batch], f[node_batch];
   for (int i = 0; i < n; ++i) {
     double k;
-    const double log_m = log_mantissa(x[i], k), a = k * e_hi, shifted = a + shifter, whole = shifted - shifter;
-    p[i] = whole;
-    out[i] = exp1(((a - whole) + k * e_lo) * ln2 + e * log_m) * from_bits((bits_of(shifted) + 1023) << 52);
+    const double log_m = log_mantissa(x[i], k), a = k * e_hi, shifted = a + shifter;
+    whole[i] = shifted - shifter;
+    f[i] = ((a - whole[i]) + k * e_lo) * ln2 + e * log_m;
+    out[i] = exp1(f[i]) * from_bits((bits_of(shifted) + 1023) << 52);
   }
+  // the C library where 2^n is not normal, or where |f| is large enough for its rounding to cost more than a few
+  // ulp (|e| > 10 or so: the laws' exponents are at most 5)
   for (int i = 0; i < n; ++i)
     if (!(x[i] > 0.0)) out[i] = 0.0;
-    else if (!log_covers(x[i]) || !(p[i] >= -1000.0 && p[i] <= 1000.0)) out[i] = std::pow(x[i], e);
+    else if (!log_covers(x[i]) || !(std::abs(whole[i]) <= 1000.0 && std::abs(f[i]) <= 4.0)) out[i] = std::pow(x[i], e);
 }
 
 void sincos_baseline(const double* x, double* s, double* c, int n) noexcept { sincos_n(x, s, c, n); }

@@ -101,6 +101,17 @@ TEST_CASE("outside the kernels' ranges: the C library's answers, and cpow's clam
     detail::node_cpow(big, 3.0, y, 2);
     CHECK(y[0] == 0.0);
     CHECK(y[1] == inf);
+    const double near_one[] = {1.0001, 0.9999, 1.5, 0.7};  // huge exponents: the C library where e log m is large
+    for (double e : {3000.0, -3000.0, 1e6}) {
+      detail::node_cpow(near_one, e, y, 4);
+      for (int i = 0; i < 4; ++i) {
+        const long double ref = std::pow(static_cast<long double>(near_one[i]), static_cast<long double>(e));
+        if (std::isfinite(static_cast<double>(ref)) && static_cast<double>(ref) > 0x1p-1022)
+          CHECK(ulps(y[i], ref) <= 3.5);
+        else
+          CHECK(same_bits(y[i], std::pow(near_one[i], e)));
+      }
+    }
   }
   {
     const double x[] = {-800.0, -745.5, -710.0, 710.0, 1000.0, nan, -inf, inf};

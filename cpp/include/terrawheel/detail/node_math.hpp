@@ -6,8 +6,8 @@
 /// loops the compiler turns into vector instructions, for the baseline (SSE2) and for AVX2, picked once at run time:
 /// the same operations in the same order in both (no fused multiply-add), so every x86-64 machine gives the same
 /// bits. sin, cos and exp are within 1 unit in the last place of the correctly rounded value, x^e within 3 for
-/// |e| <= 3 (tests/cpp/test_node_math.cpp); arguments outside the kernels' ranges (and NaN) take the C library's
-/// functions.
+/// |e| <= 3 and 5 for |e| <= 10 (tests/cpp/test_node_math.cpp); arguments outside the kernels' ranges (and NaN),
+/// and x^e where e log x is far from the nearest multiple of log 2, take the C library's functions.
 
 namespace terrawheel {
 namespace detail {
