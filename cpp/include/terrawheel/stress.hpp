@@ -248,7 +248,6 @@ class BasicContactStress {
     }
   }
 
-
   /// A1 MaxStress: the angle of the largest loading stress in (theta_dmax, theta_f), a root of loading_slope
   /// (theta_dmax itself when q falls from there on). Located on values, then given its gradient by one Newton
   /// step in T (implicit function theorem).
@@ -330,8 +329,7 @@ class BasicContactStress {
   /// A2: velocity factor of the unloading branch, at the unloading speed |Vp|.
   T unloading_factor(const T& theta) const noexcept {
     using std::abs;
-    return o_.velocity_effect == VelocityEffect::LoadingAndUnloading ? velocity_factor(abs(kin_.loading_speed(theta)))
-                                                                      : T(1.0);
+    return speed_power_needed(false) ? velocity_factor(abs(kin_.loading_speed(theta))) : T(1.0);
   }
 
   Wheel w_;  // copies: a trial state may outlive the arguments it was built from
